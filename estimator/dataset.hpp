@@ -1,0 +1,73 @@
+#pragma once
+/// The milli-rio dataset folder: dataset.yaml, imu.csv, radar_frames.csv, radar.csv and, when ground truth
+/// exists, groundtruth.tum. Format described in docs/dataset-format.md.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimator/trajectory.hpp"
+#include "estimator/types.hpp"
+
+namespace mrio {
+
+constexpr int kDatasetFormatVersion = 1;
+
+/// Kalibr-style continuous-time IMU noise (imu.yaml keys).
+struct ImuNoise {
+  double update_rate_hz = 200.0;             ///< sample rate [Hz]
+  double gyroscope_noise_density = 0.0;      ///< [rad/s/sqrt(Hz)]
+  double gyroscope_random_walk = 0.0;        ///< [rad/s^2/sqrt(Hz)]
+  double accelerometer_noise_density = 0.0;  ///< [m/s^2/sqrt(Hz)]
+  double accelerometer_random_walk = 0.0;    ///< [m/s^3/sqrt(Hz)]
+  bool operator==(const ImuNoise&) const = default;
+};
+
+/// The radar as configured, summarised from its .cfg (0 where unknown).
+struct RadarSummary {
+  std::string model;                            ///< e.g. "AWR1843"
+  std::string config;                           ///< name of the .cfg the chip ran
+  double frame_rate_hz = 0.0;                   ///< [Hz]
+  double range_resolution_m = 0.0;              ///< [m]
+  double max_range_m = 0.0;                     ///< [m]
+  double radial_velocity_resolution_mps = 0.0;  ///< [m/s]
+  double max_radial_velocity_mps = 0.0;         ///< [m/s]
+  double azimuth_fov_deg = 0.0;                 ///< full field of view [deg]
+  double elevation_fov_deg = 0.0;               ///< full field of view [deg]
+  bool operator==(const RadarSummary&) const = default;
+};
+
+/// Contents of dataset.yaml.
+struct DatasetInfo {
+  int format_version = kDatasetFormatVersion;
+  std::string source = "simulation";  ///< "simulation", "recording" or "live"
+  RigExtrinsics rig;                  ///< sensor mounting on the body frame
+  RadarSummary radar;
+  ImuNoise imu;
+  std::map<std::string, std::string> provenance;  ///< free-form: tool version, scenario, seed, device, date...
+};
+
+/// A whole dataset in memory.
+struct Dataset {
+  DatasetInfo info;
+  std::vector<ImuSample> imu;             ///< strictly increasing time
+  std::vector<RadarScan> radar;           ///< strictly increasing time and frame number
+  std::optional<Trajectory> groundtruth;  ///< T_world_body, when known
+};
+
+/// Reads and validates a dataset folder. Throws ParseError "file:line: what" on the first bad row
+/// (or Error listing every bad key of dataset.yaml).
+Dataset read_dataset(const std::string& dir);
+
+/// Reads only dataset.yaml.
+DatasetInfo read_dataset_info(const std::string& path);
+
+/// Writes a dataset folder (created if missing); files are overwritten. Throws Error when the dataset
+/// is inconsistent (time not increasing, truth present on some detections only, non-finite values).
+void write_dataset(const std::string& dir, const Dataset& dataset);
+
+/// The EuRoC imu.csv header row our files carry.
+extern const char* const kImuCsvHeader;
+
+}  // namespace mrio

@@ -1,0 +1,129 @@
+#include "estimator/text_io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <system_error>
+
+#include "estimator/error.hpp"
+#include "estimator/time.hpp"
+
+namespace mrio {
+
+std::string format_double(double value) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  if (ec != std::errc()) throw Error("format_double: cannot format value");
+  return std::string(buf, end);
+}
+
+void append_double(std::string& out, double value) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  if (ec != std::errc()) throw Error("append_double: cannot format value");
+  out.append(buf, end);
+}
+
+void append_int(std::string& out, std::int64_t value) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  if (ec != std::errc()) throw Error("append_int: cannot format value");
+  out.append(buf, end);
+}
+
+std::vector<std::string_view> split(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t pos = line.find(sep, start);
+    if (pos == std::string_view::npos) {
+      out.push_back(line.substr(start));
+      return out;
+    }
+    out.push_back(line.substr(start, pos - start));
+    start = pos + 1;
+  }
+}
+
+std::vector<std::string_view> split_whitespace(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+std::string_view trim(std::string_view s) {
+  const char* ws = " \t\r";
+  const std::size_t b = s.find_first_not_of(ws);
+  if (b == std::string_view::npos) return {};
+  const std::size_t e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+LineReader::LineReader(const std::string& path) : owned_(std::make_unique<std::ifstream>(path)), name_(path) {
+  if (!*owned_) throw ParseError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+  in_ = owned_.get();
+}
+
+LineReader::LineReader(std::istream& in, std::string name) : in_(&in), name_(std::move(name)) {}
+
+bool LineReader::next(std::string& line) {
+  if (!std::getline(*in_, line)) {
+    if (in_->bad()) throw ParseError(name_, line_number_ + 1, "read error");
+    return false;
+  }
+  ++line_number_;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+void LineReader::fail(const std::string& what) const {
+  throw ParseError(name_, line_number_, what);
+}
+
+double LineReader::parse_double(std::string_view field, std::string_view column) const {
+  const std::string_view f = trim(field);
+  double value = 0.0;
+  // from_chars does not take a leading '+'; accept it as writers of other tools emit it.
+  const std::string_view digits = (!f.empty() && f.front() == '+') ? f.substr(1) : f;
+  auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (f.empty()) fail("column '" + std::string(column) + "': empty value");
+  if (ec == std::errc::result_out_of_range)
+    fail("column '" + std::string(column) + "': value '" + std::string(f) + "' out of range");
+  if (ec != std::errc() || ptr != digits.data() + digits.size())
+    fail("column '" + std::string(column) + "': '" + std::string(f) + "' is not a number");
+  if (!std::isfinite(value)) fail("column '" + std::string(column) + "': non-finite value '" + std::string(f) + "'");
+  return value;
+}
+
+std::int64_t LineReader::parse_int(std::string_view field, std::string_view column) const {
+  const std::string_view f = trim(field);
+  std::int64_t value = 0;
+  auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
+  if (f.empty()) fail("column '" + std::string(column) + "': empty value");
+  if (ec == std::errc::result_out_of_range)
+    fail("column '" + std::string(column) + "': integer '" + std::string(f) + "' out of range");
+  if (ec != std::errc() || ptr != f.data() + f.size())
+    fail("column '" + std::string(column) + "': '" + std::string(f) + "' is not an integer");
+  return value;
+}
+
+std::int64_t LineReader::parse_seconds_field(std::string_view field, std::string_view column) const {
+  const std::string_view f = trim(field);
+  const auto t = parse_seconds(f);
+  if (!t) fail("column '" + std::string(column) + "': '" + std::string(f) + "' is not a finite time in seconds");
+  return *t;
+}
+
+std::ofstream open_for_writing(const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(path + ": cannot open for writing: " + std::strerror(errno));
+  return out;
+}
+
+}  // namespace mrio

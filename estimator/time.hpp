@@ -1,0 +1,33 @@
+#pragma once
+/// Time inside milli-rio: int64 nanoseconds. Seconds appear only at the edges (files, printing).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace mrio {
+
+/// A point in time or a duration, in nanoseconds.
+using TimeNs = std::int64_t;
+
+constexpr TimeNs kNsPerSecond = 1'000'000'000;
+
+/// Seconds (double) to nanoseconds, rounded to the nearest nanosecond.
+TimeNs seconds_to_ns(double seconds);
+
+/// Nanoseconds to seconds (double; exact below 2^53 ns, about 104 days).
+inline double ns_to_seconds(TimeNs t) {
+  return static_cast<double>(t) * 1e-9;
+}
+
+/// Parses a decimal number of seconds ("1403636580.838555527", "-0.5", "12", "1.5e3") into nanoseconds.
+/// Plain decimals are converted exactly (digits past the ninth decimal are rounded half away from zero);
+/// exponent forms go through long double. Returns nullopt on anything that is not a finite number.
+std::optional<TimeNs> parse_seconds(std::string_view text);
+
+/// Formats nanoseconds as decimal seconds with all nine decimals ("1403636580.838555527").
+/// parse_seconds(format_seconds(t)) == t for every t.
+std::string format_seconds(TimeNs t);
+
+}  // namespace mrio

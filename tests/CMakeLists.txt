@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# One executable per module keeps rebuilds small; every test carries a CTest label.
+function(mrio_unit_test name)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE estimator GTest::gtest_main mrio_warnings)
+  target_compile_definitions(${name} PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             MRIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+endfunction()
+
+mrio_unit_test(test_time)
+mrio_unit_test(test_geometry)
+mrio_unit_test(test_trajectory)
+mrio_unit_test(test_dataset)
+mrio_unit_test(test_evaluation)
+
+# The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`
+# against an independent numpy/scipy implementation of evo's APE. Both need Debian's python3 (tools/install-deps).
+find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME cli.eval COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_eval_test.py $<TARGET_FILE:mrio>
+                               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+add_test(NAME cli.evo_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/evo_reference.py
+                                        $<TARGET_FILE:mrio> ${CMAKE_CURRENT_BINARY_DIR}/evo_work)
+set_tests_properties(cli.eval cli.evo_reference PROPERTIES LABELS "unit;cli")

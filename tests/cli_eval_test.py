@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""`mrio eval` and `mrio check` as a user runs them: exit codes, stderr messages, JSON shape.
+
+usage: cli_eval_test.py MRIO SOURCE_DIR WORK_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+
+MRIO, SRC, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(WORK, exist_ok=True)
+failures = []
+checks = 0
+
+
+def run(*args):
+    p = subprocess.run([MRIO, *args], capture_output=True, text=True, timeout=60)
+    return p.returncode, p.stdout, p.stderr
+
+
+def check(cond, what):
+    global checks
+    checks += 1
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def write(name, text):
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+gt = os.path.join(SRC, "tests", "data", "eval", "gt.tum")
+est = os.path.join(SRC, "tests", "data", "eval", "est.tum")
+
+# No subcommand: usage on stderr, non-zero exit.
+rc, out, err = run()
+check(rc != 0, "mrio with no subcommand exits non-zero")
+check("eval" in (out + err), "mrio with no subcommand lists 'eval'")
+
+# --help for the program and for each subcommand.
+for args in (["--help"], ["eval", "--help"], ["check", "--help"]):
+    rc, out, err = run(*args)
+    check(rc == 0 and "Usage" in out, "mrio %s prints usage and exits 0" % " ".join(args))
+rc, out, _ = run("eval", "--help")
+for flag in ("--gt", "--est", "--align", "--max-dt", "--json"):
+    check(flag in out, "eval --help mentions " + flag)
+
+# The JSON object has every field the issue names.
+rc, out, err = run("eval", "--gt", gt, "--est", est, "--json")
+check(rc == 0, "eval --json on the shipped example exits 0 (stderr: %s)" % err.strip())
+j = json.loads(out) if rc == 0 else {}
+check(j.get("matched", 0) > 100, "matched counts the associated poses")
+for key in ("ate_trans_m", "ate_rot_deg"):
+    for stat in ("rmse", "mean", "median", "std", "min", "max"):
+        check(isinstance(j.get(key, {}).get(stat), float), "%s.%s is a number" % (key, stat))
+check([r["segment_m"] for r in j.get("rpe", [])] == [1.0, 2.0, 5.0], "rpe has the default 1, 2, 5 m segments")
+check(j.get("alignment") == "se3", "default alignment is se3")
+
+# Each alignment is accepted and reported; the table names what it shows.
+for a in ("none", "origin", "se3", "sim3"):
+    rc, out, _ = run("eval", "--gt", gt, "--est", est, "--align", a, "--json")
+    check(rc == 0 and json.loads(out)["alignment"] == a, "--align %s is reported" % a)
+rc, out, _ = run("eval", "--gt", gt, "--est", est)
+check(rc == 0 and "ATE translation [cm]" in out and "RPE 1 m trans [%]" in out, "table output has ATE and RPE rows")
+
+# Errors: to stderr, non-zero, naming file and line.
+rc, out, err = run("eval", "--gt", gt, "--est", os.path.join(WORK, "missing.tum"))
+check(rc != 0 and out == "" and "missing.tum" in err, "missing --est file is reported on stderr")
+bad = write("bad.tum", "1.0 0 0 0 0 0 0 1\n2.0 0 0 zero 0 0 0 1\n")
+rc, out, err = run("eval", "--gt", gt, "--est", bad)
+check(rc == 1 and (bad + ":2: column 'tz': 'zero' is not a number") in err, "bad TUM row names file:line (%s)" % err.strip())
+rc, out, err = run("eval", "--gt", gt, "--est", est, "--align", "umeyama")
+check(rc != 0 and "umeyama" in err, "unknown alignment is rejected")
+far = write("far.tum", "99999.0 0 0 0 0 0 0 1\n99999.1 0 0 0 0 0 0 1\n99999.2 1 0 0 0 0 0 1\n")
+rc, out, err = run("eval", "--gt", gt, "--est", far)
+check(rc == 1 and "no estimate pose within" in err, "no association is a clear error")
+
+# mrio check on a folder that is not a dataset.
+rc, out, err = run("check", os.path.join(WORK, "nope"))
+check(rc == 1 and "not a dataset folder" in err, "check on a missing folder fails clearly")
+
+print("%d passed, %d failed" % (checks - len(failures), len(failures)))
+sys.exit(1 if failures else 0)

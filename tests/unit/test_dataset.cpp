@@ -1,0 +1,274 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
+#include "estimator/geometry.hpp"
+
+namespace mrio {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(MRIO_BINARY_DIR) / "test_dataset" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Dataset make_dataset(bool with_truth, std::uint32_t seed = 3) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Dataset ds;
+  ds.info.source = with_truth ? "simulation" : "recording";
+  ds.info.rig.T_body_radar.linear() = so3_exp(Eigen::Vector3d(0.01, -0.02, 0.03));
+  ds.info.rig.T_body_radar.translation() = Eigen::Vector3d(0.1, 0.0, 0.05);
+  ds.info.rig.T_body_imu.translation() = Eigen::Vector3d(-0.02, 0.01, 0.0);
+  ds.info.radar = {"AWR1843", "awr1843_20fps.cfg", 20.0, 0.0431, 22.55, 0.29, 2.28, 120.0, 30.0};
+  ds.info.imu = {200.0, 1.7e-4, 1.9e-5, 2.0e-3, 3.0e-3};
+  ds.info.provenance = {{"tool", "mrio 0.1.0"}, {"seed", "42"}, {"note", "quotes \" and: colons"}};
+  for (int i = 0; i < 400; ++i) {
+    ImuSample s;
+    s.t = 1'000'000'000LL + i * 5'000'000LL;
+    s.gyro = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
+    s.accel = Eigen::Vector3d(n(rng), n(rng), 9.81 + n(rng));
+    ds.imu.push_back(s);
+  }
+  Trajectory gt;
+  for (int f = 0; f < 40; ++f) {
+    RadarScan scan;
+    scan.t = 1'000'000'000LL + f * 50'000'000LL + 17;
+    scan.frame = 100 + static_cast<std::uint64_t>(f) + (f >= 7 ? 3 : 0);  // a gap, as dropped frames leave
+    const int count = (f % 9 == 4) ? 0 : 5 + (f * 7) % 50;                // some empty frames, as real chips send
+    for (int k = 0; k < count; ++k) {
+      RadarDetection d;
+      d.p_radar = Eigen::Vector3d(std::abs(n(rng)) * 5, n(rng) * 2, n(rng) * 0.5);
+      d.doppler_mps = n(rng);
+      d.snr_db = 10 + std::abs(n(rng)) * 10;
+      d.noise_db = 60 + n(rng);
+      if (with_truth) d.truth = DetectionTruth{static_cast<SourceKind>(k % 4), k % 4 == 3 ? -1 : k};
+      scan.detections.push_back(d);
+    }
+    ds.radar.push_back(scan);
+    StampedPose p;
+    p.t = scan.t;
+    p.p_world = Eigen::Vector3d(0.05 * f, 0.01 * f * f, 0.0);
+    p.q_world_body = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0, 0, 0.02 * f)));
+    gt.push_back(p);
+  }
+  if (with_truth) ds.groundtruth = gt;
+  return ds;
+}
+
+void expect_equal(const Dataset& a, const Dataset& b) {
+  EXPECT_EQ(a.info.format_version, b.info.format_version);
+  EXPECT_EQ(a.info.source, b.info.source);
+  EXPECT_EQ(a.info.rig.T_body_radar.matrix(), b.info.rig.T_body_radar.matrix());
+  EXPECT_EQ(a.info.rig.T_body_imu.matrix(), b.info.rig.T_body_imu.matrix());
+  EXPECT_EQ(a.info.radar, b.info.radar);
+  EXPECT_EQ(a.info.imu, b.info.imu);
+  EXPECT_EQ(a.info.provenance, b.info.provenance);
+  ASSERT_EQ(a.imu.size(), b.imu.size());
+  for (std::size_t i = 0; i < a.imu.size(); ++i) {
+    EXPECT_EQ(a.imu[i].t, b.imu[i].t);
+    EXPECT_EQ(a.imu[i].gyro, b.imu[i].gyro);
+    EXPECT_EQ(a.imu[i].accel, b.imu[i].accel);
+  }
+  ASSERT_EQ(a.radar.size(), b.radar.size());
+  for (std::size_t i = 0; i < a.radar.size(); ++i) {
+    EXPECT_EQ(a.radar[i].t, b.radar[i].t);
+    EXPECT_EQ(a.radar[i].frame, b.radar[i].frame);
+    ASSERT_EQ(a.radar[i].detections.size(), b.radar[i].detections.size());
+    for (std::size_t k = 0; k < a.radar[i].detections.size(); ++k) {
+      const auto& da = a.radar[i].detections[k];
+      const auto& db = b.radar[i].detections[k];
+      EXPECT_EQ(da.p_radar, db.p_radar);
+      EXPECT_EQ(da.doppler_mps, db.doppler_mps);
+      EXPECT_EQ(da.snr_db, db.snr_db);
+      EXPECT_EQ(da.noise_db, db.noise_db);
+      EXPECT_EQ(da.truth, db.truth);
+    }
+  }
+  ASSERT_EQ(a.groundtruth.has_value(), b.groundtruth.has_value());
+  if (a.groundtruth) {
+    ASSERT_EQ(a.groundtruth->size(), b.groundtruth->size());
+    for (std::size_t i = 0; i < a.groundtruth->size(); ++i) {
+      EXPECT_EQ((*a.groundtruth)[i].t, (*b.groundtruth)[i].t);
+      EXPECT_EQ((*a.groundtruth)[i].p_world, (*b.groundtruth)[i].p_world);
+      EXPECT_EQ((*a.groundtruth)[i].q_world_body.coeffs(), (*b.groundtruth)[i].q_world_body.coeffs());
+    }
+  }
+}
+
+TEST(Dataset, SimulatedDatasetRoundTripsExactly) {
+  const Dataset ds = make_dataset(true);
+  const fs::path d = fresh_dir("sim");
+  write_dataset(d.string(), ds);
+  expect_equal(ds, read_dataset(d.string()));
+}
+
+TEST(Dataset, RecordingWithoutTruthRoundTripsExactly) {
+  const Dataset ds = make_dataset(false);
+  const fs::path d = fresh_dir("rec");
+  write_dataset(d.string(), ds);
+  EXPECT_FALSE(fs::exists(d / "groundtruth.tum"));
+  const Dataset back = read_dataset(d.string());
+  expect_equal(ds, back);
+  EXPECT_FALSE(back.radar[3].detections[0].truth.has_value());
+}
+
+TEST(Dataset, WritingTwiceGivesSameBytes) {
+  const fs::path d1 = fresh_dir("bytes1"), d2 = fresh_dir("bytes2");
+  write_dataset(d1.string(), make_dataset(true));
+  write_dataset(d2.string(), make_dataset(true));
+  for (const char* f : {"dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum"}) {
+    std::ifstream a(d1 / f), b(d2 / f);
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str()) << f;
+  }
+}
+
+TEST(Dataset, WriterRefusesInconsistentData) {
+  Dataset ds = make_dataset(true);
+  ds.radar[2].detections[0].truth.reset();
+  EXPECT_THROW(write_dataset(fresh_dir("mixed").string(), ds), Error);
+  Dataset ds2 = make_dataset(false);
+  ds2.imu[5].t = ds2.imu[4].t;
+  EXPECT_THROW(write_dataset(fresh_dir("imu_time").string(), ds2), Error);
+  Dataset ds3 = make_dataset(false);
+  ds3.radar[1].detections[0].snr_db = std::nan("");
+  EXPECT_THROW(write_dataset(fresh_dir("nan").string(), ds3), Error);
+}
+
+// --- every reader error path, each with its own message naming file and line ---
+
+struct Corruption {
+  const char* name;
+  const char* file;      // which file to corrupt
+  int line;              // 1-based line to replace (0: replace the whole file)
+  const char* text;      // replacement
+  const char* expected;  // substring of the message, after "<dir>/<file>"
+};
+
+class DatasetErrors : public ::testing::TestWithParam<Corruption> {};
+
+void replace_line(const fs::path& p, int line, const std::string& text) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  in.close();
+  std::ofstream out(p, std::ios::trunc);
+  if (line == 0) {
+    out << text;
+    return;
+  }
+  for (std::size_t i = 0; i < lines.size(); ++i) out << (static_cast<int>(i) + 1 == line ? text : lines[i]) << "\n";
+}
+
+TEST_P(DatasetErrors, NamesFileLineAndProblem) {
+  const Corruption& c = GetParam();
+  const fs::path d = fresh_dir(std::string("err_") + c.name);
+  write_dataset(d.string(), make_dataset(true));
+  replace_line(d / c.file, c.line, c.text);
+  try {
+    read_dataset(d.string());
+    FAIL() << "no error for " << c.name;
+  } catch (const Error& e) {
+    const std::string expected = (d / c.file).string() + c.expected;
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
+        << "got: " << e.what() << "\nwanted: " << expected;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, DatasetErrors,
+    ::testing::Values(
+        Corruption{"imu_header", "imu.csv", 1, "#timestamp [ns],w_RS_S_x [rad s^-1]",
+                   ":1: header is missing column 'w_RS_S_y [rad s^-1]' (column 3)"},
+        Corruption{"imu_header_name", "imu.csv", 1,
+                   "#t,w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m "
+                   "s^-2],a_RS_S_z [m s^-2]",
+                   ":1: header column 1 is 't', expected 'timestamp [ns]'"},
+        Corruption{"imu_fields", "imu.csv", 3, "1005000000,0,0,0,0,0",
+                   ":3: expected 7 comma-separated fields, found 6"},
+        Corruption{"imu_nan", "imu.csv", 4, "1010000000,0,0,0,0,nan,9.8",
+                   ":4: column 'a_RS_S_y [m s^-2]': non-finite value 'nan'"},
+        Corruption{"imu_text", "imu.csv", 4, "1010000000,0,zero,0,0,0,9.8",
+                   ":4: column 'w_RS_S_y [rad s^-1]': 'zero' is not a number"},
+        Corruption{"imu_time_int", "imu.csv", 4, "1.01e9,0,0,0,0,0,9.8",
+                   ":4: column 'timestamp [ns]': '1.01e9' is not an integer"},
+        Corruption{"imu_backwards", "imu.csv", 5, "1000000000,0,0,0,0,0,9.8",
+                   ":5: time 1000000000 ns is not after the previous sample's 1010000000 ns (time must increase)"},
+        Corruption{"imu_empty", "imu.csv", 0, "", ": empty file: expected the header row"},
+        Corruption{"frames_header", "radar_frames.csv", 1, "t_ns,frame",
+                   ":1: header is missing column 'num_detections'"},
+        Corruption{"frames_backwards", "radar_frames.csv", 4, "1000000017,102,19",
+                   ":4: time 1000000017 ns is not after"},
+        Corruption{"frames_number", "radar_frames.csv", 4, "1100000018,101,19",
+                   ":4: frame number 101 is not after the previous 101"},
+        Corruption{"frames_negative", "radar_frames.csv", 3, "1050000017,101,-2",
+                   ":3: column 'num_detections': negative count -2"},
+        Corruption{"radar_header", "radar.csv", 1, "t_ns,frame,x,y,z,doppler,snr,noise_db",
+                   ":1: header column 7 is 'snr', expected 'snr_db'"},
+        Corruption{"radar_extra", "radar.csv", 1, "t_ns,frame,x,y,z,doppler,snr_db,noise_db,source,surface,more",
+                   ":1: header has unexpected extra column 'more'"},
+        Corruption{"radar_source", "radar.csv", 2, "1000000017,100,1,2,3,0,10,60,ghost,3",
+                   ":2: column 'source': 'ghost' is not one of direct, multipath, sidelobe, noise"},
+        Corruption{"radar_inf", "radar.csv", 2, "1000000017,100,1,inf,3,0,10,60,direct,3",
+                   ":2: column 'y': non-finite value 'inf'"},
+        Corruption{"radar_frame_order", "radar.csv", 2, "1000000017,101,1,2,3,0,10,60,direct,3",
+                   ":2: frame 101 out of order: expected a detection of frame 100"},
+        Corruption{"radar_time", "radar.csv", 2, "1000000018,100,1,2,3,0,10,60,direct,3",
+                   ":2: time 1000000018 ns of frame 100 differs from 1000000017 ns"},
+        Corruption{"radar_short", "radar.csv", 0, "t_ns,frame,x,y,z,doppler,snr_db,noise_db,source,surface\n",
+                   ":1: end of file: frame 100 has 0 detections"},
+        Corruption{"yaml_syntax", "dataset.yaml", 2, "source: [unclosed", ":3: YAML syntax error"},
+        Corruption{"yaml_missing", "dataset.yaml", 2, "# no source", ":1: 'source': missing required key"},
+        Corruption{"yaml_source", "dataset.yaml", 2, "source: dream", ":2: 'source': 'dream' is not one of"},
+        Corruption{"yaml_version", "dataset.yaml", 1, "format_version: 9",
+                   ":1: 'format_version': unsupported version 9"},
+        Corruption{"yaml_unknown", "dataset.yaml", 1, "format_versoin: 1", ":1: 'format_versoin': unknown key"}),
+    [](const ::testing::TestParamInfo<Corruption>& p) { return std::string(p.param.name); });
+
+TEST(Dataset, MissingFileAndFolder) {
+  const fs::path d = fresh_dir("missing");
+  write_dataset(d.string(), make_dataset(false));
+  fs::remove(d / "radar_frames.csv");
+  try {
+    read_dataset(d.string());
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), (d / "radar_frames.csv").string());
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos);
+  }
+  EXPECT_THROW(read_dataset((d / "nope").string()), ParseError);
+}
+
+TEST(Dataset, YamlCollectsEveryBadKeyAtOnce) {
+  const fs::path d = fresh_dir("yaml_many");
+  write_dataset(d.string(), make_dataset(false));
+  std::ofstream(d / "dataset.yaml", std::ios::trunc) << "format_version: 1\nsource: recording\n"
+                                                        "rig:\n  T_body_radar: [[1,0],[0,1]]\n"
+                                                        "radar: {frame_rate_hz: fast}\n"
+                                                        "imu: {update_rate: 200}\n";
+  try {
+    read_dataset_info((d / "dataset.yaml").string());
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(":4: 'rig.T_body_radar': expected 4 rows"), std::string::npos) << m;
+    EXPECT_NE(m.find(":4: 'rig.T_body_imu': missing required key"), std::string::npos) << m;
+    EXPECT_NE(m.find(":5: 'radar.frame_rate_hz': 'fast' is not a number"), std::string::npos) << m;
+    EXPECT_NE(m.find(":6: 'imu.gyroscope_noise_density': missing required key"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace mrio

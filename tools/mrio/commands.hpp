@@ -1,0 +1,15 @@
+#pragma once
+/// The `mrio` subcommands. Each registers itself on the app and returns the function that runs it.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace mrio::cli {
+
+/// What a registered subcommand runs once its options are parsed; returns the process exit code.
+using Runner = std::function<int()>;
+
+Runner register_eval(CLI::App& app);
+Runner register_check(CLI::App& app);
+
+}  // namespace mrio::cli

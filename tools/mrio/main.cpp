@@ -1,0 +1,39 @@
+// mrio: the milli-rio command line. Thin: it parses options and wires the libraries together.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "estimator/error.hpp"
+#include "tools/mrio/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrio: radar-inertial odometry testbed (Milli-RIO)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "mrio 0.1.0");
+  std::map<std::string, mrio::cli::Runner> runners;
+  runners["eval"] = mrio::cli::register_eval(app);
+  runners["check"] = mrio::cli::register_check(app);
+  if (argc < 2) {
+    std::cerr << app.help();
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  for (CLI::App* sub : app.get_subcommands()) {
+    const std::string name = sub->get_name();
+    try {
+      return runners.at(name)();
+    } catch (const mrio::Error& e) {
+      std::cerr << "mrio " << name << ": error: " << e.what() << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << "mrio " << name << ": internal error: " << e.what() << "\n";
+      return 3;
+    }
+  }
+  return 0;
+}
