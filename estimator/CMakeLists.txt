@@ -9,6 +9,7 @@ add_library(estimator STATIC
   trajectory.cpp
   evaluation.cpp
   dataset.cpp
+  radar_config.cpp
   detail/yaml_reader.cpp
 )
 target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})

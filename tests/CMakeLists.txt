@@ -14,6 +14,7 @@ mrio_unit_test(test_geometry)
 mrio_unit_test(test_trajectory)
 mrio_unit_test(test_dataset)
 mrio_unit_test(test_evaluation)
+mrio_unit_test(test_radar_config)
 
 # The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`
 # against an independent numpy/scipy implementation of evo's APE. Both need Debian's python3 (tools/install-deps).

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "estimator/error.hpp"
+#include "estimator/radar_config.hpp"
+
+namespace mrio {
+namespace {
+
+const std::string kConfigs = std::string(MRIO_SOURCE_DIR) + "/hardware/configs/";
+
+TEST(RadarConfig, PaperConfigDerivesThePaperFigures) {
+  const RadarConfig cfg = read_radar_cfg(kConfigs + "awr1843_milli_rio_20fps.cfg");
+  const RadarDerived d = derive(cfg);
+  // Hand-computed from TI's formulas: S = 70 MHz/us, fs = 10.5 Msps, Ns = 512, Tc = 144 us, f0 = 76 GHz.
+  EXPECT_NEAR(d.range_resolution_m, 299792458.0 * 10.5e6 / (2 * 70e12 * 512), 1e-12);
+  EXPECT_NEAR(d.range_resolution_m, 0.043, 0.001);              // paper: 4.3 cm
+  EXPECT_NEAR(d.max_range_m, 22.484, 0.001);                    // paper: 22.55 m
+  EXPECT_NEAR(d.max_radial_velocity_mps, 2.2828, 1e-4);         // paper: 2.28 m/s
+  EXPECT_NEAR(d.radial_velocity_resolution_mps, 0.2853, 1e-4);  // paper: 0.29 m/s
+  EXPECT_DOUBLE_EQ(d.frame_rate_hz, 20.0);
+  EXPECT_EQ(d.num_tx, 3);
+  EXPECT_EQ(d.num_rx, 4);
+  EXPECT_EQ(d.num_virtual_antennas, 12);
+  EXPECT_EQ(d.num_azimuth_antennas, 8);
+  EXPECT_TRUE(d.has_elevation);
+  EXPECT_NEAR(d.azimuth_resolution_deg, 14.32, 0.01);
+  EXPECT_DOUBLE_EQ(d.cfar_threshold_db, 15.0);
+  EXPECT_EQ(d.num_range_bins, 512);
+  EXPECT_EQ(d.num_doppler_bins, 16);
+  EXPECT_NEAR(d.active_frame_time_s, 3 * 16 * 144e-6, 1e-12);
+  EXPECT_LT(d.active_frame_time_s, 1.0 / d.frame_rate_hz);
+  EXPECT_EQ(cfg.aoa_az_min_deg, -60.0);
+  EXPECT_EQ(cfg.cfar_range_max_m, 20.0);
+  EXPECT_EQ(cfg.commands.front().text, "sensorStop");
+  EXPECT_EQ(cfg.commands.back().text, "sensorStart");
+}
+
+TEST(RadarConfig, TiDefaultDerivesItsFigures) {
+  const RadarDerived d = derive(read_radar_cfg(kConfigs + "awr1843_ti_default_3d.cfg"));
+  EXPECT_NEAR(d.range_resolution_m, 0.04357, 1e-5);
+  EXPECT_NEAR(d.max_range_m, 11.154, 1e-3);
+  EXPECT_NEAR(d.max_radial_velocity_mps, 1.0010, 1e-4);
+  EXPECT_NEAR(d.radial_velocity_resolution_mps, 0.1251, 1e-4);
+  EXPECT_DOUBLE_EQ(d.frame_rate_hz, 10.0);
+}
+
+TEST(RadarConfig, SummaryForDatasets) {
+  const RadarSummary s = summarize(read_radar_cfg(kConfigs + "awr1843_milli_rio_20fps.cfg"));
+  EXPECT_EQ(s.config, "awr1843_milli_rio_20fps.cfg");
+  EXPECT_EQ(s.model, "AWR1843");
+  EXPECT_DOUBLE_EQ(s.azimuth_fov_deg, 120.0);
+  EXPECT_DOUBLE_EQ(s.max_range_m, 20.0);  // cfarFovCfg caps it below 0.9 * 22.48 m
+}
+
+TEST(RadarConfig, TwoTxAzimuthOnlyHasNoElevation) {
+  std::stringstream ss(
+      "channelCfg 15 5 0\nprofileCfg 0 77 100 6 60 0 0 60 1 256 6000 0 0 30\n"
+      "chirpCfg 0 0 0 0 0 0 0 1\nchirpCfg 1 1 0 0 0 0 0 4\nframeCfg 0 1 32 0 100 1 0\n");
+  const RadarDerived d = derive(read_radar_cfg(ss, "2tx.cfg"));
+  EXPECT_FALSE(d.has_elevation);
+  EXPECT_EQ(d.num_azimuth_antennas, 8);
+  EXPECT_EQ(d.chirps_per_loop, 2);
+}
+
+struct BadCfg {
+  const char* name;
+  const char* text;
+  const char* expected;
+};
+
+class RadarConfigErrors : public ::testing::TestWithParam<BadCfg> {};
+
+TEST_P(RadarConfigErrors, NameFileLineAndProblem) {
+  std::stringstream ss(GetParam().text);
+  try {
+    read_radar_cfg(ss, "bad.cfg");
+    FAIL() << "accepted: " << GetParam().text;
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find(GetParam().expected), std::string::npos) << e.what();
+  }
+}
+
+#define GOOD_PROFILE "profileCfg 0 77 100 6 60 0 0 60 1 256 6000 0 0 30\n"
+#define GOOD_TAIL "chirpCfg 0 0 0 0 0 0 0 1\nframeCfg 0 0 16 0 100 1 0\n"
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, RadarConfigErrors,
+    ::testing::Values(
+        BadCfg{"unknown", "% c\nchannelCfg 15 7 0\nfoo 1 2\n", "bad.cfg:3: unknown command 'foo'"},
+        BadCfg{"arg_count", "channelCfg 15 7\n", "bad.cfg:1: channelCfg: expected 3 arguments"},
+        BadCfg{"not_number", "channelCfg 15 x 0\n", "bad.cfg:1: column 'txChannelEn': 'x' is not a number"},
+        BadCfg{"band", "channelCfg 15 7 0\nprofileCfg 0 82 100 6 60 0 0 60 1 256 6000 0 0 30\n",
+               "bad.cfg:2: profileCfg: start frequency 82 GHz outside the 76-81 GHz band"},
+        BadCfg{"ramp_short", "channelCfg 15 7 0\nprofileCfg 0 77 100 6 40 0 0 60 1 256 6000 0 0 30\n",
+               "bad.cfg:2: profileCfg: sampling ends at"},
+        BadCfg{"ramp_high", "channelCfg 15 7 0\nprofileCfg 0 79 100 6 60 0 0 60 1 256 6000 0 0 30\n",
+               "bad.cfg:2: profileCfg: ramp ends at 82.6 GHz"},
+        BadCfg{"two_profiles", "channelCfg 15 7 0\n" GOOD_PROFILE GOOD_PROFILE, "bad.cfg:3: profileCfg: more than one"},
+        BadCfg{"tx_not_enabled",
+               "channelCfg 15 1 0\n" GOOD_PROFILE "chirpCfg 0 0 0 0 0 0 0 4\nframeCfg 0 0 16 0 100 1 0\n",
+               "bad.cfg:3: chirpCfg: TX mask 4 uses antennas"},
+        BadCfg{"chirp_missing",
+               "channelCfg 15 7 0\n" GOOD_PROFILE "chirpCfg 0 0 0 0 0 0 0 1\nframeCfg 0 2 16 0 100 1 0\n",
+               "bad.cfg:4: frameCfg: chirp 1 has no chirpCfg"},
+        BadCfg{"missing_frame", "channelCfg 15 7 0\n" GOOD_PROFILE "chirpCfg 0 0 0 0 0 0 0 1\n",
+               "bad.cfg: missing required command 'frameCfg'"},
+        BadCfg{"subframe", "channelCfg 15 7 0\ncfarCfg 1 0 2 8 4 3 0 15 1\n", "bad.cfg:2: cfarCfg: subframe 1"},
+        BadCfg{"adv_frame", "advFrameCfg 1 0 0 1 0\n", "bad.cfg:1: advFrameCfg: advanced"},
+        BadCfg{"cfar_dir", "cfarCfg -1 2 2 8 4 3 0 15 1\n", "bad.cfg:1: cfarCfg: procDirection must be"},
+        BadCfg{"fov", "aoaFovCfg -1 60 -60 -20 20\n", "bad.cfg:1: aoaFovCfg: need"},
+        BadCfg{"loops", "frameCfg 0 0 0 0 100 1 0\n", "bad.cfg:1: frameCfg: numLoops must be in 1..255"},
+        BadCfg{"nan", "frameCfg 0 0 16 0 nan 1 0\n", "bad.cfg:1: column 'framePeriodicity': non-finite value"}),
+    [](const ::testing::TestParamInfo<BadCfg>& p) { return std::string(p.param.name); });
+
+TEST(RadarConfig, AcceptsTrailingCommentsAndCrLf) {
+  std::stringstream ss("channelCfg 15 1 0 % one TX\r\n" GOOD_PROFILE GOOD_TAIL "sensorStart\r\n");
+  const RadarConfig cfg = read_radar_cfg(ss, "ok.cfg");
+  EXPECT_EQ(cfg.commands[0].text, "channelCfg 15 1 0");
+  EXPECT_EQ(cfg.commands[0].line, 1);
+}
+
+}  // namespace
+}  // namespace mrio
