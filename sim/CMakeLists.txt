@@ -1,4 +1,14 @@
-# The simulator (issue 3) builds on the estimator's data model. Until its sources land this is an
-# interface target so that tools and tests can already name it and the dependency direction is fixed.
-add_library(sim INTERFACE)
-target_link_libraries(sim INTERFACE estimator)
+# The simulator: scenes, motion, IMU and radar simulation, scenarios. Embree and tinyobjloader stay in
+# their .cpp files; OpenCV only in the top-view drawing.
+add_library(sim STATIC
+  scene.cpp
+  raycaster.cpp
+  motion.cpp
+  imu_sim.cpp
+  radar_sim.cpp
+  scenario.cpp
+  topview.cpp
+)
+target_link_libraries(sim PUBLIC estimator
+                          PRIVATE embree tinyobjloader::tinyobjloader yaml-cpp opencv_core opencv_imgproc
+                                  opencv_imgcodecs mrio_warnings)

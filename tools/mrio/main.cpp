@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   std::map<std::string, mrio::cli::Runner> runners;
   runners["eval"] = mrio::cli::register_eval(app);
   runners["check"] = mrio::cli::register_check(app);
+  runners["simulate"] = mrio::cli::register_simulate(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

@@ -1,0 +1,415 @@
+#include "sim/radar_sim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <unordered_map>
+
+#include "estimator/error.hpp"
+#include "sim/rng.hpp"
+
+namespace mrio::sim {
+
+namespace {
+
+constexpr int kAz = 8;  // azimuth virtual antennas (TX1, TX3 x 4 RX), x = 0..7 in lambda/2
+constexpr int kEl = 4;  // elevated virtual antennas (TX2 x 4 RX), x = 2..5, z = 1
+constexpr int kAnt = kAz + kEl;
+constexpr int kAngleFft = 64;  // zero-padded azimuth FFT of the SDK demo
+constexpr double kPi = 3.14159265358979323846;
+using cf = std::complex<float>;
+
+struct Hit {
+  float amp = 0.0f;  // sqrt of the per-antenna SNR
+  float w_x = 0.0f;  // spatial frequency along the array axis (TI x, to the right)
+  SourceKind kind = SourceKind::kDirect;
+  int object = -1;
+  Eigen::Vector3f p_radar = Eigen::Vector3f::Zero();  // scatterer (or mirror image) in the radar frame
+};
+
+struct Cell {
+  int range_bin = 0, doppler_bin = 0;
+  cf x[kAnt] = {};
+  float signal_power = 0.0f;  // mean over antennas, without noise
+  float power = 0.0f;         // with noise
+  std::vector<int> hits;
+};
+
+// Normalised |array factor| of the 8-element azimuth array at spatial-frequency offset dw.
+float array_factor(float dw) {
+  const float s = std::sin(static_cast<float>(kPi) * dw * 0.5f);
+  if (std::fabs(s) < 1e-6f) return 1.0f;
+  return std::fabs(std::sin(static_cast<float>(kPi) * dw * kAz * 0.5f) / (kAz * s));
+}
+
+float wrap_w(float w) {
+  while (w >= 1.0f) w -= 2.0f;
+  while (w < -1.0f) w += 2.0f;
+  return w;
+}
+
+}  // namespace
+
+RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, const RadarConfig& cfg,
+                               const RadarSimConfig& config, std::uint64_t seed)
+    : scene_(scene), caster_(caster), cfg_(cfg), derived_(derive(cfg)), config_(config), seed_(seed) {
+  if (config_.ray_step_az_deg <= 0.0 || config_.ray_step_el_deg <= 0.0) throw Error("radar sim: ray steps must be > 0");
+  if (derived_.num_azimuth_antennas != kAz) {
+    throw Error("radar sim: " + cfg.name + " uses " + std::to_string(derived_.num_azimuth_antennas) +
+                " azimuth virtual antennas; the simulator models the AWR1843BOOST's 8 (TX1 and TX3 with 4 RX)");
+  }
+  // aoaFovCfg angles are TI's: azimuth positive to the right. Ours is positive to the left.
+  const double az_lo = std::max(-config_.fov_az_deg / 2, -cfg.aoa_az_max_deg);
+  const double az_hi = std::min(config_.fov_az_deg / 2, -cfg.aoa_az_min_deg);
+  const double el_lo = std::max(-config_.fov_el_deg / 2, cfg.aoa_el_min_deg);
+  const double el_hi = std::min(config_.fov_el_deg / 2, cfg.aoa_el_max_deg);
+  const double d_az = config_.ray_step_az_deg * kPi / 180, d_el = config_.ray_step_el_deg * kPi / 180;
+  const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
+  for (double el = el_lo + config_.ray_step_el_deg / 2; el < el_hi; el += config_.ray_step_el_deg) {
+    for (double az = az_lo + config_.ray_step_az_deg / 2; az < az_hi; az += config_.ray_step_az_deg) {
+      const double a = az * kPi / 180, e = el * kPi / 180;
+      directions_.emplace_back(static_cast<float>(std::cos(e) * std::cos(a)),
+                               static_cast<float>(std::cos(e) * std::sin(a)), static_cast<float>(std::sin(e)));
+      // One-way -3 dB at half the beamwidth: two-way gain 10^(-0.6 q) with q the normalised squared angle.
+      const double q = (az / half_az) * (az / half_az) + (el / half_el) * (el / half_el);
+      ray_gain_.push_back(static_cast<float>(std::pow(10.0, -0.6 * q) * d_az * d_el * std::cos(e)));
+    }
+  }
+  Rng rng(derive_seed(seed_, 201));
+  for (auto& pe : phase_error_) {
+    const double ph = rng.normal(config_.array_phase_error_deg * kPi / 180);
+    pe[0] = static_cast<float>(std::cos(ph));
+    pe[1] = static_cast<float>(std::sin(ph));
+  }
+}
+
+RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
+                                    const Eigen::Vector3d& v_radar, std::uint64_t stream) const {
+  Rng rng(derive_seed(seed_, 1000 + stream));
+  const RadarPhenomena& ph = config_.phenomena;
+  const double res = derived_.range_resolution_m;
+  const double v_res = derived_.radial_velocity_resolution_mps;
+  const int n_range = derived_.num_range_bins;
+  const int n_dop = derived_.num_doppler_bins;
+  const double max_range = std::min(derived_.max_range_usable_m, cfg_.cfar_range_max_m);
+  const double lambda = derived_.wavelength_m;
+  const double k_snr = std::pow(10.0, config_.snr_reference_db / 10.0) * 1e4;  // (10 m)^4 in the radar equation
+  const Eigen::Matrix3f R_wr = T_world_radar.linear().cast<float>();
+  const Eigen::Vector3f origin = T_world_radar.translation().cast<float>();
+  const Eigen::Vector3f v_r = v_radar.cast<float>();
+
+  RadarFrame out;
+  out.scan.t = t;
+  out.scan.frame = frame;
+  out.rays = static_cast<int>(directions_.size());
+
+  std::vector<Hit> hits;
+  hits.reserve(directions_.size() * 2);
+  std::vector<Cell> cells;
+  cells.reserve(1024);
+  std::unordered_map<int, int> cell_index;
+  auto key = [n_dop](int rb, int db) { return rb * n_dop + db; };
+  auto cell_at = [&](int rb, int db) -> Cell& {
+    auto [it, inserted] = cell_index.try_emplace(key(rb, db), static_cast<int>(cells.size()));
+    if (inserted) {
+      cells.emplace_back();
+      cells.back().range_bin = rb;
+      cells.back().doppler_bin = db;
+    }
+    return cells[it->second];
+  };
+
+  // Backscatter per unit solid angle of a surface seen at incidence theta (footprint R^2 dOmega / cos theta
+  // folded in): Lambertian diffuse plus a Gaussian specular lobe that only returns near normal incidence.
+  auto backscatter = [](const Material& m, float cos_i) {
+    const double theta = std::acos(std::clamp(static_cast<double>(cos_i), 0.0, 1.0));
+    const double r = std::max(m.roughness_deg, 0.5) * kPi / 180;
+    return (1.0 - m.specular) * m.reflectivity * cos_i +
+           m.specular * std::exp(-theta * theta / (2 * r * r)) / (2 * r * r);
+  };
+
+  auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind) {
+    if (range <= 0.05 || range > max_range) return;
+    const double snr = k_snr * gain_sigma / (range * range);
+    if (snr < 1e-3) return;  // far below the noise: cannot matter
+    Hit h;
+    h.amp = static_cast<float>(std::sqrt(snr));
+    h.w_x = -u_radar.y();
+    h.kind = kind;
+    h.object = object;
+    h.p_radar = u_radar * static_cast<float>(range);
+    const int hi = static_cast<int>(hits.size());
+    hits.push_back(h);
+    double phase = std::fmod(4.0 * kPi * range / lambda, 2.0 * kPi);
+    if (ph.fluctuation) phase += rng.uniform(0.0, 2.0 * kPi);
+    // Static scatterer seen from the moving radar: v_r = -v . u; quantised and wrapped at +-v_max.
+    const double v_rad = -static_cast<double>(v_r.dot(u_radar));
+    int db = static_cast<int>(std::lround(v_rad / v_res));
+    db = ((db % n_dop) + n_dop + n_dop / 2) % n_dop;  // index 0..n-1 holds -n/2..n/2-1
+    // Range: split between the two nearest bins (power preserving), as the windowed FFT spreads a tone.
+    const double rb_f = range / res;
+    const int rb0 = static_cast<int>(std::floor(rb_f));
+    const double frac = rb_f - rb0;
+    const cf base = std::polar(h.amp, static_cast<float>(phase));
+    const cf step_x = std::polar(1.0f, static_cast<float>(kPi) * h.w_x);
+    const cf el_phase = std::polar(1.0f, static_cast<float>(kPi) * u_radar.z());
+    cf steer[kAnt];
+    cf p = 1.0f;
+    for (int n = 0; n < kAz; ++n, p *= step_x) steer[n] = p;
+    for (int n = 0; n < kEl; ++n) steer[kAz + n] = steer[2 + n] * el_phase;
+    for (int s = 0; s < 2; ++s) {
+      const int rb = rb0 + s;
+      const float w = static_cast<float>(std::sqrt(s == 0 ? 1.0 - frac : frac));
+      if (rb < 0 || rb >= n_range || w < 1e-3f) continue;
+      Cell& c = cell_at(rb, db);
+      const cf a = base * w;
+      for (int n = 0; n < kAnt; ++n) c.x[n] += a * steer[n] * cf(phase_error_[n][0], phase_error_[n][1]);
+      c.hits.push_back(hi);
+    }
+  };
+
+  // Primary rays.
+  std::vector<Eigen::Vector3f> dirs_world(directions_.size());
+  for (std::size_t i = 0; i < directions_.size(); ++i) dirs_world[i] = R_wr * directions_[i];
+  std::vector<RayHit> rays(directions_.size());
+  caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
+                   rays.data());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const RayHit& r = rays[i];
+    if (!r.hit) continue;
+    const Material& m = scene_.materials[scene_.objects[r.object].material];
+    const float cos_i = -r.normal.dot(dirs_world[i]);
+    add(r.distance, directions_[i], ray_gain_[i] * backscatter(m, cos_i), r.object, SourceKind::kDirect);
+    if (!ph.multipath || m.specular < config_.multipath_min_specular) continue;
+    // Mirror bounce radar -> P1 -> P2 -> P1 -> radar: the image of P2 appears along the first leg at R1 + R2.
+    const Eigen::Vector3f d = dirs_world[i];
+    Eigen::Vector3f d2 = d - 2.0f * d.dot(r.normal) * r.normal;
+    // A rough mirror blurs its image: draw the bounce from the specular lobe (Monte Carlo over rays).
+    const float rough = static_cast<float>(m.roughness_deg * kPi / 180);
+    d2 += rough * Eigen::Vector3f(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()),
+                                  static_cast<float>(rng.normal()));
+    d2.normalize();
+    if (d2.dot(r.normal) <= 0.0f) continue;
+    const Eigen::Vector3f p1 = origin + r.distance * d + 1e-3f * r.normal;
+    const float remaining = static_cast<float>(max_range) - r.distance;
+    if (remaining <= 0.1f) continue;
+    ++out.secondary_rays;
+    const RayHit r2 = caster_.cast(p1, d2, remaining);
+    if (!r2.hit) continue;
+    // A bounce that comes straight back passes the radar itself: its platform shadows it.
+    const float along = (origin - p1).dot(d2);
+    if (along > 0.0f && along < r2.distance && (p1 + along * d2 - origin).norm() < config_.platform_radius_m) continue;
+    const Material& m2 = scene_.materials[scene_.objects[r2.object].material];
+    const float cos2 = -r2.normal.dot(d2);
+    // Mirror power reflectance: the specular fraction times the Rayleigh roughness loss
+    // exp(-(4 pi h cos(theta) / lambda)^2) (Beckmann), taken on the way out and back.
+    const double g = 4.0 * kPi * m.roughness_mm * 1e-3 * cos_i / lambda;
+    const double reflect = m.specular * std::exp(-g * g);
+    add(r.distance + r2.distance, directions_[i], ray_gain_[i] * backscatter(m2, cos2) * reflect * reflect, r2.object,
+        SourceKind::kMultipath);
+  }
+
+  // Point scatterers (edges, screws, fixtures): visible ones return by the point-target radar equation.
+  const Eigen::Matrix3f R_rw = R_wr.transpose();
+  const float cos_half_az = static_cast<float>(std::cos(config_.fov_az_deg / 2 * kPi / 180));
+  const float sin_half_el = static_cast<float>(std::sin(config_.fov_el_deg / 2 * kPi / 180));
+  const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
+  for (const PointScatterer& ps : scene_.scatterers) {
+    const Eigen::Vector3f to = ps.p_world - origin;
+    const float dist = to.norm();
+    if (dist < 0.1f || dist > max_range) continue;
+    const Eigen::Vector3f u_w = to / dist;
+    const Eigen::Vector3f u = R_rw * u_w;
+    if (u.z() > sin_half_el || u.z() < -sin_half_el) continue;
+    const float horiz = std::hypot(u.x(), u.y());
+    if (horiz <= 0.0f || u.x() / horiz < cos_half_az) continue;
+    if (caster_.cast(origin, u_w, dist - 0.02f).hit) continue;  // occluded
+    const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(u.z()) * 180 / kPi;
+    const double gain = std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
+    add(dist, u, gain * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect);
+  }
+
+  // Receiver noise: unit power per antenna (complex Gaussian), so cell power reads directly as SNR.
+  // The chip's detection matrix is the antenna average of log magnitudes; CFAR compares those dB values
+  // (a geometric mean over the window, far less masked by one strong neighbour than a power average).
+  const float noise_sigma = static_cast<float>(std::sqrt(0.5));
+  for (Cell& c : cells) {
+    float pp = 0.0f, log_sum = 0.0f;
+    for (int n = 0; n < kAnt; ++n) {
+      c.x[n] += cf(static_cast<float>(rng.normal()) * noise_sigma, static_cast<float>(rng.normal()) * noise_sigma);
+      const float a2 = std::norm(c.x[n]);
+      pp += a2;
+      log_sum += std::log10(a2 + 1e-12f);
+    }
+    c.power = pp / kAnt;
+    c.signal_power = 10.0f * log_sum / kAnt;  // detection value [dB]
+  }
+  // An empty cell holds noise only: E[10 log10 of a unit exponential] = -10 gamma / ln 10 = -2.507 dB.
+  constexpr float kNoiseDb = -2.5068f;
+  auto detection_db = [&](int rb, int db) -> float {
+    auto it = cell_index.find(key(rb, ((db % n_dop) + n_dop) % n_dop));
+    return it == cell_index.end() ? kNoiseDb : cells[it->second].signal_power;
+  };
+
+  const double thr_r = cfg_.cfar_range.present ? cfg_.cfar_range.threshold_db : 15.0;
+  const double thr_d = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.threshold_db : 15.0;
+  const int wr = cfg_.cfar_range.present ? cfg_.cfar_range.window : 8,
+            gr = cfg_.cfar_range.present ? cfg_.cfar_range.guard : 4;
+  const int wd = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.window : 4,
+            gd = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.guard : 2;
+  const int mode_r = cfg_.cfar_range.present ? cfg_.cfar_range.mode : 2;
+
+  struct Candidate {
+    RadarDetection det;
+    Eigen::Vector3d p_true;
+    double range_true = 0.0;
+    int range_bin = 0;
+  };
+  std::vector<Candidate> found;
+  // Hann taper over the 8 azimuth elements when sidelobes are switched off (sidelobes near -31 dB).
+  float taper[kAz];
+  for (int n = 0; n < kAz; ++n)
+    taper[n] = ph.sidelobes ? 1.0f : static_cast<float>(0.5 - 0.5 * std::cos(2 * kPi * (n + 0.5) / kAz));
+
+  for (const Cell& c : cells) {
+    const double cut = c.signal_power;
+    if (cut <= kNoiseDb + thr_r) continue;  // cannot pass CFAR against the noise floor
+    const int rb = c.range_bin, db = c.doppler_bin;
+    // Range CFAR (CASO by default): noise from the lesser of the two windows beside the guard cells.
+    double left = 0.0, right = 0.0;
+    int nl = 0, nr = 0;
+    for (int k = gr + 1; k <= gr + wr; ++k) {
+      if (rb - k >= 0) left += detection_db(rb - k, db), ++nl;
+      if (rb + k < n_range) right += detection_db(rb + k, db), ++nr;
+    }
+    const double ml = nl ? left / nl : right / std::max(nr, 1), mr = nr ? right / nr : ml;
+    const double noise_db = mode_r == 2 ? std::min(ml, mr) : mode_r == 1 ? std::max(ml, mr) : 0.5 * (ml + mr);
+    if (cut <= noise_db + thr_r) continue;
+    // Doppler CFAR (cell averaging, cyclic).
+    double dsum = 0.0;
+    for (int k = gd + 1; k <= gd + wd; ++k) dsum += detection_db(rb, db - k) + detection_db(rb, db + k);
+    if (cut <= dsum / (2 * wd) + thr_d) continue;
+    // Peak grouping: a local maximum in range and Doppler (ties go to the nearer/lower cell).
+    if (cut <= detection_db(rb - 1, db) || cut < detection_db(rb + 1, db) || cut <= detection_db(rb, db - 1) ||
+        cut < detection_db(rb, db + 1))
+      continue;
+    // SNR and noise as the chip reports them: against the range-CFAR noise estimate, noise in the
+    // floor's scale (0 dB estimate = the thermal floor).
+    const double snr_db = cut - noise_db;
+    const double noise_level_db = noise_db - kNoiseDb;
+    const double range = rb * res;
+    const int d_signed = db - n_dop / 2;
+    const double doppler = d_signed * v_res;
+    if (range < cfg_.cfar_range_min_m || range > max_range) continue;
+    if (doppler < cfg_.cfar_vel_min_mps || doppler > cfg_.cfar_vel_max_mps) continue;
+    // Azimuth: 64-point zero-padded FFT over the 8 azimuth antennas; one or two peaks.
+    float mag[kAngleFft];
+    for (int k = 0; k < kAngleFft; ++k) {
+      const float w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0f / kAngleFft;
+      const cf step = std::polar(1.0f, -static_cast<float>(kPi) * w);
+      cf acc = 0.0f, e = 1.0f;
+      for (int n = 0; n < kAz; ++n, e *= step) acc += taper[n] * c.x[n] * e;
+      mag[k] = std::abs(acc);
+    }
+    int peaks[2] = {-1, -1};
+    for (int k = 0; k < kAngleFft; ++k) {
+      const float m0 = mag[k];
+      if (m0 < mag[(k + 1) % kAngleFft] || m0 <= mag[(k + kAngleFft - 1) % kAngleFft]) continue;
+      if (peaks[0] < 0 || m0 > mag[peaks[0]]) {
+        peaks[1] = peaks[0];
+        peaks[0] = k;
+      } else if (peaks[1] < 0 || m0 > mag[peaks[1]]) {
+        peaks[1] = k;
+      }
+    }
+    const int n_peaks =
+        (cfg_.multi_obj_beamforming && peaks[1] >= 0 && mag[peaks[1]] > cfg_.multi_obj_threshold * mag[peaks[0]]) ? 2
+                                                                                                                  : 1;
+    for (int pi = 0; pi < n_peaks; ++pi) {
+      const int k = peaks[pi];
+      const float w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0f / kAngleFft;
+      float wz = 0.0f;
+      if (derived_.has_elevation) {
+        cf s_az = 0.0f, s_el = 0.0f;
+        for (int n = 0; n < kEl; ++n) {
+          const cf e = std::polar(1.0f, -static_cast<float>(kPi) * w * (2 + n));
+          s_az += c.x[2 + n] * e;
+          s_el += c.x[kAz + n] * e;
+        }
+        wz = std::arg(s_el * std::conj(s_az)) / static_cast<float>(kPi);
+      }
+      const double x_ti = range * w, z = range * wz;
+      const double y2 = range * range - x_ti * x_ti - z * z;
+      if (y2 <= 0.0) continue;
+      const double y_ti = std::sqrt(y2);
+      const double az_ti = std::atan2(x_ti, y_ti) * 180 / kPi, el = std::atan2(z, std::hypot(x_ti, y_ti)) * 180 / kPi;
+      if (az_ti < cfg_.aoa_az_min_deg || az_ti > cfg_.aoa_az_max_deg || el < cfg_.aoa_el_min_deg ||
+          el > cfg_.aoa_el_max_deg)
+        continue;
+      // Truth: the contributor that dominates this angle peak; outside its main lobe it is a sidelobe ghost.
+      int best = -1;
+      float best_resp = -1.0f, best_dw = 0.0f;
+      for (int hi : c.hits) {
+        const float dw = wrap_w(w - hits[hi].w_x);
+        const float resp = hits[hi].amp * array_factor(dw);
+        if (resp > best_resp) best_resp = resp, best = hi, best_dw = dw;
+      }
+      if (best < 0) continue;
+      const Hit& h = hits[best];
+      const bool sidelobe = std::fabs(best_dw) > 2.0f / kAz;
+      if (sidelobe && !ph.sidelobes) continue;
+      Candidate cand;
+      cand.det.p_radar = Eigen::Vector3d(y_ti, -x_ti, z);
+      cand.det.doppler_mps = doppler;
+      cand.det.snr_db = snr_db;
+      cand.det.noise_db = config_.noise_floor_db + noise_level_db;
+      cand.det.truth = DetectionTruth{sidelobe ? SourceKind::kSidelobe : h.kind, h.object};
+      cand.p_true = h.p_radar.cast<double>();
+      cand.range_true = cand.p_true.norm();
+      cand.range_bin = rb;
+      found.push_back(cand);
+    }
+  }
+
+  // False alarms: points where nothing is, just above the threshold.
+  if (ph.false_alarms && config_.false_alarms_per_frame > 0.0) {
+    const int n = rng.poisson(config_.false_alarms_per_frame);
+    const double thr_db = cfg_.cfar_range.present ? cfg_.cfar_range.threshold_db : 15.0;
+    for (int i = 0; i < n; ++i) {
+      const double r_min = std::max(cfg_.cfar_range_min_m, 0.3);
+      const int rb = static_cast<int>(std::lround(rng.uniform(r_min, max_range) / res));
+      const double range = rb * res;
+      const double az = rng.uniform(std::max(cfg_.aoa_az_min_deg, -config_.fov_az_deg / 2),
+                                    std::min(cfg_.aoa_az_max_deg, config_.fov_az_deg / 2)) *
+                        kPi / 180;
+      const double el =
+          derived_.has_elevation ? rng.uniform(-config_.fov_el_deg / 4, config_.fov_el_deg / 4) * kPi / 180 : 0.0;
+      Candidate cand;
+      cand.det.p_radar =
+          range * Eigen::Vector3d(std::cos(el) * std::cos(az), -std::cos(el) * std::sin(az), std::sin(el));
+      cand.det.doppler_mps = (static_cast<int>(rng.uniform() * n_dop) - n_dop / 2) * v_res;
+      cand.det.snr_db = thr_db + 3.0 * rng.exponential();  // just above the threshold
+      cand.det.noise_db = config_.noise_floor_db;
+      cand.det.truth = DetectionTruth{SourceKind::kNoise, -1};
+      cand.p_true = cand.det.p_radar;
+      cand.range_true = range;
+      cand.range_bin = rb;
+      found.push_back(cand);
+    }
+  }
+
+  // The chip (and its UART) emit at most max_points: keep the strongest, then report in range order.
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.det.snr_db > b.det.snr_db; });
+  if (static_cast<int>(found.size()) > config_.max_points) found.resize(static_cast<std::size_t>(config_.max_points));
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.range_bin < b.range_bin; });
+  for (const Candidate& c : found) {
+    out.scan.detections.push_back(c.det);
+    out.p_true_radar.push_back(c.p_true);
+    out.range_true_m.push_back(c.range_true);
+  }
+  return out;
+}
+
+}  // namespace mrio::sim

@@ -1,0 +1,86 @@
+#pragma once
+/// Geometric-mode FMCW radar simulation of a TI AWR1843 running the SDK 3.x out-of-box chain.
+///
+/// Rays over the antenna's field of view hit the scene; each hit returns power by the radar equation with
+/// the two-way antenna gain and the material's diffuse and specular backscatter, and a phase. Hits are
+/// summed coherently into range-Doppler cells of the .cfg's resolution, per virtual antenna of the BOOST
+/// array (8 azimuth + 4 elevated), with receiver noise. Detection runs CFAR along range (CASO) and Doppler
+/// (CA) with the .cfg's thresholds and peak grouping; angles come from a 64-point azimuth FFT and the
+/// elevation phase, as on the chip. Multipath (mirror images via specular surfaces), angle sidelobes,
+/// CFAR false alarms and Swerling fluctuation are switchable. Every point carries its truth.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "estimator/radar_config.hpp"
+#include "estimator/types.hpp"
+#include "sim/raycaster.hpp"
+#include "sim/scene.hpp"
+
+namespace mrio::sim {
+
+/// Phenomena that make real clouds hard, each switchable.
+struct RadarPhenomena {
+  bool multipath = true;     ///< specular second-order bounces: mirror images behind walls, below the floor
+  bool sidelobes = true;     ///< angle-sidelobe peaks of strong reflectors (else a Hann taper and no sidelobe peaks)
+  bool false_alarms = true;  ///< CFAR false alarms / interference points
+  bool fluctuation = true;   ///< random scatterer phase per frame (Swerling II): weak points come and go
+};
+
+/// Simulator parameters beyond the .cfg.
+struct RadarSimConfig {
+  double ray_step_az_deg = 0.5;          ///< ray spacing in azimuth [deg]
+  double ray_step_el_deg = 1.0;          ///< ray spacing in elevation [deg]
+  double fov_az_deg = 120.0;             ///< full azimuth span of the rays (cut further by aoaFovCfg) [deg]
+  double fov_el_deg = 40.0;              ///< full elevation span of the rays [deg]
+  double beamwidth_az_deg = 100.0;       ///< one-way -3 dB full beamwidth in azimuth [deg]
+  double beamwidth_el_deg = 40.0;        ///< one-way -3 dB full beamwidth in elevation [deg]
+  double snr_reference_db = 30.0;        ///< SNR of a 1 m^2 target at 10 m on boresight, after processing gain [dB]
+  int max_points = 64;                   ///< at most this many points per frame, strongest first (UART budget)
+  double false_alarms_per_frame = 1.0;   ///< mean number of false-alarm points per frame
+  double multipath_min_specular = 0.15;  ///< surfaces at least this specular act as mirrors
+  double platform_radius_m = 0.3;        ///< bounces passing this close to the radar are shadowed by its platform [m]
+  double array_phase_error_deg = 6.0;    ///< rms residual calibration phase error per virtual antenna [deg]
+  double noise_floor_db = 55.0;          ///< reported noise level [dB]
+  double stamp_jitter_s = 0.0005;        ///< std of the host timestamp error of a frame [s]
+  RadarPhenomena phenomena;
+};
+
+/// One simulated frame with the truth needed to check it.
+struct RadarFrame {
+  RadarScan scan;
+  std::vector<Eigen::Vector3d> p_true_radar;  ///< per detection: where its dominant scatterer (or mirror image) is
+  std::vector<double> range_true_m;           ///< per detection: true range of that scatterer [m]
+  int rays = 0;                               ///< primary rays cast
+  int secondary_rays = 0;                     ///< multipath rays cast
+};
+
+/// The simulator, built once per scene and configuration; simulate() is const and thread-safe.
+class RadarSimulator {
+ public:
+  RadarSimulator(const Scene& scene, const RayCaster& caster, const RadarConfig& cfg, const RadarSimConfig& config,
+                 std::uint64_t seed);
+
+  /// Simulates one frame at radar pose T_world_radar moving with v_radar (radar-frame linear velocity of the
+  /// radar's origin, rotation included). `stream` seeds this frame's noise (use the frame index).
+  RadarFrame simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
+                      const Eigen::Vector3d& v_radar, std::uint64_t stream) const;
+
+  int rays_per_frame() const { return static_cast<int>(directions_.size()); }
+  const RadarDerived& derived() const { return derived_; }
+
+ private:
+  const Scene& scene_;
+  const RayCaster& caster_;
+  RadarConfig cfg_;
+  RadarDerived derived_;
+  RadarSimConfig config_;
+  std::uint64_t seed_;
+  std::vector<Eigen::Vector3f> directions_;  // unit rays in the radar frame
+  std::vector<float> ray_gain_;              // two-way antenna gain x solid angle of each ray (linear)
+  float phase_error_[12][2];                 // static per-antenna calibration error (cos, sin)
+};
+
+}  // namespace mrio::sim

@@ -1,0 +1,39 @@
+#pragma once
+/// Ray casting against a Scene with Embree (kept out of this header: pimpl).
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "sim/scene.hpp"
+
+namespace mrio::sim {
+
+/// The first surface a ray meets.
+struct RayHit {
+  bool hit = false;
+  float distance = 0.0f;                             ///< along the (unit) direction [m]
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit geometric normal, facing the ray
+  int object = -1;                                   ///< surface id
+};
+
+/// Builds the Embree scene once; casting is thread-safe.
+class RayCaster {
+ public:
+  explicit RayCaster(const Scene& scene);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  /// Casts one ray from origin along the unit direction, up to max_distance.
+  RayHit cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
+
+  /// Casts n rays sharing an origin (directions unit length); writes n hits.
+  void cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,
+                RayHit* hits) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mrio::sim

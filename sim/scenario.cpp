@@ -1,0 +1,403 @@
+#include "sim/scenario.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "estimator/detail/yaml_reader.hpp"
+#include "estimator/error.hpp"
+#include "estimator/text_io.hpp"
+#include "sim/raycaster.hpp"
+#include "sim/rng.hpp"
+#include "sim/scene.hpp"
+
+namespace mrio::sim {
+
+namespace fs = std::filesystem;
+using detail::YamlReader;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string resolve(const fs::path& base, const std::string& p) {
+  if (p.empty()) return p;
+  const fs::path q(p);
+  return (q.is_absolute() ? q : fs::weakly_canonical(base / q)).string();
+}
+
+Eigen::Vector3d vec3(YamlReader& y, const YAML::Node& n, const std::string& key, const std::string& path,
+                     const Eigen::Vector3d& fallback) {
+  auto v = y.get_vector(n, key, path, 3);
+  return v ? Eigen::Vector3d(*v) : fallback;
+}
+
+void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
+  if (!list.IsSequence()) {
+    y.error(list, "trajectory.segments", "expected a list of motion segments");
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string path = "trajectory.segments[" + std::to_string(i) + "]";
+    const std::string type = y.get_string(n, "type", path, "", true);
+    MotionSegment s;
+    if (type == "straight") {
+      y.check_keys(n, path, {"type", "length", "speed"});
+      s.type = MotionSegment::Type::kStraight;
+      s.length_m = y.get_double(n, "length", path, 0.0, true);
+      s.speed_mps = y.get_double(n, "speed", path, 0.0);
+      if (s.length_m <= 0.0) y.error(n["length"], path + ".length", "must be > 0");
+    } else if (type == "arc") {
+      y.check_keys(n, path, {"type", "radius", "angle_deg", "speed"});
+      s.type = MotionSegment::Type::kArc;
+      s.radius_m = y.get_double(n, "radius", path, 0.0, true);
+      s.angle_rad = y.get_double(n, "angle_deg", path, 0.0, true) * kDeg;
+      s.speed_mps = y.get_double(n, "speed", path, 0.0);
+      if (s.radius_m <= 0.0) y.error(n["radius"], path + ".radius", "must be > 0");
+      if (s.angle_rad == 0.0) y.error(n["angle_deg"], path + ".angle_deg", "must not be 0");
+    } else if (type == "turn") {
+      y.check_keys(n, path, {"type", "angle_deg", "rate_deg"});
+      s.type = MotionSegment::Type::kTurn;
+      s.angle_rad = y.get_double(n, "angle_deg", path, 0.0, true) * kDeg;
+      s.rate_rad_s = y.get_double(n, "rate_deg", path, 0.0) * kDeg;
+      if (s.angle_rad == 0.0) y.error(n["angle_deg"], path + ".angle_deg", "must not be 0");
+    } else if (type == "pause") {
+      y.check_keys(n, path, {"type", "duration"});
+      s.type = MotionSegment::Type::kPause;
+      s.duration_s = y.get_double(n, "duration", path, 0.0, true);
+      if (s.duration_s <= 0.0) y.error(n["duration"], path + ".duration", "must be > 0");
+    } else if (type == "figure_eight") {
+      // Two full circles of opposite sense: the calibration loop.
+      y.check_keys(n, path, {"type", "radius", "speed"});
+      const double r = y.get_double(n, "radius", path, 0.0, true);
+      const double v = y.get_double(n, "speed", path, 0.0);
+      if (r <= 0.0) y.error(n["radius"], path + ".radius", "must be > 0");
+      MotionSegment a{MotionSegment::Type::kArc, 0.0, r, 2 * 3.14159265358979323846, 0.0, v, 0.0};
+      MotionSegment b = a;
+      b.angle_rad = -a.angle_rad;
+      m.segments.push_back(a);
+      m.segments.push_back(b);
+      continue;
+    } else {
+      if (!type.empty())
+        y.error(n["type"], path + ".type",
+                "unknown segment type '" + type + "' (straight, arc, turn, pause, figure_eight)");
+      continue;
+    }
+    m.segments.push_back(s);
+  }
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  YamlReader y(path);
+  const YAML::Node& root = y.root();
+  const fs::path base = fs::path(path).parent_path();
+  Scenario s;
+  s.file = path;
+  y.check_keys(root, "",
+               {"name", "description", "scene", "radar_config", "seed", "start_time", "duration", "groundtruth_rate",
+                "rig", "trajectory", "imu", "radar", "phenomena"});
+  s.name = y.get_string(root, "name", "", "", true);
+  s.description = y.get_string(root, "description", "", "");
+  s.scene_file = resolve(base, y.get_string(root, "scene", "", "", true));
+  s.radar_config_file = resolve(base, y.get_string(root, "radar_config", "", "", true));
+  const long long seed = y.get_int(root, "seed", "", 1);
+  if (seed < 0) y.error(root["seed"], "seed", "must be >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  if (YAML::Node st = y.child(root, "start_time", "", false)) {
+    const auto t = st.IsScalar() ? parse_seconds(st.Scalar()) : std::nullopt;
+    if (!t) y.error(st, "start_time", "expected a time in seconds");
+    s.start_time = t.value_or(s.start_time);
+  }
+  s.duration_s = y.get_double(root, "duration", "", 0.0);
+  if (s.duration_s < 0.0) y.error(root["duration"], "duration", "must be >= 0 (0: the whole motion)");
+  s.groundtruth_rate_hz = y.get_double(root, "groundtruth_rate", "", s.groundtruth_rate_hz);
+  if (s.groundtruth_rate_hz <= 0.0) y.error(root["groundtruth_rate"], "groundtruth_rate", "must be > 0");
+
+  if (YAML::Node rig = y.child(root, "rig", "", true)) {
+    y.check_keys(rig, "rig", {"T_body_radar", "T_body_imu"});
+    s.rig.T_body_radar = y.get_pose(rig, "T_body_radar", "rig", true);
+    s.rig.T_body_imu = y.get_pose(rig, "T_body_imu", "rig", true);
+  }
+
+  MotionConfig& m = s.motion;
+  if (YAML::Node t = y.child(root, "trajectory", "", true)) {
+    const std::string p = "trajectory";
+    y.check_keys(t, p,
+                 {"start", "start_yaw_deg", "height", "speed", "max_accel", "turn_rate_deg", "max_yaw_accel_deg",
+                  "knot_interval", "rest", "segments", "vibration"});
+    if (auto v = y.get_vector(t, "start", p, 2, true)) m.start_xy = *v;
+    m.start_yaw_rad = y.get_double(t, "start_yaw_deg", p, 0.0) * kDeg;
+    m.height_m = y.get_double(t, "height", p, m.height_m);
+    m.speed_mps = y.get_double(t, "speed", p, m.speed_mps);
+    m.max_accel_mps2 = y.get_double(t, "max_accel", p, m.max_accel_mps2);
+    m.turn_rate_rad_s = y.get_double(t, "turn_rate_deg", p, m.turn_rate_rad_s / kDeg) * kDeg;
+    m.max_yaw_accel_rad_s2 = y.get_double(t, "max_yaw_accel_deg", p, m.max_yaw_accel_rad_s2 / kDeg) * kDeg;
+    m.knot_interval_s = y.get_double(t, "knot_interval", p, m.knot_interval_s);
+    m.rest_s = y.get_double(t, "rest", p, m.rest_s);
+    for (const char* k : {"speed", "max_accel", "turn_rate_deg", "max_yaw_accel_deg", "knot_interval"}) {
+      if (t[k] && y.get_double(t, k, p, 1.0) <= 0.0) y.error(t[k], p + "." + k, "must be > 0");
+    }
+    if (YAML::Node segs = y.child(t, "segments", p, true)) load_segments(y, segs, m);
+    if (YAML::Node v = y.child(t, "vibration", p, false)) {
+      y.check_keys(v, p + ".vibration", {"roll_pitch_deg", "z", "frequency"});
+      m.vibration.roll_pitch_amplitude_deg = y.get_double(v, "roll_pitch_deg", p + ".vibration", 0.0);
+      m.vibration.z_amplitude_m = y.get_double(v, "z", p + ".vibration", 0.0);
+      m.vibration.frequency_hz = y.get_double(v, "frequency", p + ".vibration", m.vibration.frequency_hz);
+    }
+  }
+
+  ImuSimConfig& imu = s.imu;
+  if (YAML::Node n = y.child(root, "imu", "", false)) {
+    const std::string p = "imu";
+    y.check_keys(n, p,
+                 {"rate", "gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
+                  "accelerometer_random_walk", "initial_gyro_bias", "initial_accel_bias", "timestamp_jitter", "gravity",
+                  "noise"});
+    imu.rate_hz = y.get_double(n, "rate", p, imu.rate_hz);
+    imu.gyroscope_noise_density = y.get_double(n, "gyroscope_noise_density", p, imu.gyroscope_noise_density);
+    imu.gyroscope_random_walk = y.get_double(n, "gyroscope_random_walk", p, imu.gyroscope_random_walk);
+    imu.accelerometer_noise_density =
+        y.get_double(n, "accelerometer_noise_density", p, imu.accelerometer_noise_density);
+    imu.accelerometer_random_walk = y.get_double(n, "accelerometer_random_walk", p, imu.accelerometer_random_walk);
+    imu.initial_gyro_bias = vec3(y, n, "initial_gyro_bias", p, imu.initial_gyro_bias);
+    imu.initial_accel_bias = vec3(y, n, "initial_accel_bias", p, imu.initial_accel_bias);
+    imu.timestamp_jitter_s = y.get_double(n, "timestamp_jitter", p, imu.timestamp_jitter_s);
+    imu.gravity_mps2 = y.get_double(n, "gravity", p, imu.gravity_mps2);
+    imu.noise = y.get_bool(n, "noise", p, imu.noise);
+    if (imu.rate_hz <= 0.0) y.error(n["rate"], "imu.rate", "must be > 0");
+  }
+
+  RadarSimConfig& r = s.radar;
+  if (YAML::Node n = y.child(root, "radar", "", false)) {
+    const std::string p = "radar";
+    y.check_keys(
+        n, p,
+        {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
+         "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
+         "array_phase_error_deg", "noise_floor_db", "stamp_jitter"});
+    r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
+    r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
+    r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
+    r.fov_el_deg = y.get_double(n, "fov_el_deg", p, r.fov_el_deg);
+    r.beamwidth_az_deg = y.get_double(n, "beamwidth_az_deg", p, r.beamwidth_az_deg);
+    r.beamwidth_el_deg = y.get_double(n, "beamwidth_el_deg", p, r.beamwidth_el_deg);
+    r.snr_reference_db = y.get_double(n, "snr_reference_db", p, r.snr_reference_db);
+    r.max_points = static_cast<int>(y.get_int(n, "max_points", p, r.max_points));
+    r.false_alarms_per_frame = y.get_double(n, "false_alarms_per_frame", p, r.false_alarms_per_frame);
+    r.multipath_min_specular = y.get_double(n, "multipath_min_specular", p, r.multipath_min_specular);
+    r.platform_radius_m = y.get_double(n, "platform_radius", p, r.platform_radius_m);
+    r.array_phase_error_deg = y.get_double(n, "array_phase_error_deg", p, r.array_phase_error_deg);
+    r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
+    r.stamp_jitter_s = y.get_double(n, "stamp_jitter", p, r.stamp_jitter_s);
+    for (const char* k :
+         {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg"}) {
+      if (n[k] && y.get_double(n, k, p, 1.0) <= 0.0) y.error(n[k], p + "." + k, "must be > 0");
+    }
+    if (r.max_points < 1 || r.max_points > 500)
+      y.error(n["max_points"], "radar.max_points", "must be in 1..500 (the DSP's bound)");
+  }
+  if (YAML::Node n = y.child(root, "phenomena", "", false)) {
+    y.check_keys(n, "phenomena", {"multipath", "sidelobes", "false_alarms", "fluctuation"});
+    r.phenomena.multipath = y.get_bool(n, "multipath", "phenomena", true);
+    r.phenomena.sidelobes = y.get_bool(n, "sidelobes", "phenomena", true);
+    r.phenomena.false_alarms = y.get_bool(n, "false_alarms", "phenomena", true);
+    r.phenomena.fluctuation = y.get_bool(n, "fluctuation", "phenomena", true);
+  }
+  y.finish();
+  // Referenced files are checked last so that their own errors name their own file and line.
+  for (const auto& f : {s.scene_file, s.radar_config_file}) {
+    if (!fs::exists(f)) throw ParseError(path, 0, "referenced file '" + f + "' does not exist");
+  }
+  try {
+    MotionTrajectory probe(s.motion);
+  } catch (const Error& e) {
+    throw ParseError(path, YamlReader::line_of(root["trajectory"]), std::string("trajectory: ") + e.what());
+  }
+  return s;
+}
+
+std::string resolved_yaml(const Scenario& s) {
+  YAML::Emitter e;
+  auto num = [](double v) { return format_double(v); };
+  auto seq3 = [&](const Eigen::Vector3d& v) {
+    e << YAML::Flow << YAML::BeginSeq << num(v.x()) << num(v.y()) << num(v.z()) << YAML::EndSeq;
+  };
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "description" << YAML::Value << s.description;
+  e << YAML::Key << "scene" << YAML::Value << s.scene_file;
+  e << YAML::Key << "radar_config" << YAML::Value << s.radar_config_file;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  e << YAML::Key << "start_time" << YAML::Value << format_seconds(s.start_time);
+  e << YAML::Key << "duration" << YAML::Value << num(s.duration_s);
+  e << YAML::Key << "groundtruth_rate" << YAML::Value << num(s.groundtruth_rate_hz);
+  e << YAML::Key << "rig" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "T_body_radar" << YAML::Value;
+  detail::emit_pose(e, s.rig.T_body_radar);
+  e << YAML::Key << "T_body_imu" << YAML::Value;
+  detail::emit_pose(e, s.rig.T_body_imu);
+  e << YAML::EndMap;
+  const MotionConfig& m = s.motion;
+  e << YAML::Key << "trajectory" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq << num(m.start_xy.x()) << num(m.start_xy.y())
+    << YAML::EndSeq;
+  e << YAML::Key << "start_yaw_deg" << YAML::Value << num(m.start_yaw_rad / kDeg);
+  e << YAML::Key << "height" << YAML::Value << num(m.height_m);
+  e << YAML::Key << "speed" << YAML::Value << num(m.speed_mps);
+  e << YAML::Key << "max_accel" << YAML::Value << num(m.max_accel_mps2);
+  e << YAML::Key << "turn_rate_deg" << YAML::Value << num(m.turn_rate_rad_s / kDeg);
+  e << YAML::Key << "max_yaw_accel_deg" << YAML::Value << num(m.max_yaw_accel_rad_s2 / kDeg);
+  e << YAML::Key << "knot_interval" << YAML::Value << num(m.knot_interval_s);
+  e << YAML::Key << "rest" << YAML::Value << num(m.rest_s);
+  e << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
+  for (const auto& g : m.segments) {
+    e << YAML::Flow << YAML::BeginMap;
+    switch (g.type) {
+      case MotionSegment::Type::kStraight:
+        e << YAML::Key << "type" << YAML::Value << "straight" << YAML::Key << "length" << YAML::Value
+          << num(g.length_m);
+        if (g.speed_mps > 0) e << YAML::Key << "speed" << YAML::Value << num(g.speed_mps);
+        break;
+      case MotionSegment::Type::kArc:
+        e << YAML::Key << "type" << YAML::Value << "arc" << YAML::Key << "radius" << YAML::Value << num(g.radius_m)
+          << YAML::Key << "angle_deg" << YAML::Value << num(g.angle_rad / kDeg);
+        if (g.speed_mps > 0) e << YAML::Key << "speed" << YAML::Value << num(g.speed_mps);
+        break;
+      case MotionSegment::Type::kTurn:
+        e << YAML::Key << "type" << YAML::Value << "turn" << YAML::Key << "angle_deg" << YAML::Value
+          << num(g.angle_rad / kDeg);
+        if (g.rate_rad_s > 0) e << YAML::Key << "rate_deg" << YAML::Value << num(g.rate_rad_s / kDeg);
+        break;
+      case MotionSegment::Type::kPause:
+        e << YAML::Key << "type" << YAML::Value << "pause" << YAML::Key << "duration" << YAML::Value
+          << num(g.duration_s);
+        break;
+    }
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "vibration" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "roll_pitch_deg" << YAML::Value << num(m.vibration.roll_pitch_amplitude_deg);
+  e << YAML::Key << "z" << YAML::Value << num(m.vibration.z_amplitude_m);
+  e << YAML::Key << "frequency" << YAML::Value << num(m.vibration.frequency_hz);
+  e << YAML::EndMap << YAML::EndMap;
+  const ImuSimConfig& i = s.imu;
+  e << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rate" << YAML::Value << num(i.rate_hz);
+  e << YAML::Key << "gyroscope_noise_density" << YAML::Value << num(i.gyroscope_noise_density);
+  e << YAML::Key << "gyroscope_random_walk" << YAML::Value << num(i.gyroscope_random_walk);
+  e << YAML::Key << "accelerometer_noise_density" << YAML::Value << num(i.accelerometer_noise_density);
+  e << YAML::Key << "accelerometer_random_walk" << YAML::Value << num(i.accelerometer_random_walk);
+  e << YAML::Key << "initial_gyro_bias" << YAML::Value;
+  seq3(i.initial_gyro_bias);
+  e << YAML::Key << "initial_accel_bias" << YAML::Value;
+  seq3(i.initial_accel_bias);
+  e << YAML::Key << "timestamp_jitter" << YAML::Value << num(i.timestamp_jitter_s);
+  e << YAML::Key << "gravity" << YAML::Value << num(i.gravity_mps2);
+  e << YAML::Key << "noise" << YAML::Value << (i.noise ? "true" : "false");
+  e << YAML::EndMap;
+  const RadarSimConfig& r = s.radar;
+  e << YAML::Key << "radar" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "ray_step_az_deg" << YAML::Value << num(r.ray_step_az_deg);
+  e << YAML::Key << "ray_step_el_deg" << YAML::Value << num(r.ray_step_el_deg);
+  e << YAML::Key << "fov_az_deg" << YAML::Value << num(r.fov_az_deg);
+  e << YAML::Key << "fov_el_deg" << YAML::Value << num(r.fov_el_deg);
+  e << YAML::Key << "beamwidth_az_deg" << YAML::Value << num(r.beamwidth_az_deg);
+  e << YAML::Key << "beamwidth_el_deg" << YAML::Value << num(r.beamwidth_el_deg);
+  e << YAML::Key << "snr_reference_db" << YAML::Value << num(r.snr_reference_db);
+  e << YAML::Key << "max_points" << YAML::Value << r.max_points;
+  e << YAML::Key << "false_alarms_per_frame" << YAML::Value << num(r.false_alarms_per_frame);
+  e << YAML::Key << "multipath_min_specular" << YAML::Value << num(r.multipath_min_specular);
+  e << YAML::Key << "platform_radius" << YAML::Value << num(r.platform_radius_m);
+  e << YAML::Key << "array_phase_error_deg" << YAML::Value << num(r.array_phase_error_deg);
+  e << YAML::Key << "noise_floor_db" << YAML::Value << num(r.noise_floor_db);
+  e << YAML::Key << "stamp_jitter" << YAML::Value << num(r.stamp_jitter_s);
+  e << YAML::EndMap;
+  e << YAML::Key << "phenomena" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "multipath" << YAML::Value << (r.phenomena.multipath ? "true" : "false");
+  e << YAML::Key << "sidelobes" << YAML::Value << (r.phenomena.sidelobes ? "true" : "false");
+  e << YAML::Key << "false_alarms" << YAML::Value << (r.phenomena.false_alarms ? "true" : "false");
+  e << YAML::Key << "fluctuation" << YAML::Value << (r.phenomena.fluctuation ? "true" : "false");
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_override) {
+  const std::uint64_t seed = seed_override ? seed_override : s.seed;
+  const Scene scene = load_scene(s.scene_file);
+  const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
+  const RayCaster caster(scene);
+  const RadarSimulator radar(scene, caster, cfg, s.radar, seed);
+  const MotionTrajectory motion(s.motion);
+  const double duration = s.duration_s > 0.0 ? std::min(s.duration_s, motion.duration_s()) : motion.duration_s();
+
+  SimulationResult result;
+  result.rays_per_frame = radar.rays_per_frame();
+  Dataset& ds = result.dataset;
+  ds.info.source = "simulation";
+  ds.info.rig = s.rig;
+  ds.info.radar = summarize(cfg);
+  ds.info.imu = s.imu.noise_summary();
+  ds.info.provenance = {{"tool", "mrio simulate 0.1.0"},
+                        {"scenario", s.name},
+                        {"scenario_file", s.file},
+                        {"scene", scene.name},
+                        {"seed", std::to_string(seed)}};
+
+  std::vector<ImuSample> imu = simulate_imu(motion, s.rig.T_body_imu, s.imu, seed, s.start_time);
+  while (!imu.empty() && ns_to_seconds(imu.back().t - s.start_time) > duration + 1e-9) imu.pop_back();
+  ds.imu = std::move(imu);
+
+  const double frame_period = 1.0 / derive(cfg).frame_rate_hz;
+  const int n_frames = static_cast<int>(std::floor(duration / frame_period + 1e-9)) + 1;
+  result.frames.resize(static_cast<std::size_t>(n_frames));
+  const Eigen::Isometry3d& T_br = s.rig.T_body_radar;
+  auto render = [&](int k) {
+    const double t = k * frame_period;
+    const MotionState st = motion.state(t);
+    const Eigen::Isometry3d T_wr = st.T_world_body * T_br;
+    // Velocity of the radar's origin: body velocity plus the lever-arm term omega x r.
+    const Eigen::Vector3d v_world = st.v_world + st.T_world_body.linear() * st.omega_body.cross(T_br.translation());
+    const Eigen::Vector3d v_radar = T_wr.linear().transpose() * v_world;
+    Rng jitter(derive_seed(seed, 5000 + static_cast<std::uint64_t>(k)));
+    const TimeNs stamp = s.start_time + seconds_to_ns(t + jitter.normal(s.radar.stamp_jitter_s));
+    result.frames[static_cast<std::size_t>(k)] =
+        radar.simulate(stamp, static_cast<std::uint64_t>(k + 1), T_wr, v_radar, static_cast<std::uint64_t>(k));
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  threads = std::max(1, std::min(threads, n_frames));
+  if (threads == 1) {
+    for (int k = 0; k < n_frames; ++k) render(k);
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < threads; ++w) {
+      pool.emplace_back([&, w] {
+        for (int k = w; k < n_frames; k += threads) render(k);
+      });
+    }
+    for (auto& th : pool) th.join();
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (std::size_t k = 0; k < result.frames.size(); ++k) {
+    if (k > 0 && result.frames[k].scan.t <= result.frames[k - 1].scan.t)
+      result.frames[k].scan.t = result.frames[k - 1].scan.t + 1;
+    ds.radar.push_back(result.frames[k].scan);
+  }
+
+  Trajectory gt;
+  const int n_gt = static_cast<int>(std::floor(duration * s.groundtruth_rate_hz + 1e-9)) + 1;
+  for (int i = 0; i < n_gt; ++i) {
+    const double t = i / s.groundtruth_rate_hz;
+    gt.push_back(StampedPose::from_isometry(s.start_time + seconds_to_ns(t), motion.state(t).T_world_body));
+  }
+  ds.groundtruth = std::move(gt);
+  return result;
+}
+
+}  // namespace mrio::sim

@@ -1,0 +1,53 @@
+#pragma once
+/// Scenarios: a scene, a radar .cfg, a rig, a motion, an IMU model, phenomena switches and a seed, from one
+/// YAML file (docs/scenario-format.md); and the simulation that turns one into a dataset.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "estimator/dataset.hpp"
+#include "estimator/radar_config.hpp"
+#include "sim/imu_sim.hpp"
+#include "sim/motion.hpp"
+#include "sim/radar_sim.hpp"
+
+namespace mrio::sim {
+
+/// A fully resolved scenario: every default filled in, every path resolved.
+struct Scenario {
+  std::string file;  ///< the YAML it came from
+  std::string name;
+  std::string description;
+  std::string scene_file;         ///< resolved path of the scene YAML
+  std::string radar_config_file;  ///< resolved path of the .cfg
+  std::uint64_t seed = 1;
+  TimeNs start_time = 1'700'000'000LL * kNsPerSecond;  ///< time of the first sample [ns]
+  double duration_s = 0.0;                             ///< 0: the whole motion [s]
+  double groundtruth_rate_hz = 200.0;                  ///< [Hz]
+  RigExtrinsics rig;
+  MotionConfig motion;
+  ImuSimConfig imu;
+  RadarSimConfig radar;
+};
+
+/// Loads a scenario YAML; paths inside are relative to it. Throws Error listing every bad key as
+/// "file:line: 'key': what".
+Scenario load_scenario(const std::string& path);
+
+/// The resolved scenario as YAML that load_scenario reads back to the same Scenario (paths absolute).
+std::string resolved_yaml(const Scenario& scenario);
+
+/// What a simulation produced beyond the dataset: per-frame truth for checks and pictures.
+struct SimulationResult {
+  Dataset dataset;
+  std::vector<RadarFrame> frames;  ///< one per radar scan, same order
+  int rays_per_frame = 0;
+  double seconds = 0.0;  ///< wall time of the radar simulation [s]
+};
+
+/// Runs the scenario: motion, IMU, radar frames (in parallel on `threads` threads; the result does not
+/// depend on the thread count), ground truth. seed_override replaces the scenario's seed when non-zero.
+SimulationResult simulate(const Scenario& scenario, int threads = 1, std::uint64_t seed_override = 0);
+
+}  // namespace mrio::sim

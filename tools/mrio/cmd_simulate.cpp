@@ -1,0 +1,79 @@
+// mrio simulate: scenario in, dataset out (plus the resolved scenario and a top-view picture).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scene.hpp"
+#include "sim/topview.hpp"
+#include "tools/mrio/commands.hpp"
+
+namespace mrio::cli {
+
+Runner register_simulate(CLI::App& app) {
+  struct Options {
+    std::string scenario, out;
+    std::uint64_t seed = 0;
+    int threads = 0;
+    bool png = true;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd =
+      app.add_subcommand("simulate", "Simulate a scenario into a dataset folder (radar, IMU, ground truth)");
+  cmd->add_option("SCENARIO", opt->scenario, "Scenario YAML")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out, "Output dataset folder")->required();
+  cmd->add_option("--seed", opt->seed, "Seed replacing the scenario's (0: keep the scenario's)");
+  cmd->add_option("--threads", opt->threads,
+                  "Threads rendering radar frames (0: all cores); output does not depend on it");
+  cmd->add_flag("!--no-png", opt->png, "Skip the top-view PNG");
+  return [opt]() {
+    const sim::Scenario scenario = sim::load_scenario(opt->scenario);
+    const int threads =
+        opt->threads > 0 ? opt->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const sim::SimulationResult r = sim::simulate(scenario, threads, opt->seed);
+    write_dataset(opt->out, r.dataset);
+    sim::Scenario resolved = scenario;
+    if (opt->seed) resolved.seed = opt->seed;
+    {
+      std::ofstream f(std::filesystem::path(opt->out) / "scenario.yaml");
+      f << "# Resolved scenario (every default filled in) as simulated by mrio simulate\n"
+        << sim::resolved_yaml(resolved);
+      if (!f) throw Error(opt->out + "/scenario.yaml: write failed");
+    }
+    std::size_t points = 0, ghosts = 0, noise = 0;
+    for (const auto& s : r.dataset.radar) {
+      points += s.detections.size();
+      for (const auto& d : s.detections) {
+        if (d.truth && (d.truth->source == SourceKind::kMultipath || d.truth->source == SourceKind::kSidelobe))
+          ++ghosts;
+        if (d.truth && d.truth->source == SourceKind::kNoise) ++noise;
+      }
+    }
+    if (opt->png) {
+      const sim::Scene scene = sim::load_scene(scenario.scene_file);
+      std::vector<int> frames;
+      const int n = static_cast<int>(r.dataset.radar.size());
+      for (int k = 1; k <= 5; ++k) frames.push_back(k * n / 6);
+      sim::write_topview_png((std::filesystem::path(opt->out) / "topview.png").string(), scene, r.dataset, frames);
+    }
+    const double n_frames = static_cast<double>(r.dataset.radar.size());
+    std::printf("%s: %zu radar frames, %zu IMU samples, %.1f s, path %.2f m\n", scenario.name.c_str(),
+                r.dataset.radar.size(), r.dataset.imu.size(),
+                ns_to_seconds(r.dataset.radar.back().t - r.dataset.radar.front().t),
+                r.dataset.groundtruth->path_length());
+    std::printf("  points per frame %.1f, ghosts %.1f%%, noise %.1f%%\n", static_cast<double>(points) / n_frames,
+                points ? 100.0 * static_cast<double>(ghosts) / static_cast<double>(points) : 0.0,
+                points ? 100.0 * static_cast<double>(noise) / static_cast<double>(points) : 0.0);
+    std::printf("  radar: %d rays per frame, %.0f frames/s on %d threads\n", r.rays_per_frame, n_frames / r.seconds,
+                threads);
+    std::printf("  wrote %s\n", opt->out.c_str());
+    return 0;
+  };
+}
+
+}  // namespace mrio::cli
