@@ -1,20 +1,29 @@
 include(GoogleTest)
 
 # One executable per module keeps rebuilds small; every test carries a CTest label.
-function(mrio_unit_test name)
+#   mrio_test(NAME [LABEL label] [LIBS lib...])
+function(mrio_test name)
+  cmake_parse_arguments(T "" "LABEL" "LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
   add_executable(${name} unit/${name}.cpp)
-  target_link_libraries(${name} PRIVATE estimator GTest::gtest_main mrio_warnings)
+  target_link_libraries(${name} PRIVATE estimator ${T_LIBS} GTest::gtest_main mrio_warnings)
   target_compile_definitions(${name} PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MRIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-mrio_unit_test(test_time)
-mrio_unit_test(test_geometry)
-mrio_unit_test(test_trajectory)
-mrio_unit_test(test_dataset)
-mrio_unit_test(test_evaluation)
-mrio_unit_test(test_radar_config)
+mrio_test(test_time)
+mrio_test(test_geometry)
+mrio_test(test_trajectory)
+mrio_test(test_dataset)
+mrio_test(test_evaluation)
+mrio_test(test_radar_config)
+mrio_test(test_motion LIBS sim)
+mrio_test(test_imu_sim LIBS sim)
+mrio_test(test_scene LIBS sim)
+mrio_test(test_radar_sim LIBS sim LABEL sim)
 
 # The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`
 # against an independent numpy/scipy implementation of evo's APE. Both need Debian's python3 (tools/install-deps).

@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimator/geometry.hpp"
+#include "sim/imu_sim.hpp"
+
+namespace mrio::sim {
+namespace {
+
+MotionConfig turning_motion() {
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kStraight, 1.5},
+                {MotionSegment::Type::kArc, 0.0, 1.0, 2.0},
+                {MotionSegment::Type::kTurn, 0.0, 0.0, 1.0}};
+  c.vibration = {0.5, 0.003, 1.5};
+  return c;
+}
+
+Eigen::Isometry3d imu_mount() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = so3_exp(Eigen::Vector3d(0.02, -0.05, 0.3));
+  T.translation() = Eigen::Vector3d(0.1, -0.05, 0.08);
+  return T;
+}
+
+TEST(ImuSim, AtRestMeasuresGravityUpAndNoRotation) {
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 1.0}};
+  const MotionTrajectory m(c);
+  const ImuSample s = ideal_imu_reading(m.state(0.5), Eigen::Isometry3d::Identity(), 9.81);
+  EXPECT_LT((s.accel - Eigen::Vector3d(0, 0, 9.81)).norm(), 1e-12);
+  EXPECT_LT(s.gyro.norm(), 1e-12);
+}
+
+TEST(ImuSim, StrapdownIntegrationOfExactReadingsRecoversTheMotion) {
+  // GIVEN exact IMU readings of a mounted, lever-armed IMU on a turning, vibrating body
+  const MotionTrajectory m(turning_motion());
+  ImuSimConfig cfg;
+  cfg.noise = false;
+  cfg.rate_hz = 1000.0;
+  const Eigen::Isometry3d T_bi = imu_mount();
+  const auto imu = simulate_imu(m, T_bi, cfg, 1, 0);
+  // WHEN integrated (midpoint rule) from the true initial state of the IMU
+  const MotionState s0 = m.state(0);
+  const Eigen::Isometry3d T_wi0 = s0.T_world_body * T_bi;
+  Eigen::Matrix3d R = T_wi0.linear();
+  Eigen::Vector3d p = T_wi0.translation();
+  Eigen::Vector3d v = s0.v_world + s0.T_world_body.linear() * s0.omega_body.cross(T_bi.translation());
+  const Eigen::Vector3d g(0, 0, -9.81);
+  const double dt = 1.0 / cfg.rate_hz;
+  for (std::size_t i = 0; i + 1 < imu.size(); ++i) {
+    const Eigen::Vector3d w = 0.5 * (imu[i].gyro + imu[i + 1].gyro);
+    const Eigen::Matrix3d R1 = R * so3_exp(w * dt);
+    const Eigen::Vector3d a = 0.5 * (R * imu[i].accel + R1 * imu[i + 1].accel) + g;
+    p += v * dt + 0.5 * a * dt * dt;
+    v += a * dt;
+    R = R1;
+  }
+  // THEN the IMU ends where the body motion puts it
+  const double t_end = static_cast<double>(imu.size() - 1) * dt;
+  const Eigen::Isometry3d T_wi = m.state(t_end).T_world_body * T_bi;
+  EXPECT_LT((p - T_wi.translation()).norm(), 0.01) << "after " << t_end << " s";
+  EXPECT_LT(rotation_angle(R.transpose() * T_wi.linear()), 1e-4);
+}
+
+TEST(ImuSim, WhiteNoiseHasTheDiscreteSigmaOfItsDensity) {
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 60.0}};
+  const MotionTrajectory m(c);
+  ImuSimConfig cfg;
+  cfg.gyroscope_random_walk = 0.0;
+  cfg.accelerometer_random_walk = 0.0;
+  cfg.initial_gyro_bias.setZero();
+  cfg.initial_accel_bias.setZero();
+  const auto imu = simulate_imu(m, Eigen::Isometry3d::Identity(), cfg, 42, 0);
+  double sg = 0, sa = 0;
+  for (const auto& s : imu) {
+    sg += s.gyro.squaredNorm();
+    sa += (s.accel - Eigen::Vector3d(0, 0, 9.81)).squaredNorm();
+  }
+  const double n = 3.0 * static_cast<double>(imu.size());
+  const double dt = 1.0 / cfg.rate_hz;
+  EXPECT_NEAR(std::sqrt(sg / n), cfg.gyroscope_noise_density / std::sqrt(dt),
+              0.02 * cfg.gyroscope_noise_density / std::sqrt(dt));
+  EXPECT_NEAR(std::sqrt(sa / n), cfg.accelerometer_noise_density / std::sqrt(dt),
+              0.02 * cfg.accelerometer_noise_density / std::sqrt(dt));
+}
+
+TEST(ImuSim, BiasRandomWalkGrowsWithTheSquareRootOfTime) {
+  // Over many seeds the gyro bias drift after T seconds has std sigma_b sqrt(T).
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 20.0}};
+  const MotionTrajectory m(c);
+  ImuSimConfig cfg;
+  cfg.gyroscope_noise_density = 0.0;
+  cfg.initial_gyro_bias.setZero();
+  double sum_sq = 0;
+  const int runs = 200;
+  for (int seed = 1; seed <= runs; ++seed) {
+    const auto imu = simulate_imu(m, Eigen::Isometry3d::Identity(), cfg, static_cast<std::uint64_t>(seed), 0);
+    sum_sq += imu.back().gyro.squaredNorm();
+  }
+  const double expected = cfg.gyroscope_random_walk * std::sqrt(m.duration_s());
+  EXPECT_NEAR(std::sqrt(sum_sq / (3.0 * runs)), expected, 0.12 * expected);
+}
+
+TEST(ImuSim, SameSeedSameSamplesOtherSeedOthers) {
+  const MotionTrajectory m(turning_motion());
+  ImuSimConfig cfg;
+  cfg.timestamp_jitter_s = 1e-4;
+  const auto a = simulate_imu(m, imu_mount(), cfg, 5, 1000);
+  const auto b = simulate_imu(m, imu_mount(), cfg, 5, 1000);
+  const auto c = simulate_imu(m, imu_mount(), cfg, 6, 1000);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].t, b[i].t);
+    EXPECT_EQ(a[i].gyro, b[i].gyro);
+    EXPECT_EQ(a[i].accel, b[i].accel);
+    differs |= a[i].accel != c[i].accel;
+    if (i > 0) {
+      EXPECT_GT(a[i].t, a[i - 1].t);
+    }
+  }
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace mrio::sim

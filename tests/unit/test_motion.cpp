@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimator/error.hpp"
+#include "estimator/geometry.hpp"
+#include "sim/motion.hpp"
+
+namespace mrio::sim {
+namespace {
+
+MotionConfig mixed_motion() {
+  MotionConfig c;
+  c.start_xy = {1.0, 2.0};
+  c.start_yaw_rad = 0.3;
+  c.speed_mps = 0.5;
+  c.turn_rate_rad_s = 0.4;
+  c.segments = {{MotionSegment::Type::kStraight, 2.0},
+                {MotionSegment::Type::kArc, 0.0, 1.2, 1.5},
+                {MotionSegment::Type::kTurn, 0.0, 0.0, -1.2},
+                {MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 0.7},
+                {MotionSegment::Type::kStraight, 1.0, 0.0, 0.0, 0.0, 0.6}};
+  c.vibration = {0.3, 0.002, 2.0};
+  return c;
+}
+
+TEST(Motion, DerivativesMatchFiniteDifferences) {
+  // GIVEN a motion mixing every primitive and vibration
+  const MotionTrajectory m(mixed_motion());
+  const double h = 1e-5;
+  for (double t = 0.05; t < m.duration_s() - 0.05; t += 0.137) {
+    const MotionState s = m.state(t), sp = m.state(t + h), sm = m.state(t - h);
+    // THEN velocity and acceleration are the derivatives of position and velocity
+    const Eigen::Vector3d v_num = (sp.T_world_body.translation() - sm.T_world_body.translation()) / (2 * h);
+    EXPECT_LT((v_num - s.v_world).norm(), 1e-6) << "t=" << t;
+    const Eigen::Vector3d a_num = (sp.v_world - sm.v_world) / (2 * h);
+    EXPECT_LT((a_num - s.a_world).norm(), 1e-4) << "t=" << t;
+    // AND the body rates are the derivative of the rotation: R(t+h) ~ R(t) exp(omega h)
+    const Eigen::Vector3d w_num = so3_log(sm.T_world_body.linear().transpose() * sp.T_world_body.linear()) / (2 * h);
+    EXPECT_LT((w_num - s.omega_body).norm(), 1e-6) << "t=" << t;
+    const Eigen::Vector3d alpha_num = (sp.omega_body - sm.omega_body) / (2 * h);
+    EXPECT_LT((alpha_num - s.alpha_body).norm(), 1e-4) << "t=" << t;
+  }
+}
+
+TEST(Motion, IsC2AcrossKnots) {
+  const MotionTrajectory m(mixed_motion());
+  const double dt = m.config().knot_interval_s;
+  for (int k = 1; k * dt < m.duration_s(); ++k) {
+    const double t = k * dt;
+    const MotionState a = m.state(t - 1e-9), b = m.state(t + 1e-9);
+    EXPECT_LT((a.v_world - b.v_world).norm(), 1e-6);
+    EXPECT_LT((a.a_world - b.a_world).norm(), 1e-5);
+    EXPECT_LT((a.omega_body - b.omega_body).norm(), 1e-6);
+  }
+}
+
+TEST(Motion, StartsAndEndsAtRestAndRespectsLimits) {
+  const MotionConfig c = mixed_motion();
+  const MotionTrajectory m(c);
+  for (double t : {0.0, m.duration_s()}) {
+    EXPECT_LT(m.state(t).v_world.head<2>().norm(), 1e-9);
+  }
+  EXPECT_NEAR(m.state(0).T_world_body.translation().x(), 1.0, 1e-9);
+  double max_speed = 0, max_yaw_rate = 0;
+  for (double t = 0; t < m.duration_s(); t += 0.01) {
+    const MotionState s = m.state(t);
+    max_speed = std::max(max_speed, s.v_world.head<2>().norm());
+    max_yaw_rate = std::max(max_yaw_rate, std::fabs(s.omega_body.z()));
+  }
+  EXPECT_LE(max_speed, 0.6 + 1e-6);           // the fastest segment's cruise speed
+  EXPECT_GT(max_speed, 0.55);                 // and it is reached
+  EXPECT_LE(max_yaw_rate, 0.5 / 1.2 + 0.05);  // arcs at v / r, turns at 0.4 rad/s (vibration adds a little)
+}
+
+TEST(Motion, StraightLineLengthAndArcHeading) {
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kStraight, 3.0}};
+  const MotionTrajectory line(c);
+  EXPECT_NEAR(line.path_length_m(), 3.0, 0.01);
+  EXPECT_NEAR(line.state(line.duration_s()).T_world_body.translation().x(), 3.0, 0.01);
+  c.segments = {{MotionSegment::Type::kArc, 0.0, 1.0, M_PI / 2}};
+  const MotionTrajectory arc(c);
+  const Eigen::Vector3d end = arc.state(arc.duration_s()).T_world_body.translation();
+  EXPECT_NEAR(end.x(), 1.0, 0.02);
+  EXPECT_NEAR(end.y(), 1.0, 0.02);
+  const Eigen::Matrix3d R = arc.state(arc.duration_s()).T_world_body.linear();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), M_PI / 2, 1e-3);
+}
+
+TEST(Motion, RejectsImpossiblePrimitives) {
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kArc, 0.0, 0.0, 1.0}};
+  EXPECT_THROW(MotionTrajectory{c}, Error);
+  c.segments = {{MotionSegment::Type::kStraight, -1.0}};
+  EXPECT_THROW(MotionTrajectory{c}, Error);
+}
+
+}  // namespace
+}  // namespace mrio::sim

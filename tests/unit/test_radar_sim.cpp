@@ -1,0 +1,293 @@
+// Realism of the simulated radar, one property per test, on the shipped scenarios.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
+#include "sim/scenario.hpp"
+
+namespace mrio::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScenarios = std::string(MRIO_SOURCE_DIR) + "/scenarios/";
+
+std::vector<std::string> shipped_scenarios() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(kScenarios)) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The first `seconds` of a scenario, simulated (the realism properties do not need whole runs).
+struct SimRun {
+  Scenario scenario;
+  SimulationResult result;
+  RadarDerived radar;
+};
+SimRun simulate_head(const std::string& name, double seconds, void (*edit)(Scenario&) = nullptr) {
+  SimRun r{load_scenario(kScenarios + name + ".yaml"), {}, {}};
+  r.scenario.duration_s = seconds;
+  if (edit) edit(r.scenario);
+  r.result = simulate(r.scenario, 2);
+  r.radar = derive(read_radar_cfg(r.scenario.radar_config_file));
+  return r;
+}
+
+bool is_ghost(const RadarDetection& d) {
+  return d.truth->source == SourceKind::kMultipath || d.truth->source == SourceKind::kSidelobe;
+}
+
+class ShippedScenario : public ::testing::TestWithParam<std::string> {
+ protected:
+  static void SetUpTestSuite() {}
+};
+
+TEST_P(ShippedScenario, LooksLikeAnAwr1843Cloud) {
+  const SimRun run = simulate_head(GetParam(), 12.0);
+  const auto& scans = run.result.dataset.radar;
+  ASSERT_GT(scans.size(), 100u);
+  double sum = 0, sum_sq = 0;
+  std::size_t points = 0, ghosts = 0;
+  for (const auto& s : scans) {
+    const double n = static_cast<double>(s.detections.size());
+    sum += n;
+    sum_sq += n * n;
+    for (const auto& d : s.detections) {
+      ++points;
+      ghosts += is_ghost(d) ? 1 : 0;
+    }
+  }
+  const double frames = static_cast<double>(scans.size());
+  const double mean = sum / frames, stdev = std::sqrt(sum_sq / frames - mean * mean);
+  // Mean points per frame between 15 and 63, varying from frame to frame.
+  EXPECT_GE(mean, 15.0);
+  EXPECT_LE(mean, 63.0);
+  EXPECT_GT(stdev, 1.0);
+  // Ghosts (multipath + sidelobe) between 5% and 40% with every phenomenon on.
+  const double ghost_fraction = static_cast<double>(ghosts) / static_cast<double>(points);
+  EXPECT_GE(ghost_fraction, 0.05);
+  EXPECT_LE(ghost_fraction, 0.40);
+  RecordProperty("points_per_frame", std::to_string(mean));
+  RecordProperty("ghost_fraction", std::to_string(ghost_fraction));
+}
+
+TEST_P(ShippedScenario, NoPointOutsideFieldOfViewOrMaxRange) {
+  const SimRun run = simulate_head(GetParam(), 6.0);
+  const RadarSummary summary = run.result.dataset.info.radar;
+  const RadarConfig cfg = read_radar_cfg(run.scenario.radar_config_file);
+  for (const auto& s : run.result.dataset.radar) {
+    for (const auto& d : s.detections) {
+      const Eigen::Vector3d& p = d.p_radar;
+      EXPECT_LE(p.norm(), summary.max_range_m + 1e-9);
+      EXPECT_GT(p.x(), 0.0);
+      const double az = std::atan2(p.y(), p.x()) * 180 / M_PI;
+      const double el = std::atan2(p.z(), p.head<2>().norm()) * 180 / M_PI;
+      EXPECT_LE(std::fabs(az), std::min(cfg.aoa_az_max_deg, run.scenario.radar.fov_az_deg / 2) + 1e-6);
+      EXPECT_GE(el, cfg.aoa_el_min_deg - 1e-6);
+      EXPECT_LE(el, cfg.aoa_el_max_deg + 1e-6);
+      EXPECT_LE(std::fabs(d.doppler_mps), run.radar.max_radial_velocity_mps + 1e-9);
+    }
+  }
+}
+
+TEST_P(ShippedScenario, DirectDopplerIsMinusRadarVelocityAlongTheLineOfSight) {
+  // The radar's full velocity (body velocity plus omega x lever arm), at each frame's true time.
+  const SimRun run = simulate_head(GetParam(), 12.0);
+  const MotionTrajectory motion(run.scenario.motion);
+  const Eigen::Isometry3d& T_br = run.scenario.rig.T_body_radar;
+  const double period = 1.0 / run.radar.frame_rate_hz;
+  std::size_t checked = 0, outside = 0;
+  for (const auto& s : run.result.dataset.radar) {
+    const MotionState st = motion.state(static_cast<double>(s.frame - 1) * period);
+    const Eigen::Vector3d v_world = st.v_world + st.T_world_body.linear() * st.omega_body.cross(T_br.translation());
+    const Eigen::Vector3d v_radar = (st.T_world_body.linear() * T_br.linear()).transpose() * v_world;
+    for (const auto& d : s.detections) {
+      if (d.truth->source != SourceKind::kDirect) continue;
+      const double expected = -v_radar.dot(d.p_radar.normalized());
+      ++checked;
+      if (std::fabs(d.doppler_mps - expected) > run.radar.radial_velocity_resolution_mps) ++outside;
+    }
+  }
+  ASSERT_GT(checked, 500u);
+  // The reported direction carries the angle error of a low-SNR point; all but a handful agree.
+  EXPECT_LE(static_cast<double>(outside), 0.005 * static_cast<double>(checked)) << outside << " of " << checked;
+}
+
+TEST_P(ShippedScenario, DirectRangeWithinOneResolutionAtHighSnr) {
+  const SimRun run = simulate_head(GetParam(), 6.0);
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < run.result.frames.size(); ++k) {
+    const RadarFrame& f = run.result.frames[k];
+    for (std::size_t i = 0; i < f.scan.detections.size(); ++i) {
+      const RadarDetection& d = f.scan.detections[i];
+      if (d.truth->source != SourceKind::kDirect || d.snr_db < 25.0) continue;
+      ++checked;
+      EXPECT_LE(std::fabs(d.p_radar.norm() - f.range_true_m[i]), run.radar.range_resolution_m)
+          << "frame " << f.scan.frame << " snr " << d.snr_db;
+    }
+  }
+  EXPECT_GT(checked, 100u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+TEST(RadarPhenomena, NoGhostsOrNoiseWhenSwitchedOff) {
+  const SimRun run = simulate_head("default_fast", 8.0, [](Scenario& s) {
+    s.radar.phenomena.multipath = false;
+    s.radar.phenomena.sidelobes = false;
+    s.radar.phenomena.false_alarms = false;
+  });
+  std::size_t points = 0;
+  for (const auto& s : run.result.dataset.radar) {
+    for (const auto& d : s.detections) {
+      ++points;
+      EXPECT_EQ(d.truth->source, SourceKind::kDirect);
+    }
+  }
+  EXPECT_GT(points, 1000u);
+}
+
+TEST(RadarPhenomena, WeakPointsComeAndGoOnlyWithFluctuation) {
+  // A radar at rest sees the same cloud every frame without fluctuation, and a changing one with it.
+  auto still = [](Scenario& s) {
+    s.motion.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 3.0}};
+    s.motion.vibration = {};
+    s.radar.phenomena.false_alarms = false;
+  };
+  auto still_steady = [](Scenario& s) {
+    s.motion.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 3.0}};
+    s.motion.vibration = {};
+    s.radar.phenomena.false_alarms = false;
+    s.radar.phenomena.fluctuation = false;
+  };
+  // Persistence: the fraction of a frame's points found again (within 30 cm: angle bins are ~12 cm wide at 4 m) in the
+  // next frame.
+  auto persistence = [](const SimRun& r) {
+    std::size_t kept = 0, total = 0;
+    const auto& scans = r.result.dataset.radar;
+    for (std::size_t k = 1; k < scans.size(); ++k) {
+      for (const auto& d : scans[k - 1].detections) {
+        ++total;
+        for (const auto& e : scans[k].detections) {
+          if ((e.p_radar - d.p_radar).norm() < 0.3) {
+            ++kept;
+            break;
+          }
+        }
+      }
+    }
+    return static_cast<double>(kept) / static_cast<double>(total);
+  };
+  const double steady = persistence(simulate_head("default_fast", 3.0, still_steady));
+  const double fluctuating = persistence(simulate_head("default_fast", 3.0, still));
+  std::printf("persistence: steady %.3f, fluctuating %.3f\n", steady, fluctuating);
+  // Receiver noise alone still flips points at the threshold now and then.
+  EXPECT_GT(steady, 0.7);
+  EXPECT_LT(fluctuating, steady - 0.1);
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Determinism, SameSeedSameBytesAtAnyThreadCountOtherSeedOtherBytes) {
+  Scenario s = load_scenario(kScenarios + "default_fast.yaml");
+  s.duration_s = 5.0;
+  const fs::path base = fs::path(MRIO_BINARY_DIR) / "test_determinism";
+  fs::remove_all(base);
+  write_dataset((base / "a").string(), simulate(s, 1).dataset);
+  write_dataset((base / "b").string(), simulate(s, 2).dataset);
+  write_dataset((base / "c").string(), simulate(s, 2, s.seed + 1).dataset);
+  for (const char* f : {"dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum"}) {
+    EXPECT_EQ(read_all(base / "a" / f), read_all(base / "b" / f)) << f;
+  }
+  EXPECT_NE(read_all(base / "a" / "radar.csv"), read_all(base / "c" / "radar.csv"));
+  EXPECT_NE(read_all(base / "a" / "imu.csv"), read_all(base / "c" / "imu.csv"));
+}
+
+TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
+  const Scenario s = load_scenario(kScenarios + "t3_lab_s_curves.yaml");
+  const fs::path f = fs::path(MRIO_BINARY_DIR) / "test_resolved.yaml";
+  std::ofstream(f) << resolved_yaml(s);
+  const Scenario back = load_scenario(f.string());
+  EXPECT_EQ(resolved_yaml(back), resolved_yaml(s));
+  EXPECT_EQ(back.motion.segments.size(), s.motion.segments.size());
+}
+
+struct BadScenario {
+  const char* name;
+  const char* text;
+  const char* expected;
+};
+
+class ScenarioErrors : public ::testing::TestWithParam<BadScenario> {};
+
+TEST_P(ScenarioErrors, NameFileLineAndKey) {
+  const fs::path dir = fs::path(MRIO_SOURCE_DIR) / "scenarios";  // so the relative paths below resolve
+  const fs::path f = fs::path(MRIO_BINARY_DIR) / (std::string("bad_scenario_") + GetParam().name + ".yaml");
+  std::string text = GetParam().text;
+  for (std::string::size_type at; (at = text.find("@S")) != std::string::npos;) text.replace(at, 2, dir.string());
+  std::ofstream(f) << text;
+  try {
+    load_scenario(f.string());
+    FAIL() << "accepted " << GetParam().name;
+  } catch (const Error& e) {
+    const std::string want = f.string() + GetParam().expected;
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what() << "\nwanted: " << want;
+  }
+}
+
+#define HEAD                                                                    \
+  "name: bad\nscene: @S/../scenes/mocap_lab.yaml\n"                             \
+  "radar_config: @S/../hardware/configs/awr1843_milli_rio_20fps.cfg\n"          \
+  "rig: {T_body_radar: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}, " \
+  "T_body_imu: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}}\n"
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ScenarioErrors,
+    ::testing::Values(
+        BadScenario{"no_trajectory", HEAD, ":1: 'trajectory': missing required key"},
+        BadScenario{"segment_type", HEAD "trajectory: {start: [1, 1], segments: [{type: hop}]}\n",
+                    ":5: 'trajectory.segments[0].type': unknown segment type 'hop'"},
+        BadScenario{"arc_radius",
+                    HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: arc, radius: -1, angle_deg: 90}\n",
+                    ":8: 'trajectory.segments[0].radius': must be > 0"},
+        BadScenario{"unknown_key",
+                    HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nrader: {}\n",
+                    ":6: 'rader': unknown key"},
+        BadScenario{
+            "phenomena",
+            HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nphenomena: {multipath: maybe}\n",
+            ":6: 'phenomena.multipath': expected true or false"},
+        BadScenario{"max_points",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {max_points: 900}\n",
+                    ":6: 'radar.max_points': must be in 1..500"},
+        BadScenario{"missing_scene",
+                    "name: bad\nscene: nowhere.yaml\nradar_config: @S/../hardware/configs/awr1843_milli_rio_20fps.cfg\n"
+                    "rig: {T_body_radar: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}, "
+                    "T_body_imu: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}}\n"
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\n",
+                    ": referenced file"},
+        BadScenario{"quaternion",
+                    "name: bad\nscene: @S/../scenes/mocap_lab.yaml\n"
+                    "radar_config: @S/../hardware/configs/awr1843_milli_rio_20fps.cfg\n"
+                    "rig:\n  T_body_radar: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 2]}\n"
+                    "  T_body_imu: {translation: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}\n"
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\n",
+                    ":5: 'rig.T_body_radar.rotation_xyzw': quaternion norm 2 is not 1"}),
+    [](const ::testing::TestParamInfo<BadScenario>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace mrio::sim

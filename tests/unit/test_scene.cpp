@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "estimator/error.hpp"
+#include "sim/raycaster.hpp"
+#include "sim/scene.hpp"
+
+namespace mrio::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScenes = std::string(MRIO_SOURCE_DIR) + "/scenes/";
+
+TEST(Scene, ShippedScenesLoad) {
+  for (const char* f : {"mocap_lab.yaml", "office_corridor.yaml", "cluttered_office.yaml"}) {
+    const Scene s = load_scene(kScenes + f);
+    EXPECT_GT(s.triangles.size(), 100u) << f;
+    EXPECT_EQ(s.triangles.size(), s.triangle_object.size());
+    EXPECT_GT(s.scatterers.size(), 50u) << f;
+    EXPECT_FALSE(s.objects.empty());
+  }
+  const Scene lab = load_scene(kScenes + "mocap_lab.yaml");
+  EXPECT_NEAR(lab.bounds_max.x() - lab.bounds_min.x(), 8.0 + 2.0, 1e-5);  // room plus the floor's 1 m margin
+}
+
+TEST(Scene, ScattererPlacementIsSeeded) {
+  const Scene a = load_scene(kScenes + "mocap_lab.yaml"), b = load_scene(kScenes + "mocap_lab.yaml");
+  ASSERT_EQ(a.scatterers.size(), b.scatterers.size());
+  for (std::size_t i = 0; i < a.scatterers.size(); ++i) EXPECT_EQ(a.scatterers[i].p_world, b.scatterers[i].p_world);
+}
+
+TEST(RayCaster, HitsTheNearestSurfaceWithItsId) {
+  // GIVEN the lab, a ray from the room centre heading +x
+  const Scene s = load_scene(kScenes + "mocap_lab.yaml");
+  const RayCaster caster(s);
+  const RayHit h = caster.cast(Eigen::Vector3f(4.0f, 3.0f, 2.5f), Eigen::Vector3f(1, 0, 0), 50.0f);
+  // THEN it meets the east wall 4 m away, head on, normal facing back
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.distance, 4.0f, 1e-4f);
+  EXPECT_EQ(s.objects[h.object].name, "wall_east");
+  EXPECT_NEAR(h.normal.x(), -1.0f, 1e-5f);
+  // AND a ray straight down meets the floor
+  const RayHit f = caster.cast(Eigen::Vector3f(4.0f, 3.0f, 0.5f), Eigen::Vector3f(0, 0, -1), 50.0f);
+  ASSERT_TRUE(f.hit);
+  EXPECT_EQ(s.objects[f.object].name, "floor");
+  EXPECT_NEAR(f.distance, 0.5f, 1e-5f);
+  EXPECT_FALSE(caster.cast(Eigen::Vector3f(4.0f, 3.0f, 2.5f), Eigen::Vector3f(1, 0, 0), 3.0f).hit);
+}
+
+struct BadScene {
+  const char* name;
+  const char* text;
+  const char* expected;
+};
+
+class SceneErrors : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneErrors, NameFileLineAndKey) {
+  const fs::path dir = fs::path(MRIO_BINARY_DIR) / "test_scene";
+  fs::create_directories(dir);
+  const fs::path f = dir / (std::string(GetParam().name) + ".yaml");
+  std::ofstream(f) << GetParam().text;
+  try {
+    load_scene(f.string());
+    FAIL() << "accepted " << GetParam().name;
+  } catch (const Error& e) {
+    const std::string want = f.string() + GetParam().expected;
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what() << "\nwanted: " << want;
+  }
+}
+
+#define MATS "name: t\nmaterials:\n  m: {reflectivity: 0.1, specular: 0.2}\n"
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SceneErrors,
+    ::testing::Values(
+        BadScene{"syntax", "name: [x\n", ":2: YAML syntax error"},
+        BadScene{"type", MATS "objects:\n  - {type: sphere, material: m}\n",
+                 ":5: 'objects[0].type': unknown object type 'sphere'"},
+        BadScene{"material", MATS "objects:\n  - {type: wall, from: [0,0], to: [1,0], height: 2, material: gold}\n",
+                 ":5: 'objects[0].material': unknown material 'gold'"},
+        BadScene{"missing", MATS "objects:\n  - {type: box, center: [0,0,0], material: m}\n",
+                 ":5: 'objects[0].size': missing required key"},
+        BadScene{"vector", MATS "objects:\n  - {type: box, center: [0,0], size: [1,1,1], material: m}\n",
+                 ":5: 'objects[0].center': expected a sequence of 3 numbers"},
+        BadScene{"negative", MATS "objects:\n  - {type: box, center: [0,0,0], size: [1,-1,1], material: m}\n",
+                 ":5: 'objects[0].size': sizes must be > 0"},
+        BadScene{"specular", "name: t\nmaterials:\n  m: {reflectivity: 0.1, specular: 1.5}\nobjects: []\n",
+                 ":3: 'materials.m.specular': must be in [0, 1]"},
+        BadScene{"obj", MATS "objects:\n  - {type: mesh, file: nope.obj, material: m}\n",
+                 ":5: 'objects[0].file': cannot load OBJ"},
+        BadScene{"unknown_key",
+                 MATS "objects:\n  - {type: wall, from: [0,0], to: [1,0], height: 2, material: m, colour: red}\n",
+                 ":5: 'objects[0].colour': unknown key"},
+        BadScene{"empty", MATS "objects: []\n", ": scene has no geometry"}),
+    [](const ::testing::TestParamInfo<BadScene>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace mrio::sim
