@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <unordered_map>
 
 #include "estimator/error.hpp"
 #include "sim/rng.hpp"
@@ -30,9 +29,28 @@ struct Hit {
 struct Cell {
   int range_bin = 0, doppler_bin = 0;
   cf x[kAnt] = {};
-  float signal_power = 0.0f;  // mean over antennas, without noise
-  float power = 0.0f;         // with noise
-  std::vector<int> hits;
+  float signal_power = 0.0f;  // detection value: antenna mean of 10 log10 |x|^2 [dB]
+  float power = 0.0f;         // antenna mean of |x|^2, noise included
+  int first_hit = -1;         // head of this cell's list of contributions (HitLink)
+};
+
+// A hit's membership in one cell (a hit split between two range bins belongs to two).
+struct HitLink {
+  int hit;
+  int next;
+};
+
+struct Workspace {
+  std::vector<Hit> hits;
+  std::vector<Cell> cells;
+  std::vector<HitLink> links;
+  std::vector<int> cell_index;
+  std::vector<Eigen::Vector3f> dirs_world;
+  std::vector<RayHit> rays;
+  std::vector<Eigen::Vector3f> bounce_origin, bounce_dir;
+  std::vector<float> bounce_max, bounce_reflect;
+  std::vector<int> bounce_ray;
+  std::vector<RayHit> bounce_hits;
 };
 
 // Normalised |array factor| of the 8-element azimuth array at spatial-frequency offset dw.
@@ -75,12 +93,17 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
       ray_gain_.push_back(static_cast<float>(std::pow(10.0, -0.6 * q) * d_az * d_el * std::cos(e)));
     }
   }
-  Rng rng(derive_seed(seed_, 201));
-  for (auto& pe : phase_error_) {
-    const double ph = rng.normal(config_.array_phase_error_deg * kPi / 180);
-    pe[0] = static_cast<float>(std::cos(ph));
-    pe[1] = static_cast<float>(std::sin(ph));
+  for (const Material& m : scene_.materials) {
+    const double r = std::max(m.roughness_deg, 0.5) * kPi / 180;
+    max_backscatter_ = std::max(max_backscatter_, (1.0 - m.specular) * m.reflectivity + m.specular / (2 * r * r));
   }
+  // Twiddles of the zero-padded azimuth DFT: bin k looks at spatial frequency w_k = 2k/64 (wrapped to [-1, 1)).
+  for (int k = 0; k < kAngleFft; ++k) {
+    const double w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0 / kAngleFft;
+    for (int n = 0; n < kAz; ++n) twiddle_[k][n] = std::polar(1.0f, static_cast<float>(-kPi * w * n));
+  }
+  Rng rng(derive_seed(seed_, 201));
+  for (auto& c : calibration_) c = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
 }
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
@@ -103,29 +126,36 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   out.scan.frame = frame;
   out.rays = static_cast<int>(directions_.size());
 
-  std::vector<Hit> hits;
-  hits.reserve(directions_.size() * 2);
-  std::vector<Cell> cells;
-  cells.reserve(1024);
-  std::unordered_map<int, int> cell_index;
+  // Per-thread scratch reused across frames: no allocation (and no page faults) in the steady state.
+  thread_local Workspace ws;
+  std::vector<Hit>& hits = ws.hits;
+  std::vector<Cell>& cells = ws.cells;
+  std::vector<HitLink>& links = ws.links;
+  std::vector<int>& cell_index = ws.cell_index;  // dense range x Doppler index of cells with energy (-1: none)
+  hits.clear();
+  cells.clear();
+  links.clear();
+  cell_index.assign(static_cast<std::size_t>(n_range) * static_cast<std::size_t>(n_dop), -1);
   auto key = [n_dop](int rb, int db) { return rb * n_dop + db; };
   auto cell_at = [&](int rb, int db) -> Cell& {
-    auto [it, inserted] = cell_index.try_emplace(key(rb, db), static_cast<int>(cells.size()));
-    if (inserted) {
+    int& idx = cell_index[static_cast<std::size_t>(key(rb, db))];
+    if (idx < 0) {
+      idx = static_cast<int>(cells.size());
       cells.emplace_back();
       cells.back().range_bin = rb;
       cells.back().doppler_bin = db;
     }
-    return cells[it->second];
+    return cells[static_cast<std::size_t>(idx)];
   };
 
   // Backscatter per unit solid angle of a surface seen at incidence theta (footprint R^2 dOmega / cos theta
   // folded in): Lambertian diffuse plus a Gaussian specular lobe that only returns near normal incidence.
   auto backscatter = [](const Material& m, float cos_i) {
-    const double theta = std::acos(std::clamp(static_cast<double>(cos_i), 0.0, 1.0));
-    const double r = std::max(m.roughness_deg, 0.5) * kPi / 180;
-    return (1.0 - m.specular) * m.reflectivity * cos_i +
-           m.specular * std::exp(-theta * theta / (2 * r * r)) / (2 * r * r);
+    const float theta = std::acos(std::clamp(cos_i, 0.0f, 1.0f));
+    const float r = static_cast<float>(std::max(m.roughness_deg, 0.5) * kPi / 180);
+    const float lobe = 1.0f / (2.0f * r * r);
+    return static_cast<double>((1.0f - static_cast<float>(m.specular)) * static_cast<float>(m.reflectivity) * cos_i +
+                               static_cast<float>(m.specular) * std::exp(-theta * theta * lobe) * lobe);
   };
 
   auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind) {
@@ -140,8 +170,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     h.p_radar = u_radar * static_cast<float>(range);
     const int hi = static_cast<int>(hits.size());
     hits.push_back(h);
-    double phase = std::fmod(4.0 * kPi * range / lambda, 2.0 * kPi);
-    if (ph.fluctuation) phase += rng.uniform(0.0, 2.0 * kPi);
+    // Two-way carrier phase, reduced in double (ranges of metres are thousands of wavelengths).
+    const double cycles = 2.0 * range / lambda;
+    double phase = 2.0 * kPi * (cycles - std::floor(cycles));
+    if (ph.fluctuation) phase += 2.0 * kPi * rng.uniform();
     // Static scatterer seen from the moving radar: v_r = -v . u; quantised and wrapped at +-v_max.
     const double v_rad = -static_cast<double>(v_r.dot(u_radar));
     int db = static_cast<int>(std::lround(v_rad / v_res));
@@ -154,24 +186,32 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const cf step_x = std::polar(1.0f, static_cast<float>(kPi) * h.w_x);
     const cf el_phase = std::polar(1.0f, static_cast<float>(kPi) * u_radar.z());
     cf steer[kAnt];
-    cf p = 1.0f;
+    cf p = base;
     for (int n = 0; n < kAz; ++n, p *= step_x) steer[n] = p;
     for (int n = 0; n < kEl; ++n) steer[kAz + n] = steer[2 + n] * el_phase;
+    for (int n = 0; n < kAnt; ++n) steer[n] *= calibration_[n];
     for (int s = 0; s < 2; ++s) {
       const int rb = rb0 + s;
       const float w = static_cast<float>(std::sqrt(s == 0 ? 1.0 - frac : frac));
       if (rb < 0 || rb >= n_range || w < 1e-3f) continue;
       Cell& c = cell_at(rb, db);
-      const cf a = base * w;
-      for (int n = 0; n < kAnt; ++n) c.x[n] += a * steer[n] * cf(phase_error_[n][0], phase_error_[n][1]);
-      c.hits.push_back(hi);
+      for (int n = 0; n < kAnt; ++n) c.x[n] += w * steer[n];
+      links.push_back({hi, c.first_hit});
+      c.first_hit = static_cast<int>(links.size()) - 1;
     }
   };
 
   // Primary rays.
-  std::vector<Eigen::Vector3f> dirs_world(directions_.size());
+  std::vector<Eigen::Vector3f>& dirs_world = ws.dirs_world;
+  dirs_world.resize(directions_.size());
   for (std::size_t i = 0; i < directions_.size(); ++i) dirs_world[i] = R_wr * directions_[i];
-  std::vector<RayHit> rays(directions_.size());
+  std::vector<RayHit>& rays = ws.rays;
+  rays.resize(directions_.size());
+  ws.bounce_origin.clear();
+  ws.bounce_dir.clear();
+  ws.bounce_max.clear();
+  ws.bounce_reflect.clear();
+  ws.bounce_ray.clear();
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
   for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -181,6 +221,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const float cos_i = -r.normal.dot(dirs_world[i]);
     add(r.distance, directions_[i], ray_gain_[i] * backscatter(m, cos_i), r.object, SourceKind::kDirect);
     if (!ph.multipath || m.specular < config_.multipath_min_specular) continue;
+    // Mirror power reflectance: the specular fraction times the Rayleigh roughness loss
+    // exp(-(4 pi h cos(theta) / lambda)^2) (Beckmann), taken on the way out and back.
+    const double g = 4.0 * kPi * m.roughness_mm * 1e-3 * cos_i / lambda;
+    const double reflect = m.specular * std::exp(-g * g);
+    // Skip bounces that could not reach -30 dB of the noise even off the brightest surface of the scene.
+    if (k_snr * ray_gain_[i] * max_backscatter_ * reflect * reflect / (r.distance * r.distance) < 1e-3) continue;
     // Mirror bounce radar -> P1 -> P2 -> P1 -> radar: the image of P2 appears along the first leg at R1 + R2.
     const Eigen::Vector3f d = dirs_world[i];
     Eigen::Vector3f d2 = d - 2.0f * d.dot(r.normal) * r.normal;
@@ -193,20 +239,31 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const Eigen::Vector3f p1 = origin + r.distance * d + 1e-3f * r.normal;
     const float remaining = static_cast<float>(max_range) - r.distance;
     if (remaining <= 0.1f) continue;
-    ++out.secondary_rays;
-    const RayHit r2 = caster_.cast(p1, d2, remaining);
+    ws.bounce_origin.push_back(p1);
+    ws.bounce_dir.push_back(d2);
+    ws.bounce_max.push_back(remaining);
+    ws.bounce_ray.push_back(static_cast<int>(i));
+    ws.bounce_reflect.push_back(static_cast<float>(reflect));
+  }
+  // The bounces, cast as one stream.
+  const int n_bounce = static_cast<int>(ws.bounce_ray.size());
+  out.secondary_rays = n_bounce;
+  ws.bounce_hits.resize(static_cast<std::size_t>(n_bounce));
+  caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce, ws.bounce_hits.data());
+  for (int b = 0; b < n_bounce; ++b) {
+    const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
     if (!r2.hit) continue;
+    const std::size_t i = static_cast<std::size_t>(ws.bounce_ray[static_cast<std::size_t>(b)]);
+    const Eigen::Vector3f& p1 = ws.bounce_origin[static_cast<std::size_t>(b)];
+    const Eigen::Vector3f& d2 = ws.bounce_dir[static_cast<std::size_t>(b)];
+    const double reflect = ws.bounce_reflect[static_cast<std::size_t>(b)];
     // A bounce that comes straight back passes the radar itself: its platform shadows it.
     const float along = (origin - p1).dot(d2);
     if (along > 0.0f && along < r2.distance && (p1 + along * d2 - origin).norm() < config_.platform_radius_m) continue;
     const Material& m2 = scene_.materials[scene_.objects[r2.object].material];
     const float cos2 = -r2.normal.dot(d2);
-    // Mirror power reflectance: the specular fraction times the Rayleigh roughness loss
-    // exp(-(4 pi h cos(theta) / lambda)^2) (Beckmann), taken on the way out and back.
-    const double g = 4.0 * kPi * m.roughness_mm * 1e-3 * cos_i / lambda;
-    const double reflect = m.specular * std::exp(-g * g);
-    add(r.distance + r2.distance, directions_[i], ray_gain_[i] * backscatter(m2, cos2) * reflect * reflect, r2.object,
-        SourceKind::kMultipath);
+    add(rays[i].distance + r2.distance, directions_[i], ray_gain_[i] * backscatter(m2, cos2) * reflect * reflect,
+        r2.object, SourceKind::kMultipath);
   }
 
   // Point scatterers (edges, screws, fixtures): visible ones return by the point-target radar equation.
@@ -247,8 +304,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   // An empty cell holds noise only: E[10 log10 of a unit exponential] = -10 gamma / ln 10 = -2.507 dB.
   constexpr float kNoiseDb = -2.5068f;
   auto detection_db = [&](int rb, int db) -> float {
-    auto it = cell_index.find(key(rb, ((db % n_dop) + n_dop) % n_dop));
-    return it == cell_index.end() ? kNoiseDb : cells[it->second].signal_power;
+    if (rb < 0 || rb >= n_range) return kNoiseDb;
+    const int idx = cell_index[static_cast<std::size_t>(key(rb, ((db % n_dop) + n_dop) % n_dop))];
+    return idx < 0 ? kNoiseDb : cells[static_cast<std::size_t>(idx)].signal_power;
   };
 
   const double thr_r = cfg_.cfar_range.present ? cfg_.cfar_range.threshold_db : 15.0;
@@ -303,13 +361,13 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     if (range < cfg_.cfar_range_min_m || range > max_range) continue;
     if (doppler < cfg_.cfar_vel_min_mps || doppler > cfg_.cfar_vel_max_mps) continue;
     // Azimuth: 64-point zero-padded FFT over the 8 azimuth antennas; one or two peaks.
-    float mag[kAngleFft];
+    float mag[kAngleFft];  // squared magnitudes
+    cf tapered[kAz];
+    for (int n = 0; n < kAz; ++n) tapered[n] = taper[n] * c.x[n];
     for (int k = 0; k < kAngleFft; ++k) {
-      const float w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0f / kAngleFft;
-      const cf step = std::polar(1.0f, -static_cast<float>(kPi) * w);
-      cf acc = 0.0f, e = 1.0f;
-      for (int n = 0; n < kAz; ++n, e *= step) acc += taper[n] * c.x[n] * e;
-      mag[k] = std::abs(acc);
+      cf acc = 0.0f;
+      for (int n = 0; n < kAz; ++n) acc += tapered[n] * twiddle_[k][n];
+      mag[k] = std::norm(acc);
     }
     int peaks[2] = {-1, -1};
     for (int k = 0; k < kAngleFft; ++k) {
@@ -323,7 +381,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       }
     }
     const int n_peaks =
-        (cfg_.multi_obj_beamforming && peaks[1] >= 0 && mag[peaks[1]] > cfg_.multi_obj_threshold * mag[peaks[0]]) ? 2
+        (cfg_.multi_obj_beamforming && peaks[1] >= 0 && mag[peaks[1]] > cfg_.multi_obj_threshold * cfg_.multi_obj_threshold * mag[peaks[0]]) ? 2
                                                                                                                   : 1;
     for (int pi = 0; pi < n_peaks; ++pi) {
       const int k = peaks[pi];
@@ -349,7 +407,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       // Truth: the contributor that dominates this angle peak; outside its main lobe it is a sidelobe ghost.
       int best = -1;
       float best_resp = -1.0f, best_dw = 0.0f;
-      for (int hi : c.hits) {
+      for (int l = c.first_hit; l >= 0; l = links[static_cast<std::size_t>(l)].next) {
+        const int hi = links[static_cast<std::size_t>(l)].hit;
         const float dw = wrap_w(w - hits[hi].w_x);
         const float resp = hits[hi].amp * array_factor(dw);
         if (resp > best_resp) best_resp = resp, best = hi, best_dw = dw;

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <complex>
 #include <cstdint>
 #include <vector>
 
@@ -31,8 +32,8 @@ struct RadarPhenomena {
 
 /// Simulator parameters beyond the .cfg.
 struct RadarSimConfig {
-  double ray_step_az_deg = 0.5;          ///< ray spacing in azimuth [deg]
-  double ray_step_el_deg = 1.0;          ///< ray spacing in elevation [deg]
+  double ray_step_az_deg = 0.7;  ///< ray spacing in azimuth [deg] (statistics hold down to ~1 deg)
+  double ray_step_el_deg = 1.4;  ///< ray spacing in elevation [deg]
   double fov_az_deg = 120.0;             ///< full azimuth span of the rays (cut further by aoaFovCfg) [deg]
   double fov_el_deg = 40.0;              ///< full elevation span of the rays [deg]
   double beamwidth_az_deg = 100.0;       ///< one-way -3 dB full beamwidth in azimuth [deg]
@@ -80,7 +81,9 @@ class RadarSimulator {
   std::uint64_t seed_;
   std::vector<Eigen::Vector3f> directions_;  // unit rays in the radar frame
   std::vector<float> ray_gain_;              // two-way antenna gain x solid angle of each ray (linear)
-  float phase_error_[12][2];                 // static per-antenna calibration error (cos, sin)
+  std::complex<float> calibration_[12];      // static per-antenna residual calibration phase
+  std::complex<float> twiddle_[64][8];       // azimuth DFT twiddles
+  double max_backscatter_ = 0.0;             // brightest backscatter of any scene material (bounds multipath)
 };
 
 }  // namespace mrio::sim

@@ -27,6 +27,10 @@ class RayCaster {
   /// Casts one ray from origin along the unit direction, up to max_distance.
   RayHit cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
 
+  /// Casts n independent rays (origins, unit directions, max distances) as one Embree stream.
+  void cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances, int n,
+                 RayHit* hits) const;
+
   /// Casts n rays sharing an origin (directions unit length); writes n hits.
   void cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,
                 RayHit* hits) const;

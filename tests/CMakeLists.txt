@@ -33,3 +33,10 @@ add_test(NAME cli.eval COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli
 add_test(NAME cli.evo_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/evo_reference.py
                                         $<TARGET_FILE:mrio> ${CMAKE_CURRENT_BINARY_DIR}/evo_work)
 set_tests_properties(cli.eval cli.evo_reference PROPERTIES LABELS "unit;cli")
+
+# Benchmarks (Google Benchmark): speed is measured here, never asserted in tests.
+if(MRIO_BUILD_BENCHMARKS)
+  add_executable(bench_sim bench/bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE sim benchmark::benchmark mrio_warnings)
+  target_compile_definitions(bench_sim PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

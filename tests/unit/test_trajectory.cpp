@@ -44,15 +44,15 @@ TEST(Trajectory, InterpolationHitsKnotsExactlyAndRefusesOutside) {
 }
 
 TEST(Trajectory, PathLength) {
-  Trajectory traj({pose(0, {0, 0, 0}, {}), pose(1, {3, 4, 0}, {}), pose(2, {3, 4, 2}, {})});
+  Trajectory traj({pose(0, {0, 0, 0}, Eigen::Vector3d::Zero()), pose(1, {3, 4, 0}, Eigen::Vector3d::Zero()), pose(2, {3, 4, 2}, Eigen::Vector3d::Zero())});
   EXPECT_DOUBLE_EQ(traj.path_length(), 7.0);
 }
 
 TEST(Trajectory, RejectsTimeNotIncreasing) {
   Trajectory traj;
-  traj.push_back(pose(5, {}, {}));
-  EXPECT_THROW(traj.push_back(pose(5, {}, {})), Error);
-  EXPECT_THROW(traj.push_back(pose(4, {}, {})), Error);
+  traj.push_back(pose(5, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
+  EXPECT_THROW(traj.push_back(pose(5, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())), Error);
+  EXPECT_THROW(traj.push_back(pose(4, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())), Error);
 }
 
 TEST(Tum, RoundTripsExactly) {

@@ -1,0 +1,87 @@
+// Simulator speed on one core: radar frames per second in the lab scene, and what bounds it.
+//   build/bin/bench_sim [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "estimator/radar_config.hpp"
+#include "sim/raycaster.hpp"
+#include "sim/radar_sim.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scene.hpp"
+
+namespace {
+
+using namespace mrio;
+using namespace mrio::sim;
+
+struct Lab {
+  Scenario scenario = load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  Scene scene = load_scene(scenario.scene_file);
+  RadarConfig cfg = read_radar_cfg(scenario.radar_config_file);
+  RayCaster caster{scene};
+  MotionTrajectory motion{scenario.motion};
+};
+
+Lab& lab() {
+  static Lab l;
+  return l;
+}
+
+void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
+  Lab& l = lab();
+  const RadarSimulator radar(l.scene, l.caster, l.cfg, rc, 1);
+  const double period = 0.05;
+  const int n = static_cast<int>(l.motion.duration_s() / period);
+  std::int64_t k = 0, points = 0, secondary = 0;
+  for (auto _ : state) {
+    const int i = static_cast<int>(k % n);
+    const MotionState st = l.motion.state(i * period);
+    const Eigen::Isometry3d T_wr = st.T_world_body * l.scenario.rig.T_body_radar;
+    const Eigen::Vector3d v = T_wr.linear().transpose() * st.v_world;
+    const RadarFrame f = radar.simulate(0, static_cast<std::uint64_t>(i + 1), T_wr, v, static_cast<std::uint64_t>(k));
+    points += static_cast<std::int64_t>(f.scan.detections.size());
+    secondary += f.secondary_rays;
+    benchmark::DoNotOptimize(f);
+    ++k;
+  }
+  state.SetItemsProcessed(k);
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+  state.counters["realtime_x"] = benchmark::Counter(static_cast<double>(k) * period, benchmark::Counter::kIsRate);
+  state.counters["rays_per_frame"] = radar.rays_per_frame();
+  state.counters["points_per_frame"] = static_cast<double>(points) / static_cast<double>(k);
+  state.counters["secondary_rays_per_frame"] = static_cast<double>(secondary) / static_cast<double>(k);
+}
+
+void BM_RadarFrame_Lab(benchmark::State& state) { run_frames(state, lab().scenario.radar); }
+BENCHMARK(BM_RadarFrame_Lab)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_RadarFrame_Lab_NoMultipath(benchmark::State& state) {
+  RadarSimConfig rc = lab().scenario.radar;
+  rc.phenomena.multipath = false;
+  run_frames(state, rc);
+}
+BENCHMARK(BM_RadarFrame_Lab_NoMultipath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Raw Embree throughput on this machine: one fan of primary rays of the default radar setup.
+void BM_EmbreeFan_Lab(benchmark::State& state) {
+  Lab& l = lab();
+  std::vector<Eigen::Vector3f> dirs;
+  for (double el = -19.5; el < 20; el += 1.0)
+    for (double az = -59.75; az < 60; az += 0.5)
+      dirs.emplace_back(std::cos(el * M_PI / 180) * std::cos(az * M_PI / 180),
+                        std::cos(el * M_PI / 180) * std::sin(az * M_PI / 180), std::sin(el * M_PI / 180));
+  std::vector<RayHit> hits(dirs.size());
+  std::int64_t rays = 0;
+  for (auto _ : state) {
+    l.caster.cast_fan(Eigen::Vector3f(2.0f, 2.0f, 0.7f), dirs.data(), static_cast<int>(dirs.size()), 25.0f, hits.data());
+    benchmark::DoNotOptimize(hits.data());
+    rays += static_cast<std::int64_t>(dirs.size());
+  }
+  state.counters["Mrays_per_s"] = benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EmbreeFan_Lab)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
