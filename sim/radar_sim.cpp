@@ -103,7 +103,8 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
     for (int n = 0; n < kAz; ++n) twiddle_[k][n] = std::polar(1.0f, static_cast<float>(-kPi * w * n));
   }
   Rng rng(derive_seed(seed_, 201));
-  for (auto& c : calibration_) c = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
+  for (auto& c : calibration_)
+    c = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
 }
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
@@ -249,7 +250,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
   out.secondary_rays = n_bounce;
   ws.bounce_hits.resize(static_cast<std::size_t>(n_bounce));
-  caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce, ws.bounce_hits.data());
+  caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce,
+                    ws.bounce_hits.data());
   for (int b = 0; b < n_bounce; ++b) {
     const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
     if (!r2.hit) continue;
@@ -380,9 +382,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         peaks[1] = k;
       }
     }
-    const int n_peaks =
-        (cfg_.multi_obj_beamforming && peaks[1] >= 0 && mag[peaks[1]] > cfg_.multi_obj_threshold * cfg_.multi_obj_threshold * mag[peaks[0]]) ? 2
-                                                                                                                  : 1;
+    const int n_peaks = (cfg_.multi_obj_beamforming && peaks[1] >= 0 &&
+                         mag[peaks[1]] > cfg_.multi_obj_threshold * cfg_.multi_obj_threshold * mag[peaks[0]])
+                            ? 2
+                            : 1;
     for (int pi = 0; pi < n_peaks; ++pi) {
       const int k = peaks[pi];
       const float w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0f / kAngleFft;

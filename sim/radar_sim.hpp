@@ -32,8 +32,8 @@ struct RadarPhenomena {
 
 /// Simulator parameters beyond the .cfg.
 struct RadarSimConfig {
-  double ray_step_az_deg = 0.7;  ///< ray spacing in azimuth [deg] (statistics hold down to ~1 deg)
-  double ray_step_el_deg = 1.4;  ///< ray spacing in elevation [deg]
+  double ray_step_az_deg = 0.7;          ///< ray spacing in azimuth [deg] (statistics hold down to ~1 deg)
+  double ray_step_el_deg = 1.4;          ///< ray spacing in elevation [deg]
   double fov_az_deg = 120.0;             ///< full azimuth span of the rays (cut further by aoaFovCfg) [deg]
   double fov_el_deg = 40.0;              ///< full elevation span of the rays [deg]
   double beamwidth_az_deg = 100.0;       ///< one-way -3 dB full beamwidth in azimuth [deg]

@@ -90,8 +90,8 @@ RayHit RayCaster::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   return to_hit(rh, direction, impl_->triangle_object);
 }
 
-void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
-                          const float* max_distances, int n, RayHit* hits) const {
+void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
+                          int n, RayHit* hits) const {
   thread_local std::vector<RTCRayHit> batch;
   batch.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) fill_ray(batch[static_cast<std::size_t>(i)], origins[i], directions[i], max_distances[i]);
@@ -99,7 +99,8 @@ void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f*
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   if (n > 0) rtcIntersect1M(impl_->scene, &ctx, batch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-  for (int i = 0; i < n; ++i) hits[i] = to_hit(batch[static_cast<std::size_t>(i)], directions[i], impl_->triangle_object);
+  for (int i = 0; i < n; ++i)
+    hits[i] = to_hit(batch[static_cast<std::size_t>(i)], directions[i], impl_->triangle_object);
 }
 
 void RayCaster::cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,

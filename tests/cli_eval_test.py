@@ -8,7 +8,7 @@ import os
 import subprocess
 import sys
 
-MRIO, SRC, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
+MRIO, SRC, WORK = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
 os.makedirs(WORK, exist_ok=True)
 failures = []
 checks = 0
@@ -83,6 +83,26 @@ check(rc == 1 and "no estimate pose within" in err, "no association is a clear e
 # mrio check on a folder that is not a dataset.
 rc, out, err = run("check", os.path.join(WORK, "nope"))
 check(rc == 1 and "not a dataset folder" in err, "check on a missing folder fails clearly")
+
+# mrio simulate: files written, resolved scenario reads back, errors name file and line.
+scn = os.path.join(SRC, "scenarios", "default_fast.yaml")
+short = write("short.yaml", open(scn).read().replace("../scenes/", os.path.join(SRC, "scenes") + "/")
+              .replace("../hardware/", os.path.join(SRC, "hardware") + "/") + "duration: 2.0\n")
+out_dir = os.path.join(WORK, "sim")
+rc, out, err = run("simulate", short, "--out", out_dir, "--threads", "2")
+check(rc == 0 and "points per frame" in out, "simulate runs and reports (%s)" % err.strip())
+for f in ("dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum", "scenario.yaml", "topview.png"):
+    check(os.path.exists(os.path.join(out_dir, f)), "simulate writes " + f)
+rc, out, err = run("check", out_dir)
+check(rc == 0 and "41 frames" in out, "the simulated dataset validates (%s)" % out.strip().splitlines()[:3])
+rc2, _, err2 = run("simulate", os.path.join(out_dir, "scenario.yaml"), "--out", os.path.join(WORK, "sim2"), "--no-png")
+check(rc2 == 0, "the resolved scenario.yaml simulates again (%s)" % err2.strip())
+check(open(os.path.join(out_dir, "radar.csv")).read() == open(os.path.join(WORK, "sim2", "radar.csv")).read(),
+      "the resolved scenario reproduces the same radar bytes")
+bad = write("bad_scn.yaml", "name: x\nscene: nowhere.yaml\nradar_config: x.cfg\nrig: {}\ntrajectory: {start: [0, 0], segments: [{type: jump}]}\n")
+rc, out, err = run("simulate", bad, "--out", os.path.join(WORK, "bad"))
+check(rc == 1 and (bad + ":5: 'trajectory.segments[0].type': unknown segment type 'jump'") in err, "bad scenario names file:line (%s)" % err.strip())
+check((bad + ":4: 'rig.T_body_radar': missing required key") in err, "every bad key is reported at once")
 
 print("%d passed, %d failed" % (checks - len(failures), len(failures)))
 sys.exit(1 if failures else 0)

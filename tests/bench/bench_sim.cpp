@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "estimator/radar_config.hpp"
-#include "sim/raycaster.hpp"
 #include "sim/radar_sim.hpp"
+#include "sim/raycaster.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scene.hpp"
 
@@ -53,7 +53,9 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   state.counters["secondary_rays_per_frame"] = static_cast<double>(secondary) / static_cast<double>(k);
 }
 
-void BM_RadarFrame_Lab(benchmark::State& state) { run_frames(state, lab().scenario.radar); }
+void BM_RadarFrame_Lab(benchmark::State& state) {
+  run_frames(state, lab().scenario.radar);
+}
 BENCHMARK(BM_RadarFrame_Lab)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_RadarFrame_Lab_NoMultipath(benchmark::State& state) {
@@ -74,7 +76,8 @@ void BM_EmbreeFan_Lab(benchmark::State& state) {
   std::vector<RayHit> hits(dirs.size());
   std::int64_t rays = 0;
   for (auto _ : state) {
-    l.caster.cast_fan(Eigen::Vector3f(2.0f, 2.0f, 0.7f), dirs.data(), static_cast<int>(dirs.size()), 25.0f, hits.data());
+    l.caster.cast_fan(Eigen::Vector3f(2.0f, 2.0f, 0.7f), dirs.data(), static_cast<int>(dirs.size()), 25.0f,
+                      hits.data());
     benchmark::DoNotOptimize(hits.data());
     rays += static_cast<std::int64_t>(dirs.size());
   }
