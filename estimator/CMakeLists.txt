@@ -10,7 +10,18 @@ add_library(estimator STATIC
   evaluation.cpp
   dataset.cpp
   radar_config.cpp
+  hungarian.cpp
+  association.cpp
+  ukf.cpp
+  motion_model.cpp
+  scan_matcher.cpp
+  pipeline.cpp
+  runner.cpp
   detail/yaml_reader.cpp
 )
 target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mrio_warnings)
+target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${PCL_LIBRARIES} mrio_warnings)
+target_include_directories(estimator SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS})
+# PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen; the warning is theirs, not ours.
+set_source_files_properties(scan_matcher.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

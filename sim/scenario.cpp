@@ -100,7 +100,7 @@ Scenario load_scenario(const std::string& path) {
   s.file = path;
   y.check_keys(root, "",
                {"name", "description", "scene", "radar_config", "seed", "start_time", "duration", "groundtruth_rate",
-                "rig", "trajectory", "imu", "radar", "phenomena"});
+                "rig", "trajectory", "imu", "radar", "phenomena", "thresholds"});
   s.name = y.get_string(root, "name", "", "", true);
   s.description = y.get_string(root, "description", "", "");
   s.scene_file = resolve(base, y.get_string(root, "scene", "", "", true));
@@ -207,6 +207,15 @@ Scenario load_scenario(const std::string& path) {
     r.phenomena.sidelobes = y.get_bool(n, "sidelobes", "phenomena", true);
     r.phenomena.false_alarms = y.get_bool(n, "false_alarms", "phenomena", true);
     r.phenomena.fluctuation = y.get_bool(n, "fluctuation", "phenomena", true);
+  }
+  if (YAML::Node n = y.child(root, "thresholds", "", false)) {
+    const std::string p = "thresholds";
+    y.check_keys(n, p, {"max_ate_trans_rmse_m", "max_ate_rot_rmse_deg", "min_association_precision"});
+    AccuracyThresholds& t = s.thresholds;
+    t.present = true;
+    t.max_ate_trans_rmse_m = y.get_double(n, "max_ate_trans_rmse_m", p, 0.0, true);
+    t.max_ate_rot_rmse_deg = y.get_double(n, "max_ate_rot_rmse_deg", p, 0.0, true);
+    t.min_association_precision = y.get_double(n, "min_association_precision", p, 0.0, true);
   }
   y.finish();
   // Referenced files are checked last so that their own errors name their own file and line.
@@ -324,6 +333,13 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "false_alarms" << YAML::Value << (r.phenomena.false_alarms ? "true" : "false");
   e << YAML::Key << "fluctuation" << YAML::Value << (r.phenomena.fluctuation ? "true" : "false");
   e << YAML::EndMap;
+  if (s.thresholds.present) {
+    e << YAML::Key << "thresholds" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "max_ate_trans_rmse_m" << YAML::Value << num(s.thresholds.max_ate_trans_rmse_m);
+    e << YAML::Key << "max_ate_rot_rmse_deg" << YAML::Value << num(s.thresholds.max_ate_rot_rmse_deg);
+    e << YAML::Key << "min_association_precision" << YAML::Value << num(s.thresholds.min_association_precision);
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -14,6 +14,14 @@
 
 namespace mrio::sim {
 
+/// Accuracy the main estimator variant must reach on a scenario (the regression suite's thresholds).
+struct AccuracyThresholds {
+  bool present = false;
+  double max_ate_trans_rmse_m = 0.0;       ///< [m], origin-aligned
+  double max_ate_rot_rmse_deg = 0.0;       ///< [deg]
+  double min_association_precision = 0.0;  ///< against simulation truth
+};
+
 /// A fully resolved scenario: every default filled in, every path resolved.
 struct Scenario {
   std::string file;  ///< the YAML it came from
@@ -29,6 +37,7 @@ struct Scenario {
   MotionConfig motion;
   ImuSimConfig imu;
   RadarSimConfig radar;
+  AccuracyThresholds thresholds;
 };
 
 /// Loads a scenario YAML; paths inside are relative to it. Throws Error listing every bad key as

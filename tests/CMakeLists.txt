@@ -7,7 +7,11 @@ function(mrio_test name)
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
-  add_executable(${name} unit/${name}.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.cpp)
+    add_executable(${name} unit/${name}.cpp)
+  else()
+    add_executable(${name} scenario/${name}.cpp)
+  endif()
   target_link_libraries(${name} PRIVATE estimator ${T_LIBS} GTest::gtest_main mrio_warnings)
   target_compile_definitions(${name} PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MRIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -20,10 +24,18 @@ mrio_test(test_trajectory)
 mrio_test(test_dataset)
 mrio_test(test_evaluation)
 mrio_test(test_radar_config)
+mrio_test(test_association)
 mrio_test(test_motion LIBS sim)
 mrio_test(test_imu_sim LIBS sim)
 mrio_test(test_scene LIBS sim)
 mrio_test(test_radar_sim LIBS sim LABEL sim)
+mrio_test(test_ukf)
+mrio_test(test_pipeline LIBS sim)
+# The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
+# and its speed would not fit the budget).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  mrio_test(test_regression LIBS sim LABEL scenario)
+endif()
 
 # The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`
 # against an independent numpy/scipy implementation of evo's APE. Both need Debian's python3 (tools/install-deps).

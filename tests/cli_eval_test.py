@@ -104,5 +104,18 @@ rc, out, err = run("simulate", bad, "--out", os.path.join(WORK, "bad"))
 check(rc == 1 and (bad + ":5: 'trajectory.segments[0].type': unknown segment type 'jump'") in err, "bad scenario names file:line (%s)" % err.strip())
 check((bad + ":4: 'rig.T_body_radar': missing required key") in err, "every bad key is reported at once")
 
+# mrio run on the simulated dataset: every variant's estimate and the metrics the issue names.
+run_dir = os.path.join(WORK, "run")
+rc, out, err = run("run", out_dir, "--out", run_dir)
+check(rc == 0 and "milli-rio" in out and "RMSE cm" in out, "run prints the paper-style table (%s)" % err.strip())
+m = json.load(open(os.path.join(run_dir, "metrics.json"))) if rc == 0 else {"variants": {}}
+for v in ("milli-rio", "icp", "cv", "imu-only", "no-association"):
+    check(os.path.exists(os.path.join(run_dir, v, "estimate.tum")), "run writes %s/estimate.tum" % v)
+    r = m["variants"].get(v, {})
+    check(all(k in r for k in ("ate_trans_m", "ate_rot_deg", "drift_pct", "association", "latency_ms")), "metrics of " + v)
+check(os.path.exists(os.path.join(run_dir, "groundtruth.tum")), "run writes groundtruth.tum")
+rc, out, err = run("run", out_dir, "--out", run_dir, "--variant", "lstm-magic")
+check(rc == 1 and "unknown variant 'lstm-magic'" in err, "an unknown variant is a clear error")
+
 print("%d passed, %d failed" % (checks - len(failures), len(failures)))
 sys.exit(1 if failures else 0)

@@ -3,6 +3,7 @@ add_executable(mrio
   mrio/cmd_eval.cpp
   mrio/cmd_check.cpp
   mrio/cmd_simulate.cpp
+  mrio/cmd_run.cpp
   mrio/report.cpp
 )
 target_link_libraries(mrio PRIVATE estimator sim hardware CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)

@@ -44,7 +44,8 @@ TEST(Trajectory, InterpolationHitsKnotsExactlyAndRefusesOutside) {
 }
 
 TEST(Trajectory, PathLength) {
-  Trajectory traj({pose(0, {0, 0, 0}, Eigen::Vector3d::Zero()), pose(1, {3, 4, 0}, Eigen::Vector3d::Zero()), pose(2, {3, 4, 2}, Eigen::Vector3d::Zero())});
+  Trajectory traj({pose(0, {0, 0, 0}, Eigen::Vector3d::Zero()), pose(1, {3, 4, 0}, Eigen::Vector3d::Zero()),
+                   pose(2, {3, 4, 2}, Eigen::Vector3d::Zero())});
   EXPECT_DOUBLE_EQ(traj.path_length(), 7.0);
 }
 

@@ -12,5 +12,6 @@ using Runner = std::function<int()>;
 Runner register_eval(CLI::App& app);
 Runner register_check(CLI::App& app);
 Runner register_simulate(CLI::App& app);
+Runner register_run(CLI::App& app);
 
 }  // namespace mrio::cli

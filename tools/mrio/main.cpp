@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   runners["eval"] = mrio::cli::register_eval(app);
   runners["check"] = mrio::cli::register_check(app);
   runners["simulate"] = mrio::cli::register_simulate(app);
+  runners["run"] = mrio::cli::register_run(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

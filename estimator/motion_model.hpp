@@ -1,0 +1,47 @@
+#pragma once
+/// Motion models: the transition f of the UKF between two radar frames. The rotation always integrates the
+/// bias-compensated gyro; the models differ in how position (and velocity) move.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimator/types.hpp"
+#include "estimator/ukf.hpp"
+
+namespace mrio {
+
+/// An IMU reading already rotated into the body frame.
+using BodyImu = ImuSample;
+
+/// One transition of a sigma point from t0 to t1, given body-frame IMU samples around that interval.
+class MotionModel {
+ public:
+  virtual ~MotionModel() = default;
+  virtual std::string name() const = 0;
+  virtual NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const = 0;
+};
+
+/// q <- q * prod exp((omega_k - b_g) dt_k) over [t0, t1] (piecewise-constant gyro, samples held forward).
+Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vector3d& b_g,
+                                  const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1);
+
+/// The paper's baseline: p <- p + v dt (v, b_g constant).
+class ConstantVelocityModel : public MotionModel {
+ public:
+  std::string name() const override { return "constant-velocity"; }
+  NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
+};
+
+/// Strapdown: velocity and position from the accelerometer (v += (R f + g) dt); the paper's IMU-only ablation.
+class ImuIntegrationModel : public MotionModel {
+ public:
+  explicit ImuIntegrationModel(double gravity_mps2 = 9.81) : g_(gravity_mps2) {}
+  std::string name() const override { return "imu-integration"; }
+  NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
+
+ private:
+  double g_;
+};
+
+}  // namespace mrio

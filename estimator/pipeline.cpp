@@ -1,0 +1,219 @@
+#include "estimator/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "estimator/error.hpp"
+#include "estimator/geometry.hpp"
+
+namespace mrio {
+
+std::vector<std::string> known_variants() {
+  return {"milli-rio", "icp", "cv", "imu-only", "no-association"};
+}
+
+PipelineConfig variant_config(const std::string& name, const PipelineConfig& base) {
+  PipelineConfig c = base;
+  c.variant = name;
+  if (name == "milli-rio" || name == "cv") {
+    // Until the learned motion model lands, milli-rio runs the constant-velocity model too.
+    c.motion_model = "constant-velocity";
+  } else if (name == "icp") {
+    c.matcher.type = MatcherType::kIcp;
+  } else if (name == "imu-only") {
+    c.use_matcher = false;
+    c.motion_model = "imu-integration";
+  } else if (name == "no-association") {
+    c.use_association = false;
+  } else {
+    std::string list;
+    for (const auto& v : known_variants()) list += (list.empty() ? "" : ", ") + v;
+    throw Error("unknown variant '" + name + "' (known: " + list + ")");
+  }
+  return c;
+}
+
+OdometryPipeline::OdometryPipeline(const PipelineConfig& config) : config_(config), ukf_(config.ukf) {
+  if (config_.motion_model == "constant-velocity") {
+    model_ = std::make_unique<ConstantVelocityModel>();
+  } else if (config_.motion_model == "imu-integration") {
+    model_ = std::make_unique<ImuIntegrationModel>(config_.gravity_mps2);
+  } else {
+    throw Error("unknown motion model '" + config_.motion_model + "' (constant-velocity, imu-integration)");
+  }
+  matcher_ = std::make_unique<ScanMatcher>(config_.matcher);
+}
+
+OdometryPipeline::~OdometryPipeline() = default;
+
+std::vector<Eigen::Vector3d> OdometryPipeline::map_points() const {
+  return matcher_->map_points();
+}
+
+void OdometryPipeline::feed_imu(const ImuSample& s) {
+  if (!s.gyro.allFinite() || !s.accel.allFinite()) {
+    ++stats_.non_finite_imu;
+    return;
+  }
+  if (initialised_ && s.t < last_time_ - config_.reorder_window) {
+    ++stats_.out_of_order_imu;
+    return;
+  }
+  BodyImu b = s;
+  const Eigen::Matrix3d& R_bi = config_.rig.T_body_imu.linear();
+  b.gyro = R_bi * s.gyro;
+  b.accel = R_bi * s.accel;
+  auto it = std::upper_bound(imu_.begin(), imu_.end(), b.t, [](TimeNs t, const BodyImu& x) { return t < x.t; });
+  if (it != imu_.begin() && (it - 1)->t == b.t) return;  // duplicate stamp
+  if (it != imu_.end()) ++stats_.out_of_order_imu;       // late but inside the window: still used
+  if (it == imu_.end() && !imu_.empty() && b.t - imu_.back().t > config_.max_imu_gap) ++stats_.imu_gaps;
+  imu_.insert(it, b);
+}
+
+std::vector<PoseEstimate> OdometryPipeline::feed_radar(const RadarScan& scan) {
+  if ((initialised_ && scan.t <= last_time_) ||
+      (!pending_.empty() && scan.t < pending_.back().t - config_.reorder_window)) {
+    ++stats_.out_of_order_scans;
+    return drain(false);
+  }
+  RadarScan clean;
+  clean.t = scan.t;
+  clean.frame = scan.frame;
+  for (const auto& d : scan.detections) {
+    if (d.p_radar.allFinite() && std::isfinite(d.doppler_mps) && std::isfinite(d.snr_db) && d.p_radar.norm() > 0.0) {
+      clean.detections.push_back(d);
+    } else {
+      ++stats_.non_finite_points;
+    }
+  }
+  auto it =
+      std::upper_bound(pending_.begin(), pending_.end(), clean.t, [](TimeNs t, const RadarScan& s) { return t < s.t; });
+  pending_.insert(it, std::move(clean));
+  return drain(false);
+}
+
+std::vector<PoseEstimate> OdometryPipeline::flush() {
+  return drain(true);
+}
+
+std::vector<PoseEstimate> OdometryPipeline::drain(bool force) {
+  std::vector<PoseEstimate> out;
+  while (!pending_.empty()) {
+    const TimeNs t = pending_.front().t;
+    const bool covered = !imu_.empty() && imu_.back().t >= t;
+    const bool stale = pending_.back().t - t > config_.reorder_window;
+    if (!force && !covered && !stale) break;
+    RadarScan s = std::move(pending_.front());
+    pending_.pop_front();
+    if (initialised_ && s.t <= last_time_) {
+      ++stats_.out_of_order_scans;
+      continue;
+    }
+    out.push_back(process(std::move(s)));
+  }
+  return out;
+}
+
+void OdometryPipeline::initialise(TimeNs t) {
+  // Roll and pitch from the mean specific force of the first samples (at rest it points up), yaw zero.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& s : imu_) {
+    if (s.t > t || n >= config_.static_init_samples) break;
+    f += s.accel;
+    ++n;
+  }
+  NavState x;
+  if (n > 0 && f.norm() > 1e-6) {
+    const Eigen::Vector3d up_body = f.normalized();
+    x.q_world_body = Eigen::Quaterniond::FromTwoVectors(up_body, Eigen::Vector3d::UnitZ());
+  }
+  const FilterNoiseConfig& nc = config_.noise;
+  StateVec sig;
+  sig << Eigen::Vector3d::Constant(nc.initial_position_sigma), Eigen::Vector3d::Constant(nc.initial_rotation_sigma),
+      Eigen::Vector3d::Constant(nc.initial_velocity_sigma), Eigen::Vector3d::Constant(nc.initial_gyro_bias_sigma);
+  ukf_.reset(x, sig.cwiseAbs2().asDiagonal());
+  initialised_ = true;
+}
+
+PoseEstimate OdometryPipeline::process(RadarScan scan) {
+  const auto t_start = std::chrono::steady_clock::now();
+  ++stats_.scans;
+  if (scan.detections.empty()) ++stats_.empty_scans;
+  PoseEstimate est;
+  est.t = scan.t;
+  est.points = static_cast<int>(scan.detections.size());
+  const Eigen::Isometry3d& T_br = config_.rig.T_body_radar;
+  const FilterNoiseConfig& nc = config_.noise;
+
+  if (!initialised_) {
+    initialise(scan.t);
+  } else {
+    const TimeNs t0 = last_time_, t1 = scan.t;
+    const double dt = ns_to_seconds(t1 - t0);
+    StateVec q;
+    q << Eigen::Vector3d::Constant(nc.position_density * nc.position_density * dt),
+        Eigen::Vector3d::Constant(nc.gyro_noise_density * nc.gyro_noise_density * dt),
+        Eigen::Vector3d::Constant(nc.acceleration_density * nc.acceleration_density * dt),
+        Eigen::Vector3d::Constant(nc.gyro_bias_random_walk * nc.gyro_bias_random_walk * dt);
+    const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
+    ukf_.predict([&](const NavState& x) { return model_->propagate(x, imu_, t0, t1); }, StateCov(q.asDiagonal()));
+
+    // Points to register: the associated ones (or all of them for the no-association ablation). The map
+    // takes every point: radar maps are sparse, and ghosts do not pile up where the walls are.
+    std::vector<Eigen::Vector3d> pts_body, all_body;
+    for (const auto& d : scan.detections) {
+      if (d.snr_db >= config_.association.min_intensity_db) all_body.push_back(T_br * d.p_radar);
+    }
+    if (config_.use_association && previous_) {
+      const Eigen::Isometry3d T_wr_prev = T_wb_prev * T_br;
+      const Eigen::Isometry3d T_wr_pred = ukf_.state().T_world_body() * T_br;
+      const AssociationResult a =
+          associate_scans(*previous_, scan, config_.association, T_wr_pred.inverse() * T_wr_prev);
+      est.matches = a.matches;
+      for (const auto& m : a.matches)
+        pts_body.push_back(T_br * scan.detections[static_cast<std::size_t>(m.current)].p_radar);
+    } else {
+      for (const auto& d : scan.detections) pts_body.push_back(T_br * d.p_radar);
+    }
+
+    if (config_.use_matcher) {
+      const ScanMatchResult r = matcher_->match(pts_body, ukf_.state().T_world_body());
+      if (r.converged) {
+        Matrix6d R = r.covariance;
+        for (int i = 0; i < 3; ++i) {
+          R(i, i) = std::max(R(i, i), nc.measurement_position_floor * nc.measurement_position_floor);
+          R(3 + i, 3 + i) = std::max(R(3 + i, 3 + i), nc.measurement_rotation_floor * nc.measurement_rotation_floor);
+        }
+        const UpdateResult u = ukf_.update_pose(r.T_world_body, R);
+        est.matched = u.accepted;
+        est.mahalanobis2 = u.mahalanobis2;
+        if (!u.accepted) ++stats_.gated_updates;
+      } else {
+        ++stats_.matcher_failures;
+      }
+      if (matcher_->maybe_add_keyframe(all_body, ukf_.state().T_world_body(), ns_to_seconds(scan.t)))
+        ++stats_.keyframes;
+    }
+  }
+  if (config_.use_matcher && !matcher_->has_map()) {
+    // The first scan (or a run that has not yet matched anything) seeds the map with every point.
+    std::vector<Eigen::Vector3d> all;
+    for (const auto& d : scan.detections) all.push_back(T_br * d.p_radar);
+    if (matcher_->maybe_add_keyframe(all, ukf_.state().T_world_body(), ns_to_seconds(scan.t))) ++stats_.keyframes;
+  }
+  last_time_ = scan.t;
+  previous_ = std::move(scan);
+  // Keep one second of IMU history behind the filter time (the motion models look back to t0).
+  const TimeNs keep = last_time_ - kNsPerSecond;
+  auto first_kept =
+      std::lower_bound(imu_.begin(), imu_.end(), keep, [](const BodyImu& s, TimeNs t) { return s.t < t; });
+  if (first_kept != imu_.begin()) imu_.erase(imu_.begin(), first_kept - 1);
+  est.T_world_body = ukf_.state().T_world_body();
+  est.covariance = ukf_.covariance().topLeftCorner<6, 6>();
+  est.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return est;
+}
+
+}  // namespace mrio

@@ -1,0 +1,242 @@
+#include "estimator/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "estimator/detail/yaml_reader.hpp"
+#include "estimator/error.hpp"
+#include "estimator/text_io.hpp"
+
+namespace mrio {
+
+PipelineConfig config_for(const Dataset& ds, const std::string& variant, const PipelineConfig& base) {
+  PipelineConfig c = variant_config(variant, base);
+  c.rig = ds.info.rig;
+  if (ds.info.imu.gyroscope_noise_density > 0.0) c.noise.gyro_noise_density = ds.info.imu.gyroscope_noise_density;
+  if (ds.info.imu.gyroscope_random_walk > 0.0) c.noise.gyro_bias_random_walk = ds.info.imu.gyroscope_random_walk;
+  return c;
+}
+
+namespace {
+
+AssociationQuality score_association(const Dataset& ds, const std::vector<PoseEstimate>& poses) {
+  AssociationQuality q;
+  std::map<TimeNs, const RadarScan*> by_time;
+  for (const auto& s : ds.radar) by_time[s.t] = &s;
+  bool truth = false;
+  std::size_t right = 0, possible = 0, ghosts = 0, frames = 0;
+  const RadarScan* prev = nullptr;
+  for (const auto& p : poses) {
+    auto it = by_time.find(p.t);
+    if (it == by_time.end()) continue;
+    const RadarScan* cur = it->second;
+    ++frames;
+    if (prev) {
+      std::map<int, std::pair<int, int>> per_surface;  // direct points before, after
+      for (const auto& d : prev->detections) {
+        if (d.truth && d.truth->source == SourceKind::kDirect) ++per_surface[d.truth->surface_id].first;
+      }
+      for (const auto& d : cur->detections) {
+        if (d.truth && d.truth->source == SourceKind::kDirect) ++per_surface[d.truth->surface_id].second;
+      }
+      for (const auto& [s, n] : per_surface) possible += static_cast<std::size_t>(std::min(n.first, n.second));
+      for (const auto& m : p.matches) {
+        if (m.previous >= static_cast<int>(prev->detections.size()) ||
+            m.current >= static_cast<int>(cur->detections.size()))
+          continue;
+        const auto& a = prev->detections[static_cast<std::size_t>(m.previous)];
+        const auto& b = cur->detections[static_cast<std::size_t>(m.current)];
+        ++q.matches;
+        if (!a.truth || !b.truth) continue;
+        truth = true;
+        if (a.truth->source == SourceKind::kDirect && b.truth->source == SourceKind::kDirect &&
+            a.truth->surface_id == b.truth->surface_id)
+          ++right;
+        if (b.truth->source != SourceKind::kDirect) ++ghosts;
+      }
+    }
+    prev = cur;
+  }
+  q.has_truth = truth;
+  if (q.matches) {
+    q.precision = static_cast<double>(right) / static_cast<double>(q.matches);
+    q.ghost_fraction = static_cast<double>(ghosts) / static_cast<double>(q.matches);
+  }
+  if (possible) q.recall = static_cast<double>(right) / static_cast<double>(possible);
+  if (frames) q.matches_per_frame = static_cast<double>(q.matches) / static_cast<double>(frames);
+  return q;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(idx));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const EvalConfig& eval) {
+  RunResult r;
+  r.variant = config.variant;
+  r.config = config;
+  OdometryPipeline pipe(config);
+  std::size_t i = 0, k = 0;
+  auto take = [&](std::vector<PoseEstimate>&& out) {
+    for (auto& p : out) r.poses.push_back(std::move(p));
+  };
+  // Merge by time; an IMU sample at the same time as a scan goes first.
+  while (i < ds.imu.size() || k < ds.radar.size()) {
+    if (k >= ds.radar.size() || (i < ds.imu.size() && ds.imu[i].t <= ds.radar[k].t)) {
+      pipe.feed_imu(ds.imu[i++]);
+    } else {
+      take(pipe.feed_radar(ds.radar[k++]));
+    }
+  }
+  take(pipe.flush());
+  r.stats = pipe.stats();
+  std::vector<double> lat;
+  for (const auto& p : r.poses) {
+    if (!p.T_world_body.matrix().allFinite())
+      throw Error("pipeline produced a non-finite pose at t=" + format_seconds(p.t));
+    r.estimate.push_back(StampedPose::from_isometry(p.t, p.T_world_body));
+    lat.push_back(p.seconds * 1e3);
+  }
+  r.latency_p50_ms = percentile(lat, 0.5);
+  r.latency_p99_ms = percentile(lat, 0.99);
+  r.latency_max_ms = lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end());
+  r.association = score_association(ds, r.poses);
+  if (ds.groundtruth && r.estimate.size() >= 3) {
+    r.eval = evaluate(*ds.groundtruth, r.estimate, eval);
+    r.evaluated = true;
+    EvalConfig origin = eval;
+    origin.alignment = Alignment::kOrigin;
+    origin.rpe_segments_m.clear();
+    const EvalResult o = evaluate(*ds.groundtruth, r.estimate, origin);
+    if (o.reference_length_m > 0.0) r.drift_pct = 100.0 * o.trans_errors_m.back() / o.reference_length_m;
+  }
+  return r;
+}
+
+PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfig& base) {
+  detail::YamlReader y(path);
+  PipelineConfig c = base;
+  const YAML::Node& root = y.root();
+  y.check_keys(root, "", {"association", "matcher", "noise", "ukf"});
+  if (YAML::Node n = y.child(root, "association", "", false)) {
+    AssociationConfig& a = c.association;
+    const std::string p = "association";
+    y.check_keys(n, p,
+                 {"max_value_m2", "forward_only", "forward_margin_m", "max_lateral_m2", "min_intensity_db", "d_tau",
+                  "use_predicted_motion"});
+    a.max_value_m2 = y.get_double(n, "max_value_m2", p, a.max_value_m2);
+    a.forward_only = y.get_bool(n, "forward_only", p, a.forward_only);
+    a.forward_margin_m = y.get_double(n, "forward_margin_m", p, a.forward_margin_m);
+    a.max_lateral_m2 = y.get_double(n, "max_lateral_m2", p, a.max_lateral_m2);
+    a.min_intensity_db = y.get_double(n, "min_intensity_db", p, a.min_intensity_db);
+    a.d_tau = y.get_double(n, "d_tau", p, a.d_tau);
+    a.use_predicted_motion = y.get_bool(n, "use_predicted_motion", p, a.use_predicted_motion);
+  }
+  if (YAML::Node n = y.child(root, "matcher", "", false)) {
+    MatcherConfig& m = c.matcher;
+    const std::string p = "matcher";
+    y.check_keys(n, p,
+                 {"ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
+                  "icp_max_correspondence_m", "min_points", "keyframe_distance_m", "keyframe_angle_deg",
+                  "keyframe_interval_s", "max_keyframes", "map_voxel_m", "min_point_sigma_m"});
+    m.ndt_resolution_m = y.get_double(n, "ndt_resolution_m", p, m.ndt_resolution_m);
+    m.ndt_step_size_m = y.get_double(n, "ndt_step_size_m", p, m.ndt_step_size_m);
+    m.transformation_epsilon = y.get_double(n, "transformation_epsilon", p, m.transformation_epsilon);
+    m.max_iterations = static_cast<int>(y.get_int(n, "max_iterations", p, m.max_iterations));
+    m.icp_max_correspondence_m = y.get_double(n, "icp_max_correspondence_m", p, m.icp_max_correspondence_m);
+    m.min_points = static_cast<int>(y.get_int(n, "min_points", p, m.min_points));
+    m.keyframe_distance_m = y.get_double(n, "keyframe_distance_m", p, m.keyframe_distance_m);
+    m.keyframe_angle_deg = y.get_double(n, "keyframe_angle_deg", p, m.keyframe_angle_deg);
+    m.keyframe_interval_s = y.get_double(n, "keyframe_interval_s", p, m.keyframe_interval_s);
+    m.max_keyframes = static_cast<int>(y.get_int(n, "max_keyframes", p, m.max_keyframes));
+    m.map_voxel_m = y.get_double(n, "map_voxel_m", p, m.map_voxel_m);
+    m.min_point_sigma_m = y.get_double(n, "min_point_sigma_m", p, m.min_point_sigma_m);
+  }
+  if (YAML::Node n = y.child(root, "noise", "", false)) {
+    FilterNoiseConfig& f = c.noise;
+    const std::string p = "noise";
+    y.check_keys(n, p,
+                 {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "position_density",
+                  "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma",
+                  "initial_gyro_bias_sigma", "measurement_position_floor", "measurement_rotation_floor"});
+    f.gyro_noise_density = y.get_double(n, "gyro_noise_density", p, f.gyro_noise_density);
+    f.gyro_bias_random_walk = y.get_double(n, "gyro_bias_random_walk", p, f.gyro_bias_random_walk);
+    f.acceleration_density = y.get_double(n, "acceleration_density", p, f.acceleration_density);
+    f.position_density = y.get_double(n, "position_density", p, f.position_density);
+    f.initial_position_sigma = y.get_double(n, "initial_position_sigma", p, f.initial_position_sigma);
+    f.initial_rotation_sigma = y.get_double(n, "initial_rotation_sigma", p, f.initial_rotation_sigma);
+    f.initial_velocity_sigma = y.get_double(n, "initial_velocity_sigma", p, f.initial_velocity_sigma);
+    f.initial_gyro_bias_sigma = y.get_double(n, "initial_gyro_bias_sigma", p, f.initial_gyro_bias_sigma);
+    f.measurement_position_floor = y.get_double(n, "measurement_position_floor", p, f.measurement_position_floor);
+    f.measurement_rotation_floor = y.get_double(n, "measurement_rotation_floor", p, f.measurement_rotation_floor);
+  }
+  if (YAML::Node n = y.child(root, "ukf", "", false)) {
+    const std::string p = "ukf";
+    y.check_keys(n, p, {"alpha", "beta", "kappa", "gate_chi2"});
+    c.ukf.alpha = y.get_double(n, "alpha", p, c.ukf.alpha);
+    c.ukf.beta = y.get_double(n, "beta", p, c.ukf.beta);
+    c.ukf.kappa = y.get_double(n, "kappa", p, c.ukf.kappa);
+    c.ukf.gate_chi2 = y.get_double(n, "gate_chi2", p, c.ukf.gate_chi2);
+  }
+  y.finish();
+  return c;
+}
+
+std::string pipeline_config_yaml(const PipelineConfig& c) {
+  YAML::Emitter e;
+  auto kv = [&](const char* k, double v) { e << YAML::Key << k << YAML::Value << format_double(v); };
+  auto kb = [&](const char* k, bool v) { e << YAML::Key << k << YAML::Value << (v ? "true" : "false"); };
+  e << YAML::BeginMap;
+  e << YAML::Key << "association" << YAML::Value << YAML::BeginMap;
+  kv("max_value_m2", c.association.max_value_m2);
+  kb("forward_only", c.association.forward_only);
+  kv("forward_margin_m", c.association.forward_margin_m);
+  kv("max_lateral_m2", c.association.max_lateral_m2);
+  kv("min_intensity_db", c.association.min_intensity_db);
+  kv("d_tau", c.association.d_tau);
+  kb("use_predicted_motion", c.association.use_predicted_motion);
+  e << YAML::EndMap;
+  e << YAML::Key << "matcher" << YAML::Value << YAML::BeginMap;
+  kv("ndt_resolution_m", c.matcher.ndt_resolution_m);
+  kv("ndt_step_size_m", c.matcher.ndt_step_size_m);
+  kv("transformation_epsilon", c.matcher.transformation_epsilon);
+  e << YAML::Key << "max_iterations" << YAML::Value << c.matcher.max_iterations;
+  kv("icp_max_correspondence_m", c.matcher.icp_max_correspondence_m);
+  e << YAML::Key << "min_points" << YAML::Value << c.matcher.min_points;
+  kv("keyframe_distance_m", c.matcher.keyframe_distance_m);
+  kv("keyframe_angle_deg", c.matcher.keyframe_angle_deg);
+  kv("keyframe_interval_s", c.matcher.keyframe_interval_s);
+  e << YAML::Key << "max_keyframes" << YAML::Value << c.matcher.max_keyframes;
+  kv("map_voxel_m", c.matcher.map_voxel_m);
+  kv("min_point_sigma_m", c.matcher.min_point_sigma_m);
+  e << YAML::EndMap;
+  e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+  kv("gyro_noise_density", c.noise.gyro_noise_density);
+  kv("gyro_bias_random_walk", c.noise.gyro_bias_random_walk);
+  kv("acceleration_density", c.noise.acceleration_density);
+  kv("position_density", c.noise.position_density);
+  kv("initial_position_sigma", c.noise.initial_position_sigma);
+  kv("initial_rotation_sigma", c.noise.initial_rotation_sigma);
+  kv("initial_velocity_sigma", c.noise.initial_velocity_sigma);
+  kv("initial_gyro_bias_sigma", c.noise.initial_gyro_bias_sigma);
+  kv("measurement_position_floor", c.noise.measurement_position_floor);
+  kv("measurement_rotation_floor", c.noise.measurement_rotation_floor);
+  e << YAML::EndMap;
+  e << YAML::Key << "ukf" << YAML::Value << YAML::BeginMap;
+  kv("alpha", c.ukf.alpha);
+  kv("beta", c.ukf.beta);
+  kv("kappa", c.ukf.kappa);
+  kv("gate_chi2", c.ukf.gate_chi2);
+  e << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace mrio

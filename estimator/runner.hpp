@@ -1,0 +1,51 @@
+#pragma once
+/// Offline runs of the pipeline over a whole dataset, and their scores: the code behind `mrio run` and the
+/// scenario regression suite (no simulator in here: a dataset is a dataset).
+
+#include <string>
+#include <vector>
+
+#include "estimator/dataset.hpp"
+#include "estimator/evaluation.hpp"
+#include "estimator/pipeline.hpp"
+
+namespace mrio {
+
+/// Association quality against simulation truth (a pair is right when both points are direct returns of
+/// the same surface).
+struct AssociationQuality {
+  bool has_truth = false;
+  double precision = 0.0;       ///< right pairs / accepted pairs
+  double recall = 0.0;          ///< right pairs / sum over surfaces of min(direct points before, after)
+  double ghost_fraction = 0.0;  ///< accepted pairs whose current point is a ghost or noise
+  double matches_per_frame = 0.0;
+  std::size_t matches = 0;
+};
+
+/// A finished run of one variant.
+struct RunResult {
+  std::string variant;
+  PipelineConfig config;
+  Trajectory estimate;  ///< T_world_body at each processed scan
+  std::vector<PoseEstimate> poses;
+  PipelineStats stats;
+  AssociationQuality association;
+  double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
+  bool evaluated = false;
+  EvalResult eval;         ///< against the ground truth, when there is one
+  double drift_pct = 0.0;  ///< end-point error after origin alignment / path length [%]
+};
+
+/// Feeds every IMU sample and scan of the dataset, in time order, to a fresh pipeline.
+RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, const EvalConfig& eval = {});
+
+/// The pipeline configuration a dataset implies (rig and IMU noise from dataset.yaml) for a variant.
+PipelineConfig config_for(const Dataset& dataset, const std::string& variant, const PipelineConfig& base = {});
+
+/// Reads pipeline parameters from YAML (sections association, matcher, noise, ukf; every key optional,
+/// unknown keys rejected with file:line) on top of `base`.
+PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfig& base = {});
+/// The resolved configuration as YAML (what read_pipeline_config reads).
+std::string pipeline_config_yaml(const PipelineConfig& config);
+
+}  // namespace mrio

@@ -1,0 +1,71 @@
+#pragma once
+/// Scan-to-map matching behind one interface: PCL's NDT (Milli-RIO) or ICP (the ablation). The map is a
+/// bounded local window of keyframes, voxel-downsampled, so the cost per frame does not grow with the run.
+/// PCL stays in scan_matcher.cpp.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimator/ukf.hpp"
+
+namespace mrio {
+
+enum class MatcherType { kNdt, kIcp };
+
+/// Matcher and map parameters.
+struct MatcherConfig {
+  MatcherType type = MatcherType::kNdt;
+  double ndt_resolution_m = 1.0;  ///< NDT voxel size [m]
+  double ndt_step_size_m = 0.1;   ///< More-Thuente line search step [m]
+  double transformation_epsilon = 1e-3;
+  int max_iterations = 30;
+  double icp_max_correspondence_m = 0.5;  ///< ICP correspondence gate [m]
+  int min_points = 5;                     ///< fewer source points: no match attempted
+  double keyframe_distance_m = 0.3;       ///< new keyframe after this much travel [m]
+  double keyframe_angle_deg = 10.0;       ///< or this much rotation [deg]
+  double keyframe_interval_s = 0.5;       ///< or this much time (densifies the map while standing still) [s]
+  int max_keyframes = 30;                 ///< local window of the map
+  double map_voxel_m = 0.1;               ///< map downsampling [m]
+  double min_point_sigma_m = 0.05;        ///< floor of the per-point residual std in the covariance [m]
+};
+
+/// Outcome of one registration.
+struct ScanMatchResult {
+  bool converged = false;
+  int iterations = 0;
+  double fitness = 0.0;  ///< mean squared NN distance after alignment [m^2]
+  int points = 0;        ///< source points used
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  Matrix6d covariance = Matrix6d::Identity();  ///< of [position, body rotation]
+};
+
+/// Registers body-frame points to the local map and maintains that map.
+class ScanMatcher {
+ public:
+  explicit ScanMatcher(const MatcherConfig& config);
+  ~ScanMatcher();
+  ScanMatcher(const ScanMatcher&) = delete;
+  ScanMatcher& operator=(const ScanMatcher&) = delete;
+
+  /// True once the map holds points.
+  bool has_map() const;
+  /// Aligns points_body to the map starting from guess (T_world_body).
+  ScanMatchResult match(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& guess);
+  /// Adds the points as a keyframe if the pose moved or turned far enough from the last keyframe, enough
+  /// time passed, or the map is empty; returns whether it did.
+  bool maybe_add_keyframe(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& T_world_body,
+                          double t_s);
+  /// Points in the current map (after downsampling).
+  std::size_t map_size() const;
+  /// The map points, world frame (for pictures).
+  std::vector<Eigen::Vector3d> map_points() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mrio

@@ -1,0 +1,95 @@
+// The pipeline under bad input: reported and survived, never a crash or a NaN pose.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimator/error.hpp"
+#include "estimator/pipeline.hpp"
+#include "estimator/runner.hpp"
+#include "sim/scenario.hpp"
+
+namespace mrio {
+namespace {
+
+Dataset short_run() {
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 6.0;
+  return sim::simulate(s, 2).dataset;
+}
+
+void expect_all_finite(const std::vector<PoseEstimate>& poses) {
+  for (const auto& p : poses) {
+    ASSERT_TRUE(p.T_world_body.matrix().allFinite()) << "t=" << p.t;
+    ASSERT_TRUE(p.covariance.allFinite()) << "t=" << p.t;
+  }
+}
+
+TEST(Pipeline, SurvivesAndReportsBadInput) {
+  // GIVEN a clean simulated run, corrupted: NaN points, an empty scan, a scan going back in time,
+  // a 0.3 s IMU gap, NaN IMU samples and an IMU sample from the past
+  const Dataset ds = short_run();
+  OdometryPipeline pipe(config_for(ds, "milli-rio"));
+  std::vector<PoseEstimate> poses;
+  std::size_t i = 0;
+  const TimeNs gap_from = ds.imu[400].t, gap_to = ds.imu[460].t;
+  for (std::size_t k = 0; k < ds.radar.size(); ++k) {
+    while (i < ds.imu.size() && ds.imu[i].t <= ds.radar[k].t) {
+      ImuSample s = ds.imu[i++];
+      if (s.t > gap_from && s.t < gap_to) continue;
+      if (i % 97 == 0) s.gyro.x() = std::nan("");
+      pipe.feed_imu(s);
+      if (i == 700) pipe.feed_imu(ds.imu[10]);  // far in the past
+    }
+    RadarScan scan = ds.radar[k];
+    if (k == 30) scan.detections.clear();
+    if (k % 10 == 5 && !scan.detections.empty()) scan.detections[0].p_radar.y() = std::nan("");
+    if (k % 17 == 3 && scan.detections.size() > 1) scan.detections[1].snr_db = INFINITY;
+    for (auto& p : pipe.feed_radar(scan)) poses.push_back(p);
+    if (k == 50) {
+      RadarScan old = ds.radar[40];  // time going backwards
+      for (auto& p : pipe.feed_radar(old)) poses.push_back(p);
+    }
+  }
+  for (auto& p : pipe.flush()) poses.push_back(p);
+  // THEN every good scan gave a finite pose and every fault was counted
+  expect_all_finite(poses);
+  EXPECT_EQ(poses.size(), ds.radar.size());
+  const PipelineStats& st = pipe.stats();
+  EXPECT_EQ(st.out_of_order_scans, 1);
+  EXPECT_GE(st.empty_scans, 1);
+  EXPECT_GE(st.non_finite_points, static_cast<int>(ds.radar.size() / 10));
+  EXPECT_GE(st.non_finite_imu, 5);
+  EXPECT_EQ(st.imu_gaps, 1);
+  EXPECT_GE(st.out_of_order_imu, 1);
+}
+
+TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
+  // Radar scans arrive before the IMU that covers them (as a live radar may): same poses as in order.
+  const Dataset ds = short_run();
+  const RunResult ordered = run_dataset(ds, config_for(ds, "milli-rio"));
+  OdometryPipeline pipe(config_for(ds, "milli-rio"));
+  std::vector<PoseEstimate> poses;
+  std::size_t i = 0;
+  for (const auto& scan : ds.radar) {
+    for (auto& p : pipe.feed_radar(scan)) poses.push_back(p);  // before its IMU
+    while (i < ds.imu.size() && ds.imu[i].t <= scan.t) pipe.feed_imu(ds.imu[i++]);
+  }
+  while (i < ds.imu.size()) pipe.feed_imu(ds.imu[i++]);
+  for (auto& p : pipe.flush()) poses.push_back(p);
+  ASSERT_EQ(poses.size(), ordered.poses.size());
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_LT((poses[k].T_world_body.translation() - ordered.poses[k].T_world_body.translation()).norm(), 1e-9);
+  }
+}
+
+TEST(Pipeline, UnknownVariantIsAClearError) {
+  try {
+    variant_config("lstm-magic");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("known: milli-rio, icp, cv, imu-only, no-association"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace mrio

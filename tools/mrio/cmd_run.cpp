@@ -1,0 +1,131 @@
+// mrio run: the odometry pipeline on a dataset folder or a scenario (simulated in-process), every variant
+// side by side, scored against ground truth when there is one.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
+#include "estimator/runner.hpp"
+#include "sim/scenario.hpp"
+#include "tools/mrio/commands.hpp"
+#include "tools/mrio/report.hpp"
+
+namespace mrio::cli {
+
+namespace fs = std::filesystem;
+
+nlohmann::json run_json(const RunResult& r) {
+  nlohmann::json j = r.evaluated ? eval_json(r.eval) : nlohmann::json::object();
+  j["drift_pct"] = r.drift_pct;
+  j["frames"] = r.poses.size();
+  j["association"] = {{"has_truth", r.association.has_truth},
+                      {"precision", r.association.precision},
+                      {"recall", r.association.recall},
+                      {"ghost_fraction", r.association.ghost_fraction},
+                      {"matches_per_frame", r.association.matches_per_frame}};
+  j["latency_ms"] = {{"p50", r.latency_p50_ms}, {"p99", r.latency_p99_ms}, {"max", r.latency_max_ms}};
+  const PipelineStats& s = r.stats;
+  j["stats"] = {{"scans", s.scans},
+                {"empty_scans", s.empty_scans},
+                {"non_finite_points", s.non_finite_points},
+                {"out_of_order_scans", s.out_of_order_scans},
+                {"out_of_order_imu", s.out_of_order_imu},
+                {"non_finite_imu", s.non_finite_imu},
+                {"imu_gaps", s.imu_gaps},
+                {"matcher_failures", s.matcher_failures},
+                {"gated_updates", s.gated_updates},
+                {"keyframes", s.keyframes}};
+  return j;
+}
+
+std::string run_table(const std::vector<RunResult>& runs) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-16s %10s %10s %10s %10s %10s %9s %9s %8s %8s\n", "variant", "mean cm", "median cm",
+                "std cm", "RMSE cm", "rot RMSE", "drift %", "assoc P", "p50 ms", "p99 ms");
+  out += buf;
+  for (const auto& r : runs) {
+    if (r.evaluated) {
+      std::snprintf(buf, sizeof buf, "%-16s %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9.3f %8.2f %8.2f\n",
+                    r.variant.c_str(), 100 * r.eval.ate_trans_m.mean, 100 * r.eval.ate_trans_m.median,
+                    100 * r.eval.ate_trans_m.std, 100 * r.eval.ate_trans_m.rmse, r.eval.ate_rot_deg.rmse, r.drift_pct,
+                    r.association.precision, r.latency_p50_ms, r.latency_p99_ms);
+    } else {
+      std::snprintf(buf, sizeof buf, "%-16s %10s %10s %10s %10s %10s %9s %9.3f %8.2f %8.2f\n", r.variant.c_str(), "-",
+                    "-", "-", "-", "-", "-", r.association.precision, r.latency_p50_ms, r.latency_p99_ms);
+    }
+    out += buf;
+  }
+  return out;
+}
+
+Runner register_run(CLI::App& app) {
+  struct Options {
+    std::string input, out, config;
+    std::vector<std::string> variants = known_variants();
+    std::uint64_t seed = 0;
+    std::string align = "origin";
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "Run the odometry pipeline (all variants) on a dataset or a scenario");
+  cmd->add_option("INPUT", opt->input, "Dataset folder, or scenario YAML (simulated in-process)")
+      ->required()
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--out", opt->out, "Output folder")->required();
+  cmd->add_option("--variant", opt->variants, "Variants to run (milli-rio icp cv imu-only no-association)")
+      ->capture_default_str();
+  cmd->add_option("--config", opt->config, "Pipeline parameters YAML (association, matcher, noise, ukf)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seed", opt->seed, "Seed replacing the scenario's (scenario input only)");
+  cmd->add_option("--align", opt->align,
+                  "Alignment for the scores (origin: first poses made equal, the odometry convention)")
+      ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
+      ->capture_default_str();
+  return [opt]() {
+    Dataset ds;
+    if (fs::is_directory(opt->input)) {
+      ds = read_dataset(opt->input);
+    } else {
+      const sim::Scenario s = sim::load_scenario(opt->input);
+      ds = sim::simulate(s, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), opt->seed).dataset;
+    }
+    PipelineConfig base;
+    if (!opt->config.empty()) base = read_pipeline_config(opt->config);
+    EvalConfig eval;
+    eval.alignment = *parse_alignment(opt->align);
+    fs::create_directories(opt->out);
+    if (ds.groundtruth) write_tum((fs::path(opt->out) / "groundtruth.tum").string(), *ds.groundtruth);
+    std::vector<RunResult> runs;
+    nlohmann::json variants = nlohmann::json::object();
+    std::string resolved;
+    for (const auto& v : opt->variants) {
+      const PipelineConfig c = config_for(ds, v, base);
+      RunResult r = run_dataset(ds, c, eval);
+      const fs::path dir = fs::path(opt->out) / v;
+      fs::create_directories(dir);
+      write_tum((dir / "estimate.tum").string(), r.estimate);
+      {
+        std::ofstream f(dir / "config.yaml");
+        f << "# Resolved pipeline configuration of variant " << v << "\nvariant: " << v
+          << "\nuse_association: " << (c.use_association ? "true" : "false")
+          << "\nuse_matcher: " << (c.use_matcher ? "true" : "false") << "\nmotion_model: " << c.motion_model
+          << "\nmatcher_type: " << (c.matcher.type == MatcherType::kNdt ? "ndt" : "icp") << "\n# parameters:\n"
+          << pipeline_config_yaml(c);
+      }
+      variants[v] = run_json(r);
+      runs.push_back(std::move(r));
+    }
+    nlohmann::json metrics = {{"input", opt->input}, {"alignment", opt->align}, {"variants", variants}};
+    std::ofstream(fs::path(opt->out) / "metrics.json") << metrics.dump(2) << "\n";
+    std::cout << run_table(runs);
+    if (!ds.groundtruth) std::cout << "(no ground truth in the input: accuracy not scored)\n";
+    std::cout << "wrote " << opt->out << "\n";
+    return 0;
+  };
+}
+
+}  // namespace mrio::cli
