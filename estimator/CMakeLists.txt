@@ -17,6 +17,7 @@ add_library(estimator STATIC
   scan_matcher.cpp
   pipeline.cpp
   runner.cpp
+  doppler.cpp
   detail/yaml_reader.cpp
 )
 target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,7 +10,7 @@
 namespace mrio {
 
 std::vector<std::string> known_variants() {
-  return {"milli-rio", "icp", "cv", "imu-only", "no-association"};
+  return {"milli-rio", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
 }
 
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base) {
@@ -26,6 +26,8 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
     c.motion_model = "imu-integration";
   } else if (name == "no-association") {
     c.use_association = false;
+  } else if (name == "milli-rio-doppler") {
+    c.use_doppler = true;
   } else {
     std::string list;
     for (const auto& v : known_variants()) list += (list.empty() ? "" : ", ") + v;
@@ -160,6 +162,25 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
     ukf_.predict([&](const NavState& x) { return model_->propagate(x, imu_, t0, t1); }, StateCov(q.asDiagonal()));
 
+    if (config_.use_doppler) {
+      // Radar velocity in the radar frame predicted from the state: R_br^T (R_wb^T v + omega x r_br).
+      const EgoVelocityResult ev = estimate_ego_velocity(scan, config_.doppler, scan.frame);
+      if (ev.valid && !imu_.empty()) {
+        const Eigen::Vector3d gyro = imu_.back().gyro;
+        const Eigen::Matrix3d R_rb = T_br.linear().transpose();
+        const Eigen::Vector3d r_br = T_br.translation();
+        // Only the horizontal components: elevation is coarse on this array, so the vertical component of
+        // the Doppler solution is unreliable (its error far exceeds its least-squares covariance).
+        const auto h = [&](const NavState& x) -> Eigen::VectorXd {
+          const Eigen::Vector3d w = gyro - x.b_g;
+          return (R_rb * (x.q_world_body.conjugate() * x.v_world + w.cross(r_br))).head<2>();
+        };
+        const Eigen::Matrix2d R = config_.doppler_covariance_scale * ev.covariance.topLeftCorner<2, 2>();
+        if (ukf_.update_vector(h, ev.v_radar.head<2>(), R, config_.doppler_gate_chi2).accepted)
+          ++stats_.doppler_updates;
+      }
+    }
+
     // Points to register: the associated ones (or all of them for the no-association ablation). The map
     // takes every point: radar maps are sparse, and ghosts do not pile up where the walls are.
     std::vector<Eigen::Vector3d> pts_body, all_body;
@@ -193,7 +214,8 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
       } else {
         ++stats_.matcher_failures;
       }
-      if (matcher_->maybe_add_keyframe(all_body, ukf_.state().T_world_body(), ns_to_seconds(scan.t)))
+      if (matcher_->maybe_add_keyframe(config_.map_all_points || !config_.use_association ? all_body : pts_body,
+                                       ukf_.state().T_world_body(), ns_to_seconds(scan.t)))
         ++stats_.keyframes;
     }
   }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "estimator/association.hpp"
+#include "estimator/doppler.hpp"
 #include "estimator/motion_model.hpp"
 #include "estimator/scan_matcher.hpp"
 #include "estimator/types.hpp"
@@ -37,9 +38,14 @@ struct FilterNoiseConfig {
 
 /// Everything the pipeline does, in one place.
 struct PipelineConfig {
-  std::string variant = "milli-rio";               ///< name, for reports
-  bool use_association = true;                     ///< false: match all points (the no-association ablation)
-  bool use_matcher = true;                         ///< false: prediction only (the IMU-only ablation)
+  std::string variant = "milli-rio";  ///< name, for reports
+  bool use_association = true;        ///< false: match all points (the no-association ablation)
+  bool use_matcher = true;            ///< false: prediction only (the IMU-only ablation)
+  bool use_doppler = false;           ///< add the Doppler ego-velocity as a UKF measurement (beyond the paper)
+  DopplerConfig doppler;
+  bool map_all_points = true;                      ///< map every valid point (true) or only the associated ones
+  double doppler_gate_chi2 = 13.82;                ///< chi^2, 2 dof, 99.9%
+  double doppler_covariance_scale = 4.0;           ///< inflation of the least-squares covariance (angle errors)
   std::string motion_model = "constant-velocity";  ///< or "imu-integration"
   AssociationConfig association;
   MatcherConfig matcher;
@@ -67,7 +73,7 @@ struct PoseEstimate {
 /// What the pipeline survived, counted.
 struct PipelineStats {
   int scans = 0, empty_scans = 0, non_finite_points = 0, out_of_order_scans = 0, out_of_order_imu = 0,
-      non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0;
+      non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0, doppler_updates = 0;
 };
 
 class OdometryPipeline {

@@ -125,7 +125,32 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
   detail::YamlReader y(path);
   PipelineConfig c = base;
   const YAML::Node& root = y.root();
-  y.check_keys(root, "", {"association", "matcher", "noise", "ukf"});
+  y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler"});
+  if (YAML::Node n = y.child(root, "pipeline", "", false)) {
+    const std::string p = "pipeline";
+    y.check_keys(n, p, {"use_association", "use_matcher", "use_doppler", "map_all_points", "motion_model"});
+    c.use_association = y.get_bool(n, "use_association", p, c.use_association);
+    c.use_matcher = y.get_bool(n, "use_matcher", p, c.use_matcher);
+    c.use_doppler = y.get_bool(n, "use_doppler", p, c.use_doppler);
+    c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
+    c.motion_model = y.get_string(n, "motion_model", p, c.motion_model);
+    if (c.motion_model != "constant-velocity" && c.motion_model != "imu-integration")
+      y.error(n["motion_model"], p + ".motion_model",
+              "'" + c.motion_model + "' is not constant-velocity or imu-integration");
+  }
+  if (YAML::Node n = y.child(root, "doppler", "", false)) {
+    const std::string p = "doppler";
+    y.check_keys(n, p,
+                 {"min_snr_db", "inlier_threshold_mps", "iterations", "min_inliers", "sigma_floor_mps",
+                  "covariance_scale", "gate_chi2"});
+    c.doppler.min_snr_db = y.get_double(n, "min_snr_db", p, c.doppler.min_snr_db);
+    c.doppler.inlier_threshold_mps = y.get_double(n, "inlier_threshold_mps", p, c.doppler.inlier_threshold_mps);
+    c.doppler.iterations = static_cast<int>(y.get_int(n, "iterations", p, c.doppler.iterations));
+    c.doppler.min_inliers = static_cast<int>(y.get_int(n, "min_inliers", p, c.doppler.min_inliers));
+    c.doppler.sigma_floor_mps = y.get_double(n, "sigma_floor_mps", p, c.doppler.sigma_floor_mps);
+    c.doppler_covariance_scale = y.get_double(n, "covariance_scale", p, c.doppler_covariance_scale);
+    c.doppler_gate_chi2 = y.get_double(n, "gate_chi2", p, c.doppler_gate_chi2);
+  }
   if (YAML::Node n = y.child(root, "association", "", false)) {
     AssociationConfig& a = c.association;
     const std::string p = "association";
@@ -143,8 +168,16 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
   if (YAML::Node n = y.child(root, "matcher", "", false)) {
     MatcherConfig& m = c.matcher;
     const std::string p = "matcher";
+    const std::string type = y.get_string(n, "type", p, m.type == MatcherType::kNdt ? "ndt" : "icp");
+    if (type == "ndt") {
+      m.type = MatcherType::kNdt;
+    } else if (type == "icp") {
+      m.type = MatcherType::kIcp;
+    } else {
+      y.error(n["type"], p + ".type", "'" + type + "' is not ndt or icp");
+    }
     y.check_keys(n, p,
-                 {"ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
+                 {"type", "ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
                   "icp_max_correspondence_m", "min_points", "keyframe_distance_m", "keyframe_angle_deg",
                   "keyframe_interval_s", "max_keyframes", "map_voxel_m", "min_point_sigma_m"});
     m.ndt_resolution_m = y.get_double(n, "ndt_resolution_m", p, m.ndt_resolution_m);
@@ -195,6 +228,22 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   auto kv = [&](const char* k, double v) { e << YAML::Key << k << YAML::Value << format_double(v); };
   auto kb = [&](const char* k, bool v) { e << YAML::Key << k << YAML::Value << (v ? "true" : "false"); };
   e << YAML::BeginMap;
+  e << YAML::Key << "pipeline" << YAML::Value << YAML::BeginMap;
+  kb("use_association", c.use_association);
+  kb("use_matcher", c.use_matcher);
+  kb("use_doppler", c.use_doppler);
+  kb("map_all_points", c.map_all_points);
+  e << YAML::Key << "motion_model" << YAML::Value << c.motion_model;
+  e << YAML::EndMap;
+  e << YAML::Key << "doppler" << YAML::Value << YAML::BeginMap;
+  kv("min_snr_db", c.doppler.min_snr_db);
+  kv("inlier_threshold_mps", c.doppler.inlier_threshold_mps);
+  e << YAML::Key << "iterations" << YAML::Value << c.doppler.iterations;
+  e << YAML::Key << "min_inliers" << YAML::Value << c.doppler.min_inliers;
+  kv("sigma_floor_mps", c.doppler.sigma_floor_mps);
+  kv("covariance_scale", c.doppler_covariance_scale);
+  kv("gate_chi2", c.doppler_gate_chi2);
+  e << YAML::EndMap;
   e << YAML::Key << "association" << YAML::Value << YAML::BeginMap;
   kv("max_value_m2", c.association.max_value_m2);
   kb("forward_only", c.association.forward_only);
@@ -205,6 +254,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kb("use_predicted_motion", c.association.use_predicted_motion);
   e << YAML::EndMap;
   e << YAML::Key << "matcher" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "type" << YAML::Value << (c.matcher.type == MatcherType::kNdt ? "ndt" : "icp");
   kv("ndt_resolution_m", c.matcher.ndt_resolution_m);
   kv("ndt_step_size_m", c.matcher.ndt_step_size_m);
   kv("transformation_epsilon", c.matcher.transformation_epsilon);

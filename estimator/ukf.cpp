@@ -129,4 +129,42 @@ UpdateResult Ukf::update_pose(const Eigen::Isometry3d& z, const Matrix6d& R) {
   return r;
 }
 
+UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
+                                const Eigen::MatrixXd& R, double gate) {
+  UpdateResult r;
+  if (!z.allFinite() || !R.allFinite()) return r;
+  const std::vector<NavState> pts = sigma_points();
+  const int m = static_cast<int>(z.size());
+  std::vector<Eigen::VectorXd> zs;
+  zs.reserve(pts.size());
+  Eigen::VectorXd z_mean = Eigen::VectorXd::Zero(m);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    zs.push_back(h(pts[i]));
+    z_mean += (i == 0 ? wm0_ : wi_) * zs.back();
+  }
+  Eigen::MatrixXd S = R;
+  Eigen::MatrixXd Pxz = Eigen::MatrixXd::Zero(kStateDim, m);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::VectorXd dz = zs[i] - z_mean;
+    const StateVec dx = boxminus(pts[i], x_);
+    const double w = i == 0 ? wc0_ : wi_;
+    S += w * dz * dz.transpose();
+    Pxz += w * dx * dz.transpose();
+  }
+  const Eigen::VectorXd y = z - z_mean;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  if (ldlt.info() != Eigen::Success) return r;
+  r.mahalanobis2 = y.dot(ldlt.solve(y));
+  if (!std::isfinite(r.mahalanobis2) || r.mahalanobis2 > gate) return r;
+  const Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(m, m));
+  const NavState updated = boxplus(x_, K * y);
+  StateCov P = P_ - K * S * K.transpose();
+  P = 0.5 * (P + P.transpose());
+  if (!P.allFinite() || !updated.p_world.allFinite()) return r;
+  x_ = updated;
+  P_ = P;
+  r.accepted = true;
+  return r;
+}
+
 }  // namespace mrio

@@ -59,6 +59,10 @@ class Ukf {
   /// anything is non-finite.
   UpdateResult update_pose(const Eigen::Isometry3d& z_T_world_body, const Matrix6d& R);
 
+  /// Updates with a vector measurement z = h(x) + noise (covariance R), gated at chi^2 `gate`.
+  UpdateResult update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
+                             const Eigen::MatrixXd& R, double gate);
+
  private:
   std::vector<NavState> sigma_points() const;
   UkfConfig config_;

@@ -38,7 +38,8 @@ nlohmann::json run_json(const RunResult& r) {
                 {"imu_gaps", s.imu_gaps},
                 {"matcher_failures", s.matcher_failures},
                 {"gated_updates", s.gated_updates},
-                {"keyframes", s.keyframes}};
+                {"keyframes", s.keyframes},
+                {"doppler_updates", s.doppler_updates}};
   return j;
 }
 
@@ -110,10 +111,7 @@ Runner register_run(CLI::App& app) {
       write_tum((dir / "estimate.tum").string(), r.estimate);
       {
         std::ofstream f(dir / "config.yaml");
-        f << "# Resolved pipeline configuration of variant " << v << "\nvariant: " << v
-          << "\nuse_association: " << (c.use_association ? "true" : "false")
-          << "\nuse_matcher: " << (c.use_matcher ? "true" : "false") << "\nmotion_model: " << c.motion_model
-          << "\nmatcher_type: " << (c.matcher.type == MatcherType::kNdt ? "ndt" : "icp") << "\n# parameters:\n"
+        f << "# Resolved pipeline configuration of variant " << v << " (readable by --config)\n"
           << pipeline_config_yaml(c);
       }
       variants[v] = run_json(r);

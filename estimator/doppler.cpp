@@ -1,0 +1,80 @@
+#include "estimator/doppler.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <vector>
+
+namespace mrio {
+
+namespace {
+
+// Least squares v = argmin sum (v_r + u . v)^2 over the given points.
+bool solve(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr, const std::vector<int>& idx,
+           Eigen::Vector3d& v, Eigen::Matrix3d& AtA) {
+  AtA.setZero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d a = -u[static_cast<std::size_t>(i)];
+    AtA += a * a.transpose();
+    Atb += a * vr[static_cast<std::size_t>(i)];
+  }
+  Eigen::LDLT<Eigen::Matrix3d> ldlt(AtA);
+  if (ldlt.info() != Eigen::Success || std::fabs(AtA.determinant()) < 1e-9) return false;
+  v = ldlt.solve(Atb);
+  return v.allFinite();
+}
+
+}  // namespace
+
+EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConfig& c, std::uint64_t seed) {
+  EgoVelocityResult out;
+  std::vector<Eigen::Vector3d> u;
+  std::vector<double> vr;
+  for (const auto& d : scan.detections) {
+    if (d.snr_db < c.min_snr_db || !d.p_radar.allFinite() || !std::isfinite(d.doppler_mps)) continue;
+    const double r = d.p_radar.norm();
+    if (r < 0.1) continue;
+    u.push_back(d.p_radar / r);
+    vr.push_back(d.doppler_mps);
+  }
+  const int n = static_cast<int>(u.size());
+  if (n < c.min_inliers) return out;
+  // A small portable LCG keeps the draws identical everywhere.
+  std::uint64_t state = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+  auto next = [&state](int m) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(m));
+  };
+  std::vector<int> best;
+  for (int it = 0; it < c.iterations; ++it) {
+    const int a = next(n), b = next(n), d = next(n);
+    if (a == b || b == d || a == d) continue;
+    Eigen::Vector3d v;
+    Eigen::Matrix3d AtA;
+    if (!solve(u, vr, {a, b, d}, v, AtA)) continue;
+    std::vector<int> inl;
+    for (int i = 0; i < n; ++i) {
+      if (std::fabs(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v)) < c.inlier_threshold_mps)
+        inl.push_back(i);
+    }
+    if (inl.size() > best.size()) best = std::move(inl);
+  }
+  if (static_cast<int>(best.size()) < c.min_inliers) return out;
+  Eigen::Vector3d v;
+  Eigen::Matrix3d AtA;
+  if (!solve(u, vr, best, v, AtA)) return out;
+  double ss = 0.0;
+  for (int i : best) {
+    const double e = vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v);
+    ss += e * e;
+  }
+  const double dof = std::max(1.0, static_cast<double>(best.size()) - 3.0);
+  const double s2 = std::max(ss / dof, c.sigma_floor_mps * c.sigma_floor_mps);
+  out.valid = true;
+  out.v_radar = v;
+  out.covariance = s2 * AtA.inverse();
+  out.inliers = static_cast<int>(best.size());
+  return out;
+}
+
+}  // namespace mrio

@@ -1,0 +1,50 @@
+// Per-frame latency of the full pipeline (milli-rio variant) on one core, on a ~10 m and a ~100 m run,
+// to show the cost does not grow with run length (bounded local map).   build/bin/bench_pipeline
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <map>
+
+#include "estimator/runner.hpp"
+#include "sim/scenario.hpp"
+
+namespace {
+
+using namespace mrio;
+
+// The long-loops scenario with its loops repeated: n_loops = 2 gives ~26 m, 8 gives ~100 m.
+const Dataset& dataset(int repeats) {
+  static std::map<int, Dataset> cache;
+  auto it = cache.find(repeats);
+  if (it != cache.end()) return it->second;
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/l1_lab_long_loops.yaml");
+  const auto one_lap = std::vector<sim::MotionSegment>(s.motion.segments.begin(), s.motion.segments.begin() + 4);
+  s.motion.segments.clear();
+  for (int i = 0; i < repeats; ++i) s.motion.segments.insert(s.motion.segments.end(), one_lap.begin(), one_lap.end());
+  return cache.emplace(repeats, sim::simulate(s, 2).dataset).first->second;
+}
+
+void BM_PipelineLatency(benchmark::State& state) {
+  const Dataset& ds = dataset(static_cast<int>(state.range(0)));
+  RunResult r;
+  for (auto _ : state) {
+    r = run_dataset(ds, config_for(ds, "milli-rio"));
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["path_m"] = ds.groundtruth->path_length();
+  state.counters["frames"] = static_cast<double>(r.poses.size());
+  state.counters["p50_ms"] = r.latency_p50_ms;
+  state.counters["p99_ms"] = r.latency_p99_ms;
+  state.counters["max_ms"] = r.latency_max_ms;
+  // Late frames only: the last 10% of the run, where a growing map would show.
+  std::vector<double> late;
+  for (std::size_t i = r.poses.size() * 9 / 10; i < r.poses.size(); ++i) late.push_back(r.poses[i].seconds * 1e3);
+  std::sort(late.begin(), late.end());
+  if (!late.empty()) state.counters["late_p99_ms"] = late[late.size() * 99 / 100];
+}
+// 1 lap ~ 12 m, 8 laps ~ 100 m.
+BENCHMARK(BM_PipelineLatency)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
