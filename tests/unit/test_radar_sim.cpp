@@ -136,6 +136,34 @@ TEST_P(ShippedScenario, DirectRangeWithinOneResolutionAtHighSnr) {
   EXPECT_GT(checked, 100u);
 }
 
+TEST_P(ShippedScenario, PositionNoiseGrowsAsSnrFalls) {
+  // Angle noise comes from the receiver noise on the antennas, so weak direct points scatter more.
+  const SimRun run = simulate_head(GetParam(), 8.0);
+  double err_weak = 0, err_strong = 0;
+  int n_weak = 0, n_strong = 0;
+  for (const RadarFrame& f : run.result.frames) {
+    for (std::size_t i = 0; i < f.scan.detections.size(); ++i) {
+      const RadarDetection& d = f.scan.detections[i];
+      if (d.truth->source != SourceKind::kDirect) continue;
+      // Cross-range error: the angle part (range is quantised separately).
+      const Eigen::Vector3d u = f.p_true_radar[i].normalized();
+      const Eigen::Vector3d e = d.p_radar - f.p_true_radar[i];
+      const double cross = (e - e.dot(u) * u).norm();
+      if (d.snr_db < 20.0) {
+        err_weak += cross;
+        ++n_weak;
+      } else if (d.snr_db > 30.0) {
+        err_strong += cross;
+        ++n_strong;
+      }
+    }
+  }
+  ASSERT_GT(n_weak, 50);
+  ASSERT_GT(n_strong, 50);
+  EXPECT_GT(err_weak / n_weak, 1.2 * err_strong / n_strong)
+      << "weak " << err_weak / n_weak << " m, strong " << err_strong / n_strong << " m";
+}
+
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
