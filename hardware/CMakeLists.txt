@@ -1,4 +1,6 @@
-# Real devices and recordings (issue 6). Until its sources land this is an interface target so the
-# dependency direction (hardware -> estimator, never the other way) is fixed from the start.
-add_library(hardware INTERFACE)
-target_link_libraries(hardware INTERFACE estimator)
+# Real devices and recordings: TI data-port TLV stream (more to come: serial, CLI, IMU, emulator,
+# ROS bags). Depends on the estimator's data model only.
+add_library(hardware STATIC
+  tlv.cpp
+)
+target_link_libraries(hardware PUBLIC estimator PRIVATE mrio_warnings)

@@ -117,5 +117,17 @@ check(os.path.exists(os.path.join(run_dir, "groundtruth.tum")), "run writes grou
 rc, out, err = run("run", out_dir, "--out", run_dir, "--variant", "lstm-magic")
 check(rc == 1 and "unknown variant 'lstm-magic'" in err, "an unknown variant is a clear error")
 
+# mrio import-tlv on the real TI recording (beside the repository, in shared/).
+dat = os.path.join(SRC, "..", "shared", "data", "real", "xwr68xx_oob_sdk3.3.dat")
+if os.path.exists(dat):
+    tlv_dir = os.path.join(WORK, "tlv")
+    rc, out, err = run("import-tlv", dat, "--out", tlv_dir)
+    check(rc == 0 and "101 frames (209-309), 825 points, 0 bad frames" in out, "import-tlv decodes the real stream (%s)" % out.strip())
+    rc, out, err = run("check", tlv_dir)
+    check(rc == 0 and "101 frames, 825 detections" in out and "4 empty frames" in out, "the imported dataset validates")
+    junk = write("junk.dat", "no radar here\n" * 10)
+    rc, out, err = run("import-tlv", junk, "--out", os.path.join(WORK, "junk"))
+    check(rc == 1 and "no TLV frame found" in err, "a file without frames is a clear error")
+
 print("%d passed, %d failed" % (checks - len(failures), len(failures)))
 sys.exit(1 if failures else 0)

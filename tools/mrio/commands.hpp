@@ -13,5 +13,6 @@ Runner register_eval(CLI::App& app);
 Runner register_check(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 Runner register_run(CLI::App& app);
+Runner register_import_tlv(CLI::App& app);
 
 }  // namespace mrio::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   runners["check"] = mrio::cli::register_check(app);
   runners["simulate"] = mrio::cli::register_simulate(app);
   runners["run"] = mrio::cli::register_run(app);
+  runners["import-tlv"] = mrio::cli::register_import_tlv(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;
