@@ -169,15 +169,21 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         const Eigen::Vector3d gyro = imu_.back().gyro;
         const Eigen::Matrix3d R_rb = T_br.linear().transpose();
         const Eigen::Vector3d r_br = T_br.translation();
-        // Only the horizontal components: elevation is coarse on this array, so the vertical component of
-        // the Doppler solution is unreliable (its error far exceeds its least-squares covariance).
+        // The vertical component is unreliable (elevation is coarse on this array, so its error far
+        // exceeds the least-squares covariance): it is used only with its own inflation, or dropped.
+        const bool vertical = config_.doppler_vertical_scale > 0.0;
         const auto h = [&](const NavState& x) -> Eigen::VectorXd {
           const Eigen::Vector3d w = gyro - x.b_g;
-          return (R_rb * (x.q_world_body.conjugate() * x.v_world + w.cross(r_br))).head<2>();
+          const Eigen::Vector3d v = R_rb * (x.q_world_body.conjugate() * x.v_world + w.cross(r_br));
+          return vertical ? Eigen::VectorXd(v) : Eigen::VectorXd(v.head<2>());
         };
-        const Eigen::Matrix2d R = config_.doppler_covariance_scale * ev.covariance.topLeftCorner<2, 2>();
-        if (ukf_.update_vector(h, ev.v_radar.head<2>(), R, config_.doppler_gate_chi2).accepted)
-          ++stats_.doppler_updates;
+        Eigen::Matrix3d R3 = config_.doppler_covariance_scale * ev.covariance;
+        R3.row(2) *= std::sqrt(std::max(config_.doppler_vertical_scale, 1.0));
+        R3.col(2) *= std::sqrt(std::max(config_.doppler_vertical_scale, 1.0));
+        const Eigen::MatrixXd R = vertical ? Eigen::MatrixXd(R3) : Eigen::MatrixXd(R3.topLeftCorner<2, 2>());
+        const Eigen::VectorXd z = vertical ? Eigen::VectorXd(ev.v_radar) : Eigen::VectorXd(ev.v_radar.head<2>());
+        const double gate = vertical ? config_.doppler_gate_chi2 + 2.45 : config_.doppler_gate_chi2;  // 3 vs 2 dof
+        if (ukf_.update_vector(h, z, R, gate).accepted) ++stats_.doppler_updates;
       }
     }
 

@@ -45,6 +45,7 @@ struct PipelineConfig {
   DopplerConfig doppler;
   bool map_all_points = true;                      ///< map every valid point (true) or only the associated ones
   double doppler_gate_chi2 = 13.82;                ///< chi^2, 2 dof, 99.9%
+  double doppler_vertical_scale = 0.0;             ///< > 0: also use the vertical component, its variance times this
   double doppler_covariance_scale = 4.0;           ///< inflation of the least-squares covariance (angle errors)
   std::string motion_model = "constant-velocity";  ///< or "imu-integration"
   AssociationConfig association;

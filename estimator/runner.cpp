@@ -142,13 +142,14 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
     const std::string p = "doppler";
     y.check_keys(n, p,
                  {"min_snr_db", "inlier_threshold_mps", "iterations", "min_inliers", "sigma_floor_mps",
-                  "covariance_scale", "gate_chi2"});
+                  "covariance_scale", "vertical_scale", "gate_chi2"});
     c.doppler.min_snr_db = y.get_double(n, "min_snr_db", p, c.doppler.min_snr_db);
     c.doppler.inlier_threshold_mps = y.get_double(n, "inlier_threshold_mps", p, c.doppler.inlier_threshold_mps);
     c.doppler.iterations = static_cast<int>(y.get_int(n, "iterations", p, c.doppler.iterations));
     c.doppler.min_inliers = static_cast<int>(y.get_int(n, "min_inliers", p, c.doppler.min_inliers));
     c.doppler.sigma_floor_mps = y.get_double(n, "sigma_floor_mps", p, c.doppler.sigma_floor_mps);
     c.doppler_covariance_scale = y.get_double(n, "covariance_scale", p, c.doppler_covariance_scale);
+    c.doppler_vertical_scale = y.get_double(n, "vertical_scale", p, c.doppler_vertical_scale);
     c.doppler_gate_chi2 = y.get_double(n, "gate_chi2", p, c.doppler_gate_chi2);
   }
   if (YAML::Node n = y.child(root, "association", "", false)) {
@@ -242,6 +243,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   e << YAML::Key << "min_inliers" << YAML::Value << c.doppler.min_inliers;
   kv("sigma_floor_mps", c.doppler.sigma_floor_mps);
   kv("covariance_scale", c.doppler_covariance_scale);
+  kv("vertical_scale", c.doppler_vertical_scale);
   kv("gate_chi2", c.doppler_gate_chi2);
   e << YAML::EndMap;
   e << YAML::Key << "association" << YAML::Value << YAML::BeginMap;
