@@ -213,6 +213,8 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
           R(i, i) = std::max(R(i, i), nc.measurement_position_floor * nc.measurement_position_floor);
           R(3 + i, 3 + i) = std::max(R(3 + i, 3 + i), nc.measurement_rotation_floor * nc.measurement_rotation_floor);
         }
+        // World-vertical position from sparse radar is weak (coarse elevation): floor its variance apart.
+        R(2, 2) = std::max(R(2, 2), nc.measurement_vertical_floor * nc.measurement_vertical_floor);
         const UpdateResult u = ukf_.update_pose(r.T_world_body, R);
         est.matched = u.accepted;
         est.mahalanobis2 = u.mahalanobis2;

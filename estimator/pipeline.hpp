@@ -33,6 +33,7 @@ struct FilterNoiseConfig {
   double initial_velocity_sigma = 0.05;       ///< [m/s]
   double initial_gyro_bias_sigma = 0.005;     ///< [rad/s]
   double measurement_position_floor = 0.01;   ///< floor of the matcher's position sigma [m]
+  double measurement_vertical_floor = 0.01;   ///< floor of the matcher's vertical position sigma [m]
   double measurement_rotation_floor = 0.005;  ///< floor of the matcher's rotation sigma [rad]
 };
 

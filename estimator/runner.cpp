@@ -197,10 +197,11 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
   if (YAML::Node n = y.child(root, "noise", "", false)) {
     FilterNoiseConfig& f = c.noise;
     const std::string p = "noise";
-    y.check_keys(n, p,
-                 {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "position_density",
-                  "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma",
-                  "initial_gyro_bias_sigma", "measurement_position_floor", "measurement_rotation_floor"});
+    y.check_keys(
+        n, p,
+        {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "position_density",
+         "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma", "initial_gyro_bias_sigma",
+         "measurement_position_floor", "measurement_vertical_floor", "measurement_rotation_floor"});
     f.gyro_noise_density = y.get_double(n, "gyro_noise_density", p, f.gyro_noise_density);
     f.gyro_bias_random_walk = y.get_double(n, "gyro_bias_random_walk", p, f.gyro_bias_random_walk);
     f.acceleration_density = y.get_double(n, "acceleration_density", p, f.acceleration_density);
@@ -210,6 +211,7 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
     f.initial_velocity_sigma = y.get_double(n, "initial_velocity_sigma", p, f.initial_velocity_sigma);
     f.initial_gyro_bias_sigma = y.get_double(n, "initial_gyro_bias_sigma", p, f.initial_gyro_bias_sigma);
     f.measurement_position_floor = y.get_double(n, "measurement_position_floor", p, f.measurement_position_floor);
+    f.measurement_vertical_floor = y.get_double(n, "measurement_vertical_floor", p, f.measurement_vertical_floor);
     f.measurement_rotation_floor = y.get_double(n, "measurement_rotation_floor", p, f.measurement_rotation_floor);
   }
   if (YAML::Node n = y.child(root, "ukf", "", false)) {
@@ -280,6 +282,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kv("initial_velocity_sigma", c.noise.initial_velocity_sigma);
   kv("initial_gyro_bias_sigma", c.noise.initial_gyro_bias_sigma);
   kv("measurement_position_floor", c.noise.measurement_position_floor);
+  kv("measurement_vertical_floor", c.noise.measurement_vertical_floor);
   kv("measurement_rotation_floor", c.noise.measurement_rotation_floor);
   e << YAML::EndMap;
   e << YAML::Key << "ukf" << YAML::Value << YAML::BeginMap;

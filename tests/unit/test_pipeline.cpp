@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "estimator/error.hpp"
 #include "estimator/pipeline.hpp"
@@ -82,12 +84,39 @@ TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
   }
 }
 
+TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
+  PipelineConfig c = variant_config("icp");
+  c.use_doppler = true;
+  c.association.d_tau = 0.55;
+  c.noise.acceleration_density = 0.35;
+  const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_pipeline_config";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir + "/c.yaml");
+    f << pipeline_config_yaml(c);
+  }
+  const PipelineConfig back = read_pipeline_config(dir + "/c.yaml");
+  EXPECT_EQ(pipeline_config_yaml(back), pipeline_config_yaml(c));
+  EXPECT_EQ(back.matcher.type, MatcherType::kIcp);
+  EXPECT_TRUE(back.use_doppler);
+  std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd}\n";
+  try {
+    read_pipeline_config(dir + "/bad.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.yaml:2: 'association.d_tua': unknown key"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:3: 'matcher.type': 'kd' is not ndt or icp"), std::string::npos) << m;
+  }
+}
+
 TEST(Pipeline, UnknownVariantIsAClearError) {
   try {
     variant_config("lstm-magic");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("known: milli-rio, milli-rio-doppler, icp, cv, imu-only, no-association"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("known: milli-rio, milli-rio-doppler, icp, cv, imu-only, no-association"),
+              std::string::npos);
   }
 }
 
