@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "estimator/error.hpp"
 #include "estimator/text_io.hpp"
@@ -37,7 +38,7 @@ class CfgParser {
  public:
   CfgParser(LineReader& reader, RadarConfig& cfg) : r_(reader), cfg_(cfg) {}
 
-  void run() {
+  void run(bool cross_checks = true) {
     std::string raw;
     while (r_.next(raw)) {
       std::string_view line = trim(raw);
@@ -48,7 +49,7 @@ class CfgParser {
       cfg_.commands.push_back({static_cast<int>(r_.line_number()), std::string(line)});
       command(std::string(args_[0]));
     }
-    finish();
+    if (cross_checks) finish();
   }
 
  private:
@@ -254,6 +255,18 @@ int next_pow2(int n) {
 }
 
 }  // namespace
+
+std::optional<std::string> check_cfg_command(const std::string& line) {
+  std::istringstream in(line);
+  LineReader reader(in, "cli");
+  RadarConfig cfg;
+  try {
+    CfgParser(reader, cfg).run(false);
+  } catch (const ParseError& e) {
+    return e.reason();
+  }
+  return std::nullopt;
+}
 
 RadarConfig read_radar_cfg(std::istream& in, const std::string& name) {
   LineReader reader(in, name);

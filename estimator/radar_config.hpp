@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,11 @@ struct RadarDerived {
 /// 76-81 GHz, chirps not covering the frame, TX masks the channel does not enable, ...).
 RadarConfig read_radar_cfg(const std::string& path);
 RadarConfig read_radar_cfg(std::istream& in, const std::string& name);
+
+/// Checks one CLI command line as the firmware would (name, argument count, values); returns the
+/// problem, or nothing when the line is acceptable. Cross-line checks (chirps covering the frame) are
+/// left to read_radar_cfg.
+std::optional<std::string> check_cfg_command(const std::string& line);
 
 /// Derives the radar quantities.
 RadarDerived derive(const RadarConfig& config);

@@ -2,5 +2,8 @@
 # ROS bags). Depends on the estimator's data model only.
 add_library(hardware STATIC
   tlv.cpp
+  serial_port.cpp
+  awr_cli.cpp
+  emulator.cpp
 )
-target_link_libraries(hardware PUBLIC estimator PRIVATE mrio_warnings)
+target_link_libraries(hardware PUBLIC estimator PRIVATE util mrio_warnings)
