@@ -5,5 +5,6 @@ add_library(hardware STATIC
   serial_port.cpp
   awr_cli.cpp
   emulator.cpp
+  xsens.cpp
 )
 target_link_libraries(hardware PUBLIC estimator PRIVATE util mrio_warnings)

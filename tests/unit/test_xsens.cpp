@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "hardware/xsens.hpp"
+
+namespace mrio::hw {
+namespace {
+
+XsensSample sample(std::uint16_t counter) {
+  XsensSample s;
+  s.packet_counter = counter;
+  s.sample_time_fine = 10000u * counter;
+  s.acceleration = Eigen::Vector3d(0.1 * counter, -0.2, 9.81);
+  s.rate_of_turn = Eigen::Vector3d(0.01, 0.02 * counter, -0.03);
+  return s;
+}
+
+std::vector<std::uint8_t> stream(int n) {
+  std::vector<std::uint8_t> out;
+  for (int i = 0; i < n; ++i) {
+    const auto m = encode_mtdata2(sample(static_cast<std::uint16_t>(65530 + i)));  // counter wraps
+    out.insert(out.end(), m.begin(), m.end());
+  }
+  return out;
+}
+
+TEST(Xsens, EncodedMessagesDecodeWithTheirFieldsAndAValidChecksum) {
+  const auto m = encode_mtdata2(sample(7));
+  EXPECT_EQ(m[0], 0xFA);
+  EXPECT_EQ(m[1], 0xFF);
+  EXPECT_EQ(m[2], 0x36);
+  unsigned sum = 0;
+  for (std::size_t i = 1; i < m.size(); ++i) sum += m[i];
+  EXPECT_EQ(sum % 256, 0u);
+  XsensParser p;
+  p.feed(m.data(), m.size());
+  const auto s = p.next();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(*s->packet_counter, 7);
+  EXPECT_EQ(*s->sample_time_fine, 70000u);
+  EXPECT_NEAR((*s->acceleration - sample(7).acceleration.value()).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((*s->rate_of_turn - sample(7).rate_of_turn.value()).norm(), 0.0, 1e-7);
+  EXPECT_TRUE(to_imu_sample(*s, 5));
+}
+
+TEST(Xsens, ResyncsAfterGarbageAndBadChecksumsLosingOnlyTheDamagedMessage) {
+  auto bytes = stream(10);
+  const std::size_t msg = encode_mtdata2(sample(0)).size();
+  bytes[3 * msg + 10] ^= 0x40;  // damage message 3
+  const std::vector<std::uint8_t> junk = {0x12, 0xFA, 0x00, 0x99, 0xFA};
+  bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(6 * msg), junk.begin(), junk.end());
+  XsensParser p;
+  std::vector<XsensSample> got;
+  for (std::uint8_t b : bytes) {  // byte by byte, as a serial port delivers
+    p.feed(&b, 1);
+    while (auto s = p.next()) got.push_back(*s);
+  }
+  ASSERT_EQ(got.size(), 9u);
+  EXPECT_EQ(p.stats().bad_checksums, 1u);
+  EXPECT_EQ(p.stats().counter_gaps, 1u);  // the lost message shows as one missing count
+  EXPECT_GT(p.stats().skipped_bytes, 0u);
+  for (const auto& s : got) EXPECT_NE(*s.packet_counter, static_cast<std::uint16_t>(65533));
+}
+
+}  // namespace
+}  // namespace mrio::hw
