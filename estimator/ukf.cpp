@@ -113,20 +113,7 @@ UpdateResult Ukf::update_pose(const Eigen::Isometry3d& z, const Matrix6d& R) {
     Pxz += w * dx * dz.transpose();
   }
   S += R;
-  const Vector6d y = boxminus(z_state, z_mean).head<6>();
-  const Eigen::LDLT<Matrix6d> ldlt(S);
-  if (ldlt.info() != Eigen::Success) return r;
-  r.mahalanobis2 = y.dot(ldlt.solve(y));
-  if (!std::isfinite(r.mahalanobis2) || r.mahalanobis2 > config_.gate_chi2) return r;
-  const Eigen::Matrix<double, kStateDim, 6> K = Pxz * ldlt.solve(Matrix6d::Identity());
-  const NavState updated = boxplus(x_, K * y);
-  StateCov P = P_ - K * S * K.transpose();
-  P = 0.5 * (P + P.transpose());
-  if (!P.allFinite() || !updated.p_world.allFinite()) return r;
-  x_ = updated;
-  P_ = P;
-  r.accepted = true;
-  return r;
+  return apply_gain(Pxz, S, boxminus(z_state, z_mean).head<6>(), config_.gate_chi2);
 }
 
 UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
@@ -151,13 +138,20 @@ UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavSta
     S += w * dz * dz.transpose();
     Pxz += w * dx * dz.transpose();
   }
-  const Eigen::VectorXd y = z - z_mean;
+  return apply_gain(Pxz, S, z - z_mean, gate);
+}
+
+UpdateResult Ukf::apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y,
+                             double gate) {
+  // Shared tail of every update: gate on the innovation's Mahalanobis distance, then the Kalman gain
+  // applied on the manifold (boxplus) and the covariance downdate, kept only if everything is finite.
+  UpdateResult r;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   if (ldlt.info() != Eigen::Success) return r;
   r.mahalanobis2 = y.dot(ldlt.solve(y));
   if (!std::isfinite(r.mahalanobis2) || r.mahalanobis2 > gate) return r;
-  const Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(m, m));
-  const NavState updated = boxplus(x_, K * y);
+  const Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
+  const NavState updated = boxplus(x_, StateVec(K * y));
   StateCov P = P_ - K * S * K.transpose();
   P = 0.5 * (P + P.transpose());
   if (!P.allFinite() || !updated.p_world.allFinite()) return r;

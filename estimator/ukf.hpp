@@ -65,6 +65,7 @@ class Ukf {
 
  private:
   std::vector<NavState> sigma_points() const;
+  UpdateResult apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y, double gate);
   UkfConfig config_;
   NavState x_;
   StateCov P_ = StateCov::Identity();
