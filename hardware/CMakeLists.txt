@@ -6,5 +6,6 @@ add_library(hardware STATIC
   awr_cli.cpp
   emulator.cpp
   xsens.cpp
+  live.cpp
 )
 target_link_libraries(hardware PUBLIC estimator PRIVATE util mrio_warnings)

@@ -34,6 +34,7 @@ mrio_test(test_pipeline LIBS sim)
 mrio_test(test_tlv LIBS hardware)
 mrio_test(test_awr_cli LIBS hardware)
 mrio_test(test_xsens LIBS hardware)
+mrio_test(test_live LIBS hardware sim)
 # The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

@@ -14,5 +14,7 @@ Runner register_check(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 Runner register_run(CLI::App& app);
 Runner register_import_tlv(CLI::App& app);
+Runner register_emulate(CLI::App& app);
+Runner register_live(CLI::App& app);
 
 }  // namespace mrio::cli

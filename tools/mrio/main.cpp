@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   runners["simulate"] = mrio::cli::register_simulate(app);
   runners["run"] = mrio::cli::register_run(app);
   runners["import-tlv"] = mrio::cli::register_import_tlv(app);
+  runners["emulate"] = mrio::cli::register_emulate(app);
+  runners["live"] = mrio::cli::register_live(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

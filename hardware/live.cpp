@@ -1,0 +1,214 @@
+#include "hardware/live.hpp"
+
+#include <chrono>
+#include <filesystem>
+
+#include "estimator/error.hpp"
+#include "estimator/text_io.hpp"
+#include "hardware/awr_cli.hpp"
+#include "hardware/xsens.hpp"
+
+namespace mrio::hw {
+
+namespace {
+
+std::FILE* open_append(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "ab");
+  if (!f) throw Error(path + ": cannot open for appending");
+  return f;
+}
+
+void write_row(std::FILE* f, const std::string& row, const std::string& what) {
+  if (std::fwrite(row.data(), 1, row.size(), f) != row.size() || std::fflush(f) != 0)
+    throw Error(what + ": write failed");
+}
+
+TimeNs host_now() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+DatasetRecorder::DatasetRecorder(const std::string& dir, const DatasetInfo& info) : dir_(dir) {
+  Dataset empty;
+  empty.info = info;
+  write_dataset(dir, empty);  // dataset.yaml and the CSV headers
+  imu_ = open_append(dir + "/imu.csv");
+  frames_ = open_append(dir + "/radar_frames.csv");
+  radar_ = open_append(dir + "/radar.csv");
+}
+
+DatasetRecorder::~DatasetRecorder() {
+  for (std::FILE* f : {imu_, frames_, radar_}) {
+    if (f) std::fclose(f);
+  }
+}
+
+void DatasetRecorder::add_imu(const ImuSample& s) {
+  if (s.t <= last_imu_ || !s.gyro.allFinite() || !s.accel.allFinite()) return;  // never write what the reader rejects
+  std::string row;
+  append_int(row, s.t);
+  for (int i = 0; i < 3; ++i) row.push_back(','), append_double(row, s.gyro[i]);
+  for (int i = 0; i < 3; ++i) row.push_back(','), append_double(row, s.accel[i]);
+  row.push_back('\n');
+  write_row(imu_, row, dir_ + "/imu.csv");
+  last_imu_ = s.t;
+}
+
+void DatasetRecorder::add_scan(const RadarScan& s) {
+  if (s.t <= last_scan_ || (any_frame_ && s.frame <= last_frame_)) return;
+  std::string rows;
+  std::size_t n = 0;
+  for (const auto& d : s.detections) {
+    if (!d.p_radar.allFinite()) continue;
+    append_int(rows, s.t);
+    rows.push_back(',');
+    append_int(rows, static_cast<std::int64_t>(s.frame));
+    for (double v : {d.p_radar.x(), d.p_radar.y(), d.p_radar.z(), d.doppler_mps, d.snr_db, d.noise_db}) {
+      rows.push_back(',');
+      append_double(rows, v);
+    }
+    rows.push_back('\n');
+    ++n;
+  }
+  // Detections first, then the frame row that vouches for them.
+  write_row(radar_, rows, dir_ + "/radar.csv");
+  std::string f;
+  append_int(f, s.t);
+  f.push_back(',');
+  append_int(f, static_cast<std::int64_t>(s.frame));
+  f.push_back(',');
+  append_int(f, static_cast<std::int64_t>(n));
+  f.push_back('\n');
+  write_row(frames_, f, dir_ + "/radar_frames.csv");
+  last_scan_ = s.t;
+  last_frame_ = s.frame;
+  any_frame_ = true;
+}
+
+DeviceEmulator::DeviceEmulator(Dataset dataset, double speed)
+    : ds_(std::move(dataset)),
+      speed_(speed),
+      data_(open_pty("AWR1843 data emulator")),
+      imu_(open_pty("Xsens emulator")) {
+  thread_ = std::thread([this] { stream(); });
+}
+
+DeviceEmulator::~DeviceEmulator() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+void DeviceEmulator::stream() {
+  while (running_ && !cli_.sensor_started()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (!running_) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  TimeNs first = std::numeric_limits<TimeNs>::max();
+  if (!ds_.radar.empty()) first = std::min(first, ds_.radar.front().t);
+  if (!ds_.imu.empty()) first = std::min(first, ds_.imu.front().t);
+  std::size_t i = 0, k = 0;
+  std::uint16_t counter = 0;
+  try {
+    while (running_ && (i < ds_.imu.size() || k < ds_.radar.size())) {
+      const bool imu_next = k >= ds_.radar.size() || (i < ds_.imu.size() && ds_.imu[i].t <= ds_.radar[k].t);
+      const TimeNs t = imu_next ? ds_.imu[i].t : ds_.radar[k].t;
+      std::this_thread::sleep_until(
+          t0 + std::chrono::nanoseconds(static_cast<TimeNs>(static_cast<double>(t - first) / speed_)));
+      if (imu_next) {
+        XsensSample s;
+        s.packet_counter = counter++;
+        s.sample_time_fine = static_cast<std::uint32_t>((ds_.imu[i].t - first) / 100000);
+        s.acceleration = ds_.imu[i].accel;
+        s.rate_of_turn = ds_.imu[i].gyro;
+        const auto bytes = encode_mtdata2(s);
+        imu_.master.write_all(bytes.data(), bytes.size());
+        ++i;
+      } else {
+        const auto bytes = encode_tlv_frame(from_radar_scan(ds_.radar[k]));
+        data_.master.write_all(bytes.data(), bytes.size());
+        ++k;
+      }
+    }
+  } catch (const SerialError&) {
+    // the client unplugged
+  }
+  finished_ = true;
+}
+
+LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atomic<bool>& stop,
+                    const std::function<void(const RadarScan&)>& on_scan,
+                    const std::function<void(const ImuSample&)>& on_imu) {
+  LiveResult out;
+  // Data ports first, so nothing the radar sends after sensorStart is missed.
+  SerialPort data(c.data_port, c.data_baud);
+  std::optional<SerialPort> imu;
+  if (!c.imu_port.empty()) imu.emplace(c.imu_port, c.imu_baud);
+  SerialPort cli(c.cli_port, c.cli_baud);
+  upload_config(cli, cfg);
+  DatasetInfo info;
+  info.source = "live";
+  info.radar = summarize(cfg);
+  info.imu = {0.0, 0.0, 0.0, 0.0, 0.0};
+  info.provenance = {{"tool", "mrio live 0.1.0"},
+                     {"cli_port", c.cli_port},
+                     {"data_port", c.data_port},
+                     {"imu_port", c.imu_port},
+                     {"time", "host clock at reception"}};
+  DatasetRecorder rec(c.out_dir, info);
+  TlvStreamParser tlv;
+  XsensParser xs;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_data = start;
+  std::uint8_t buf[4096];
+  while (true) {
+    if (stop) {
+      out.stop_reason = "stopped";
+      break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (c.duration_s > 0 && now - start > std::chrono::duration<double>(c.duration_s)) {
+      out.stop_reason = "duration reached";
+      break;
+    }
+    if (c.duration_s <= 0 && now - last_data > std::chrono::duration<double>(c.idle_timeout_s)) {
+      out.stop_reason = "device quiet";
+      break;
+    }
+    std::size_t n = data.read_some(buf, sizeof buf, 2);
+    if (n > 0) {
+      last_data = std::chrono::steady_clock::now();
+      tlv.feed(buf, n);
+      while (auto f = tlv.next()) {
+        // Radar time is the reference: the frame takes the host time of its arrival.
+        const RadarScan scan = to_radar_scan(*f, host_now());
+        rec.add_scan(scan);
+        ++out.scans;
+        if (on_scan) on_scan(scan);
+      }
+    }
+    if (imu) {
+      n = imu->read_some(buf, sizeof buf, 2);
+      if (n > 0) {
+        last_data = std::chrono::steady_clock::now();
+        xs.feed(buf, n);
+        while (auto s = xs.next()) {
+          if (auto m = to_imu_sample(*s, host_now())) {
+            rec.add_imu(*m);
+            ++out.imu_samples;
+            if (on_imu) on_imu(*m);
+          }
+        }
+      }
+    }
+  }
+  out.radar = tlv.stats();
+  try {
+    send_command(cli, "sensorStop", 500);
+  } catch (const Error&) {
+    // the device may be gone already
+  }
+  return out;
+}
+
+}  // namespace mrio::hw

@@ -1,0 +1,85 @@
+#pragma once
+/// Live capture from an AWR1843 (CLI + data port) and an Xsens IMU, recorded to a dataset folder as it
+/// goes (appended and flushed per frame, so a crash or an unplug loses at most the frame in flight), and a
+/// device emulator that serves all three ports on pseudo-terminals from a dataset.
+
+#include <atomic>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "estimator/dataset.hpp"
+#include "estimator/radar_config.hpp"
+#include "hardware/emulator.hpp"
+#include "hardware/serial_port.hpp"
+#include "hardware/tlv.hpp"
+
+namespace mrio::hw {
+
+/// Appends scans and IMU samples to a dataset folder, flushing every row group.
+class DatasetRecorder {
+ public:
+  /// Writes dataset.yaml and the CSV headers; throws Error if the folder cannot be written.
+  DatasetRecorder(const std::string& dir, const DatasetInfo& info);
+  void add_imu(const ImuSample& s);
+  void add_scan(const RadarScan& s);
+
+ private:
+  std::string dir_;
+  std::FILE* imu_ = nullptr;
+  std::FILE* frames_ = nullptr;
+  std::FILE* radar_ = nullptr;
+  TimeNs last_imu_ = std::numeric_limits<TimeNs>::min(), last_scan_ = std::numeric_limits<TimeNs>::min();
+  std::uint64_t last_frame_ = 0;
+  bool any_frame_ = false;
+
+ public:
+  ~DatasetRecorder();
+  DatasetRecorder(const DatasetRecorder&) = delete;
+  DatasetRecorder& operator=(const DatasetRecorder&) = delete;
+};
+
+/// Serves the radar's CLI and data ports and the IMU's port on ptys; after sensorStart it streams the
+/// dataset's scans (TLV frames) and IMU samples (MTData2) paced in real time times `speed`.
+class DeviceEmulator {
+ public:
+  DeviceEmulator(Dataset dataset, double speed = 1.0);
+  ~DeviceEmulator();
+  const std::string& cli_path() const { return cli_.cli_path(); }
+  const std::string& data_path() const { return data_.slave_path; }
+  const std::string& imu_path() const { return imu_.slave_path; }
+  bool finished() const { return finished_; }
+
+ private:
+  void stream();
+  Dataset ds_;
+  double speed_;
+  CliEmulator cli_;
+  PtyPair data_, imu_;
+  std::atomic<bool> running_{true}, finished_{false};
+  std::thread thread_;
+};
+
+/// What a live session is told.
+struct LiveConfig {
+  std::string cli_port, data_port, imu_port;  ///< device paths; imu_port may be empty (radar only)
+  int cli_baud = 115200, data_baud = 921600, imu_baud = 921600;
+  std::string out_dir;
+  double duration_s = 0.0;  ///< 0: until stop() or the device goes quiet for idle_timeout_s
+  double idle_timeout_s = 2.0;
+};
+
+/// Configures the radar with the .cfg, reads both ports, stamps everything with the host clock (radar time
+/// is the reference), records the dataset, and hands each scan and sample to the callbacks.
+struct LiveResult {
+  std::size_t scans = 0, imu_samples = 0;
+  TlvParserStats radar;
+  std::string stop_reason;
+};
+LiveResult run_live(const LiveConfig& config, const RadarConfig& cfg, const std::atomic<bool>& stop,
+                    const std::function<void(const RadarScan&)>& on_scan = {},
+                    const std::function<void(const ImuSample&)>& on_imu = {});
+
+}  // namespace mrio::hw

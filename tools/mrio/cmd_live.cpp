@@ -1,0 +1,97 @@
+// mrio emulate / mrio live: the device emulator on pseudo-terminals, and a live session against real (or
+// emulated) hardware: configure the radar, record a dataset, run the estimator and print poses.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
+#include "estimator/pipeline.hpp"
+#include "hardware/live.hpp"
+#include "sim/scenario.hpp"
+#include "tools/mrio/commands.hpp"
+
+namespace mrio::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+}  // namespace
+
+Runner register_emulate(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    double speed = 1.0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("emulate", "Serve an emulated AWR1843 (CLI + data ports) and Xsens IMU on ptys");
+  cmd->add_option("SCENARIO", opt->scenario, "Scenario whose simulation the devices stream")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--speed", opt->speed, "Pacing relative to real time")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return [opt]() {
+    const sim::Scenario s = sim::load_scenario(opt->scenario);
+    hw::DeviceEmulator device(sim::simulate(s, 2).dataset, opt->speed);
+    std::printf("cli: %s\ndata: %s\nimu: %s\n(streams after sensorStart; Ctrl-C ends)\n", device.cli_path().c_str(),
+                device.data_path().c_str(), device.imu_path().c_str());
+    std::fflush(stdout);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    while (!g_stop && !device.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (device.finished()) std::printf("stream finished\n");
+    return 0;
+  };
+}
+
+Runner register_live(CLI::App& app) {
+  struct Options {
+    hw::LiveConfig live;
+    std::string cfg, rig;
+    std::string variant = "milli-rio";
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("live", "Configure the radar, record radar and IMU, print live poses");
+  cmd->add_option("--cli", opt->live.cli_port, "Radar CLI port (115200 baud)")->required();
+  cmd->add_option("--data", opt->live.data_port, "Radar data port (921600 baud)")->required();
+  cmd->add_option("--imu", opt->live.imu_port, "Xsens IMU port (921600 baud); omit for radar only");
+  cmd->add_option("--cfg", opt->cfg, "The radar .cfg to upload")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--rig", opt->rig, "A dataset.yaml whose rig extrinsics the estimator uses")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->live.out_dir, "Dataset folder to record into")->required();
+  cmd->add_option("--duration", opt->live.duration_s, "Stop after this long [s] (0: until Ctrl-C or silence)");
+  cmd->add_option("--variant", opt->variant, "Estimator variant")->capture_default_str();
+  return [opt]() {
+    const RadarConfig cfg = read_radar_cfg(opt->cfg);
+    PipelineConfig pc = variant_config(opt->variant);
+    if (!opt->rig.empty()) pc.rig = read_dataset_info(opt->rig).rig;
+    OdometryPipeline pipe(pc);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    if (opt->live.duration_s <= 0) opt->live.idle_timeout_s = 1e9;  // run until Ctrl-C
+    const hw::LiveResult r = hw::run_live(
+        opt->live, cfg, g_stop,
+        [&](const RadarScan& s) {
+          for (const auto& p : pipe.feed_radar(s)) {
+            const Eigen::Vector3d t = p.T_world_body.translation();
+            std::printf("%s %.3f %.3f %.3f %s\n", format_seconds(p.t).c_str(), t.x(), t.y(), t.z(),
+                        p.matched ? "matched" : "predicted");
+          }
+          std::fflush(stdout);
+        },
+        [&](const ImuSample& m) { pipe.feed_imu(m); });
+    std::printf("%s: %zu scans, %zu IMU samples recorded in %s (%llu bad radar frames, %llu frame gaps)\n",
+                r.stop_reason.c_str(), r.scans, r.imu_samples, opt->live.out_dir.c_str(),
+                static_cast<unsigned long long>(r.radar.bad_frames),
+                static_cast<unsigned long long>(r.radar.frame_gaps));
+    return 0;
+  };
+}
+
+}  // namespace mrio::cli
