@@ -310,6 +310,41 @@ Dataset read_dataset(const std::string& dir) {
   return ds;
 }
 
+void append_imu_row(std::string& s, const ImuSample& m) {
+  append_int(s, m.t);
+  for (int i = 0; i < 3; ++i) s.push_back(','), append_double(s, m.gyro[i]);
+  for (int i = 0; i < 3; ++i) s.push_back(','), append_double(s, m.accel[i]);
+  s.push_back('\n');
+}
+
+void append_frame_row(std::string& s, const RadarScan& scan) {
+  append_int(s, scan.t);
+  s.push_back(',');
+  append_int(s, static_cast<std::int64_t>(scan.frame));
+  s.push_back(',');
+  append_int(s, static_cast<std::int64_t>(scan.detections.size()));
+  s.push_back('\n');
+}
+
+void append_detection_rows(std::string& s, const RadarScan& scan, bool with_truth) {
+  for (const auto& det : scan.detections) {
+    append_int(s, scan.t);
+    s.push_back(',');
+    append_int(s, static_cast<std::int64_t>(scan.frame));
+    for (double v : {det.p_radar.x(), det.p_radar.y(), det.p_radar.z(), det.doppler_mps, det.snr_db, det.noise_db}) {
+      s.push_back(',');
+      append_double(s, v);
+    }
+    if (with_truth) {
+      s.push_back(',');
+      s.append(to_string(det.truth->source));
+      s.push_back(',');
+      append_int(s, det.truth->surface_id);
+    }
+    s.push_back('\n');
+  }
+}
+
 void write_dataset(const std::string& dir, const Dataset& ds) {
   // Validate first so a bad dataset leaves no half-written folder behind.
   bool any_truth = false, all_truth = true;
@@ -344,45 +379,16 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
   write_checked((d / "dataset.yaml").string(), dataset_yaml(ds.info));
 
   std::string s = std::string(kImuCsvHeader) + "\n";
-  for (const auto& m : ds.imu) {
-    append_int(s, m.t);
-    for (int i = 0; i < 3; ++i) s.push_back(','), append_double(s, m.gyro[i]);
-    for (int i = 0; i < 3; ++i) s.push_back(','), append_double(s, m.accel[i]);
-    s.push_back('\n');
-  }
+  for (const auto& m : ds.imu) append_imu_row(s, m);
   write_checked((d / "imu.csv").string(), s);
 
   s = "t_ns,frame,num_detections\n";
-  for (const auto& scan : ds.radar) {
-    append_int(s, scan.t);
-    s.push_back(',');
-    append_int(s, static_cast<std::int64_t>(scan.frame));
-    s.push_back(',');
-    append_int(s, static_cast<std::int64_t>(scan.detections.size()));
-    s.push_back('\n');
-  }
+  for (const auto& scan : ds.radar) append_frame_row(s, scan);
   write_checked((d / "radar_frames.csv").string(), s);
 
   s = "t_ns,frame,x,y,z,doppler,snr_db,noise_db";
   s += any_truth ? ",source,surface\n" : "\n";
-  for (const auto& scan : ds.radar) {
-    for (const auto& det : scan.detections) {
-      append_int(s, scan.t);
-      s.push_back(',');
-      append_int(s, static_cast<std::int64_t>(scan.frame));
-      for (double v : {det.p_radar.x(), det.p_radar.y(), det.p_radar.z(), det.doppler_mps, det.snr_db, det.noise_db}) {
-        s.push_back(',');
-        append_double(s, v);
-      }
-      if (any_truth) {
-        s.push_back(',');
-        s.append(to_string(det.truth->source));
-        s.push_back(',');
-        append_int(s, det.truth->surface_id);
-      }
-      s.push_back('\n');
-    }
-  }
+  for (const auto& scan : ds.radar) append_detection_rows(s, scan, any_truth);
   write_checked((d / "radar.csv").string(), s);
 
   const fs::path gt = d / "groundtruth.tum";

@@ -67,6 +67,11 @@ DatasetInfo read_dataset_info(const std::string& path);
 /// is inconsistent (time not increasing, truth present on some detections only, non-finite values).
 void write_dataset(const std::string& dir, const Dataset& dataset);
 
+/// Row writers of imu.csv, radar_frames.csv and radar.csv (for recorders that append as data arrives).
+void append_imu_row(std::string& out, const ImuSample& sample);
+void append_frame_row(std::string& out, const RadarScan& scan);
+void append_detection_rows(std::string& out, const RadarScan& scan, bool with_truth);
+
 /// The EuRoC imu.csv header row our files carry.
 extern const char* const kImuCsvHeader;
 

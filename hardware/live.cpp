@@ -48,39 +48,25 @@ DatasetRecorder::~DatasetRecorder() {
 void DatasetRecorder::add_imu(const ImuSample& s) {
   if (s.t <= last_imu_ || !s.gyro.allFinite() || !s.accel.allFinite()) return;  // never write what the reader rejects
   std::string row;
-  append_int(row, s.t);
-  for (int i = 0; i < 3; ++i) row.push_back(','), append_double(row, s.gyro[i]);
-  for (int i = 0; i < 3; ++i) row.push_back(','), append_double(row, s.accel[i]);
-  row.push_back('\n');
+  append_imu_row(row, s);
   write_row(imu_, row, dir_ + "/imu.csv");
   last_imu_ = s.t;
 }
 
 void DatasetRecorder::add_scan(const RadarScan& s) {
   if (s.t <= last_scan_ || (any_frame_ && s.frame <= last_frame_)) return;
-  std::string rows;
-  std::size_t n = 0;
+  RadarScan clean;
+  clean.t = s.t;
+  clean.frame = s.frame;
   for (const auto& d : s.detections) {
-    if (!d.p_radar.allFinite()) continue;
-    append_int(rows, s.t);
-    rows.push_back(',');
-    append_int(rows, static_cast<std::int64_t>(s.frame));
-    for (double v : {d.p_radar.x(), d.p_radar.y(), d.p_radar.z(), d.doppler_mps, d.snr_db, d.noise_db}) {
-      rows.push_back(',');
-      append_double(rows, v);
-    }
-    rows.push_back('\n');
-    ++n;
+    if (d.p_radar.allFinite()) clean.detections.push_back(d);
   }
   // Detections first, then the frame row that vouches for them.
+  std::string rows;
+  append_detection_rows(rows, clean, false);
   write_row(radar_, rows, dir_ + "/radar.csv");
   std::string f;
-  append_int(f, s.t);
-  f.push_back(',');
-  append_int(f, static_cast<std::int64_t>(s.frame));
-  f.push_back(',');
-  append_int(f, static_cast<std::int64_t>(n));
-  f.push_back('\n');
+  append_frame_row(f, clean);
   write_row(frames_, f, dir_ + "/radar_frames.csv");
   last_scan_ = s.t;
   last_frame_ = s.frame;
