@@ -11,10 +11,9 @@
 namespace mrio {
 
 std::string format_double(double value) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  if (ec != std::errc()) throw Error("format_double: cannot format value");
-  return std::string(buf, end);
+  std::string out;
+  append_double(out, value);
+  return out;
 }
 
 void append_double(std::string& out, double value) {
@@ -29,6 +28,24 @@ void append_int(std::string& out, std::int64_t value) {
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
   if (ec != std::errc()) throw Error("append_int: cannot format value");
   out.append(buf, end);
+}
+
+NumberError to_double(std::string_view text, double& out) {
+  if (text.empty()) return NumberError::kEmpty;
+  // from_chars does not take a leading '+'; accept it as writers of other tools emit it.
+  const std::string_view digits = text.front() == '+' ? text.substr(1) : text;
+  auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+  if (ec == std::errc::result_out_of_range) return NumberError::kOutOfRange;
+  if (ec != std::errc() || ptr != digits.data() + digits.size()) return NumberError::kNotANumber;
+  return std::isfinite(out) ? NumberError::kNone : NumberError::kNonFinite;
+}
+
+NumberError to_int64(std::string_view text, std::int64_t& out) {
+  if (text.empty()) return NumberError::kEmpty;
+  auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  if (ec == std::errc::result_out_of_range) return NumberError::kOutOfRange;
+  if (ec != std::errc() || ptr != text.data() + text.size()) return NumberError::kNotANumber;
+  return NumberError::kNone;
 }
 
 std::vector<std::string_view> split(std::string_view line, char sep) {
@@ -88,29 +105,30 @@ void LineReader::fail(const std::string& what) const {
 
 double LineReader::parse_double(std::string_view field, std::string_view column) const {
   const std::string_view f = trim(field);
+  const std::string col(column), text(f);
   double value = 0.0;
-  // from_chars does not take a leading '+'; accept it as writers of other tools emit it.
-  const std::string_view digits = (!f.empty() && f.front() == '+') ? f.substr(1) : f;
-  auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (f.empty()) fail("column '" + std::string(column) + "': empty value");
-  if (ec == std::errc::result_out_of_range)
-    fail("column '" + std::string(column) + "': value '" + std::string(f) + "' out of range");
-  if (ec != std::errc() || ptr != digits.data() + digits.size())
-    fail("column '" + std::string(column) + "': '" + std::string(f) + "' is not a number");
-  if (!std::isfinite(value)) fail("column '" + std::string(column) + "': non-finite value '" + std::string(f) + "'");
-  return value;
+  switch (to_double(f, value)) {
+    case NumberError::kNone: return value;
+    case NumberError::kEmpty: fail("column '" + col + "': empty value");
+    case NumberError::kOutOfRange: fail("column '" + col + "': value '" + text + "' out of range");
+    case NumberError::kNonFinite: fail("column '" + col + "': non-finite value '" + text + "'");
+    case NumberError::kNotANumber: break;
+  }
+  fail("column '" + col + "': '" + text + "' is not a number");
 }
 
 std::int64_t LineReader::parse_int(std::string_view field, std::string_view column) const {
   const std::string_view f = trim(field);
+  const std::string col(column), text(f);
   std::int64_t value = 0;
-  auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
-  if (f.empty()) fail("column '" + std::string(column) + "': empty value");
-  if (ec == std::errc::result_out_of_range)
-    fail("column '" + std::string(column) + "': integer '" + std::string(f) + "' out of range");
-  if (ec != std::errc() || ptr != f.data() + f.size())
-    fail("column '" + std::string(column) + "': '" + std::string(f) + "' is not an integer");
-  return value;
+  switch (to_int64(f, value)) {
+    case NumberError::kNone: return value;
+    case NumberError::kEmpty: fail("column '" + col + "': empty value");
+    case NumberError::kOutOfRange: fail("column '" + col + "': integer '" + text + "' out of range");
+    case NumberError::kNonFinite:
+    case NumberError::kNotANumber: break;
+  }
+  fail("column '" + col + "': '" + text + "' is not an integer");
 }
 
 std::int64_t LineReader::parse_seconds_field(std::string_view field, std::string_view column) const {

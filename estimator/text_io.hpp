@@ -20,6 +20,13 @@ void append_double(std::string& out, double value);
 /// Appends a base-10 integer to out.
 void append_int(std::string& out, std::int64_t value);
 
+/// Why a text is not the number asked for.
+enum class NumberError { kNone, kEmpty, kNotANumber, kOutOfRange, kNonFinite };
+/// Parses the whole text (a leading '+' allowed) as a finite double.
+NumberError to_double(std::string_view text, double& out);
+/// Parses the whole text as a base-10 signed 64-bit integer.
+NumberError to_int64(std::string_view text, std::int64_t& out);
+
 /// Splits on a single separator character; empty fields are kept ("a,,b" -> 3 fields).
 std::vector<std::string_view> split(std::string_view line, char sep);
 /// Splits on runs of spaces and tabs; no empty fields.

@@ -1,6 +1,5 @@
 #include "estimator/detail/yaml_reader.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -71,19 +70,10 @@ std::optional<double> YamlReader::as_double(const YAML::Node& node, const std::s
   }
   const std::string& s = node.Scalar();
   double v = 0.0;
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  if (b != e && *b == '+') ++b;
-  auto [ptr, ec] = std::from_chars(b, e, v);
-  if (ec != std::errc() || ptr != e) {
-    error(node, path, "'" + s + "' is not a number");
-    return std::nullopt;
-  }
-  if (!std::isfinite(v)) {
-    error(node, path, "non-finite value '" + s + "'");
-    return std::nullopt;
-  }
-  return v;
+  const NumberError e = to_double(s, v);
+  if (e == NumberError::kNone) return v;
+  error(node, path, e == NumberError::kNonFinite ? "non-finite value '" + s + "'" : "'" + s + "' is not a number");
+  return std::nullopt;
 }
 
 double YamlReader::get_double(const YAML::Node& map, const std::string& key, const std::string& path, double fallback,
@@ -103,9 +93,8 @@ long long YamlReader::get_int(const YAML::Node& map, const std::string& key, con
     return fallback;
   }
   const std::string& s = c.Scalar();
-  long long v = 0;
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size()) {
+  std::int64_t v = 0;
+  if (to_int64(s, v) != NumberError::kNone) {
     error(c, full, "'" + s + "' is not an integer");
     return fallback;
   }
