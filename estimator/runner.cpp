@@ -112,10 +112,15 @@ RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const Eva
   if (ds.groundtruth && r.estimate.size() >= 3) {
     r.eval = evaluate(*ds.groundtruth, r.estimate, eval);
     r.evaluated = true;
-    EvalConfig origin = eval;
-    origin.alignment = Alignment::kOrigin;
-    origin.rpe_segments_m.clear();
-    const EvalResult o = evaluate(*ds.groundtruth, r.estimate, origin);
+    // Drift is always taken after origin alignment; reuse the scores when they already are.
+    EvalResult origin_eval;
+    if (eval.alignment != Alignment::kOrigin) {
+      EvalConfig origin = eval;
+      origin.alignment = Alignment::kOrigin;
+      origin.rpe_segments_m.clear();
+      origin_eval = evaluate(*ds.groundtruth, r.estimate, origin);
+    }
+    const EvalResult& o = eval.alignment == Alignment::kOrigin ? r.eval : origin_eval;
     if (o.reference_length_m > 0.0) r.drift_pct = 100.0 * o.trans_errors_m.back() / o.reference_length_m;
   }
   return r;

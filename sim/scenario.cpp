@@ -346,14 +346,15 @@ std::string resolved_yaml(const Scenario& s) {
 
 SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_override) {
   const std::uint64_t seed = seed_override ? seed_override : s.seed;
-  const Scene scene = load_scene(s.scene_file);
+  SimulationResult result;
+  result.scene = load_scene(s.scene_file);
+  const Scene& scene = result.scene;
   const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
   const RayCaster caster(scene);
   const RadarSimulator radar(scene, caster, cfg, s.radar, seed);
   const MotionTrajectory motion(s.motion);
   const double duration = s.duration_s > 0.0 ? std::min(s.duration_s, motion.duration_s()) : motion.duration_s();
 
-  SimulationResult result;
   result.rays_per_frame = radar.rays_per_frame();
   Dataset& ds = result.dataset;
   ds.info.source = "simulation";

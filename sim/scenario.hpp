@@ -11,6 +11,7 @@
 #include "sim/imu_sim.hpp"
 #include "sim/motion.hpp"
 #include "sim/radar_sim.hpp"
+#include "sim/scene.hpp"
 
 namespace mrio::sim {
 
@@ -50,6 +51,7 @@ std::string resolved_yaml(const Scenario& scenario);
 /// What a simulation produced beyond the dataset: per-frame truth for checks and pictures.
 struct SimulationResult {
   Dataset dataset;
+  Scene scene;                     ///< the scene simulated (for pictures; loaded once)
   std::vector<RadarFrame> frames;  ///< one per radar scan, same order
   int rays_per_frame = 0;
   double seconds = 0.0;  ///< wall time of the radar simulation [s]

@@ -9,7 +9,6 @@
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "sim/scenario.hpp"
-#include "sim/scene.hpp"
 #include "sim/topview.hpp"
 #include "tools/mrio/commands.hpp"
 
@@ -55,11 +54,10 @@ Runner register_simulate(CLI::App& app) {
       }
     }
     if (opt->png) {
-      const sim::Scene scene = sim::load_scene(scenario.scene_file);
       std::vector<int> frames;
       const int n = static_cast<int>(r.dataset.radar.size());
       for (int k = 1; k <= 5; ++k) frames.push_back(k * n / 6);
-      sim::write_topview_png((std::filesystem::path(opt->out) / "topview.png").string(), scene, r.dataset, frames);
+      sim::write_topview_png((std::filesystem::path(opt->out) / "topview.png").string(), r.scene, r.dataset, frames);
     }
     const double n_frames = static_cast<double>(r.dataset.radar.size());
     std::printf("%s: %zu radar frames, %zu IMU samples, %.1f s, path %.2f m\n", scenario.name.c_str(),
