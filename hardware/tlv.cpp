@@ -92,20 +92,17 @@ bool TlvStreamParser::validate(const std::uint8_t* p, std::size_t avail, TlvFram
     why = "numDetectedObj " + std::to_string(h.num_detected_obj) + " is implausible";
     return false;
   }
+  // A new magic word before this frame's declared end means it was cut off (no point in waiting for it).
+  const std::size_t span = std::min<std::size_t>(avail, h.total_packet_len);
+  if (find_magic(p + 8, p + span)) {
+    why = "cut off: the next frame starts inside its declared length";
+    return false;
+  }
   if (avail < h.total_packet_len) {
-    // A new magic word before this frame's end means it was cut off: no point in waiting for it.
-    if (find_magic(p + 8, p + avail)) {
-      why = "cut off: the next frame starts inside its declared length";
-      return false;
-    }
     need_more = true;
     return false;
   }
   const std::uint8_t* end = p + h.total_packet_len;
-  if (find_magic(p + 8, end)) {
-    why = "cut off: the next frame starts inside its declared length";
-    return false;
-  }
   const std::uint8_t* q = p + kHeaderBytes;
   bool have_points = false;
   for (std::uint32_t t = 0; t < h.num_tlvs; ++t) {
