@@ -6,6 +6,7 @@ add_executable(mrio
   mrio/cmd_run.cpp
   mrio/cmd_import_tlv.cpp
   mrio/cmd_live.cpp
+  mrio/cmd_import_rosbag.cpp
   mrio/report.cpp
 )
 target_link_libraries(mrio PRIVATE estimator sim hardware CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)

@@ -16,5 +16,6 @@ Runner register_run(CLI::App& app);
 Runner register_import_tlv(CLI::App& app);
 Runner register_emulate(CLI::App& app);
 Runner register_live(CLI::App& app);
+Runner register_import_rosbag(CLI::App& app);
 
 }  // namespace mrio::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   runners["import-tlv"] = mrio::cli::register_import_tlv(app);
   runners["emulate"] = mrio::cli::register_emulate(app);
   runners["live"] = mrio::cli::register_live(app);
+  runners["import-rosbag"] = mrio::cli::register_import_rosbag(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

@@ -1,0 +1,255 @@
+// ROS bag contents (plain structs from rosbag_reader.cpp) into a dataset: PointCloud2 decoding, one clock
+// for both topics, and a report of what was dropped and why.
+#include "hardware/rosbag_import.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <tuple>
+
+#include "estimator/error.hpp"
+
+namespace mrio::hw {
+
+namespace {
+
+constexpr std::uint8_t kFloat32 = 7;  // sensor_msgs/PointField FLOAT32
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// Decides a topic's clock and returns the dataset time of each message (see import_rosbag()).
+template <class Msg>
+std::vector<TimeNs> choose_clock(const std::vector<Msg>& msgs, TopicClock& clock) {
+  clock.messages = msgs.size();
+  clock.header_stamps =
+      !msgs.empty() && std::all_of(msgs.begin(), msgs.end(), [](const Msg& m) { return m.header_t > 0; });
+  std::vector<TimeNs> t(msgs.size());
+  if (clock.header_stamps) {
+    std::vector<double> offsets;
+    offsets.reserve(msgs.size());
+    for (const auto& m : msgs) offsets.push_back(static_cast<double>(m.bag_t - m.header_t));
+    const auto off = static_cast<TimeNs>(std::llround(median(offsets)));
+    clock.header_to_bag_s = ns_to_seconds(off);
+    for (std::size_t i = 0; i < msgs.size(); ++i) t[i] = msgs[i].header_t + off;
+  } else {
+    for (std::size_t i = 0; i < msgs.size(); ++i) t[i] = msgs[i].bag_t;
+  }
+  double s = 0.0, s2 = 0.0;
+  for (std::size_t i = 0; i < msgs.size(); ++i) {
+    const double d = ns_to_seconds(msgs[i].bag_t - t[i]);
+    s += d;
+    s2 += d * d;
+  }
+  if (!msgs.empty()) {
+    const double n = static_cast<double>(msgs.size());
+    clock.jitter_s = std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+  }
+  return t;
+}
+
+/// Finds a float32 scalar field: its byte offset, or an error text.
+std::string find_float_field(const rosbag_raw::Cloud& pc, const std::string& name, bool required,
+                             std::optional<std::uint32_t>& offset) {
+  for (const auto& f : pc.fields) {
+    if (f.name != name) continue;
+    if (f.datatype != kFloat32 || f.count != 1)
+      return "field '" + name + "' is not one float32 (datatype " + std::to_string(f.datatype) + ", count " +
+             std::to_string(f.count) + ")";
+    if (static_cast<std::uint64_t>(f.offset) + 4 > pc.point_step)
+      return "field '" + name + "' at offset " + std::to_string(f.offset) + " lies outside the point step of " +
+             std::to_string(pc.point_step) + " bytes";
+    offset = f.offset;
+    return {};
+  }
+  if (required) return "no field '" + name + "'";
+  return {};
+}
+
+float read_float(const std::uint8_t* p, bool big_endian) {
+  std::uint8_t b[4];
+  std::memcpy(b, p, 4);
+  if (big_endian) {
+    std::swap(b[0], b[3]);
+    std::swap(b[1], b[2]);
+  }
+  float v;
+  std::memcpy(&v, b, 4);
+  return v;
+}
+
+std::string where(const std::string& topic, std::size_t index, TimeNs bag_t) {
+  return topic + " message " + std::to_string(index) + " (bag time " + format_seconds(bag_t) + " s)";
+}
+
+}  // namespace
+
+std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std::size_t& non_finite) {
+  if (!pc.error.empty()) return pc.error;
+  std::optional<std::uint32_t> ox, oy, oz, ov, oi;
+  for (auto [name, off, req] : {std::tuple{"x", &ox, true}, std::tuple{"y", &oy, true}, std::tuple{"z", &oz, true},
+                                std::tuple{"velocity", &ov, true}, std::tuple{"intensity", &oi, false}}) {
+    const std::string e = find_float_field(pc, name, req, *off);
+    if (!e.empty()) return e;
+  }
+  if (pc.height > 0 && pc.row_step < static_cast<std::uint64_t>(pc.width) * pc.point_step)
+    return "row_step " + std::to_string(pc.row_step) + " is shorter than width x point_step (" +
+           std::to_string(pc.width) + " x " + std::to_string(pc.point_step) + ")";
+  const std::uint64_t expected = static_cast<std::uint64_t>(pc.row_step) * pc.height;
+  if (expected != pc.data.size())
+    return "data holds " + std::to_string(pc.data.size()) + " bytes where row_step x height says " +
+           std::to_string(expected);
+  std::vector<RadarDetection> out;
+  out.reserve(static_cast<std::size_t>(pc.width) * pc.height);
+  for (std::uint32_t r = 0; r < pc.height; ++r) {
+    for (std::uint32_t c = 0; c < pc.width; ++c) {
+      const std::uint8_t* p =
+          pc.data.data() + static_cast<std::size_t>(r) * pc.row_step + static_cast<std::size_t>(c) * pc.point_step;
+      RadarDetection d;
+      // ti_mmwave_rospkg publishes in the ROS convention (x forward, y left, z up): our radar frame.
+      d.p_radar = Eigen::Vector3d(read_float(p + *ox, pc.big_endian), read_float(p + *oy, pc.big_endian),
+                                  read_float(p + *oz, pc.big_endian));
+      d.doppler_mps = read_float(p + *ov, pc.big_endian);
+      d.snr_db = oi ? read_float(p + *oi, pc.big_endian) : 0.0;
+      if (!d.p_radar.allFinite() || !std::isfinite(d.doppler_mps) || !std::isfinite(d.snr_db)) {
+        ++non_finite;
+        continue;
+      }
+      out.push_back(d);
+    }
+  }
+  scan.detections = std::move(out);
+  return {};
+}
+
+Dataset import_rosbag(const RosbagImportOptions& o, RosbagImportReport* report) {
+  if (o.radar_topic.empty()) throw Error(o.bag + ": no radar topic given");
+  rosbag_raw::Contents contents;
+  try {
+    const std::map<std::string, std::string> types = rosbag_raw::topics(o.bag);
+    auto require = [&](const std::string& topic, const std::string& type) {
+      auto it = types.find(topic);
+      if (it == types.end()) {
+        std::string known;
+        for (const auto& [t, ty] : types) known += (known.empty() ? "" : ", ") + t + " (" + ty + ")";
+        throw Error(o.bag + ": no topic '" + topic + "'; the bag has " + (known.empty() ? "none" : known));
+      }
+      if (it->second != type) throw Error(o.bag + ": topic '" + topic + "' is " + it->second + ", expected " + type);
+    };
+    require(o.radar_topic, "sensor_msgs/PointCloud2");
+    if (!o.imu_topic.empty()) require(o.imu_topic, "sensor_msgs/Imu");
+    contents = rosbag_raw::read(o.bag, o.radar_topic, o.imu_topic);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw Error(o.bag + ": " + e.what());
+  }
+  return import_rosbag_contents(contents, o, report);
+}
+
+Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImportOptions& o,
+                               RosbagImportReport* report) {
+  RosbagImportReport rep;
+  Dataset ds;
+  std::size_t non_finite_points = 0;
+
+  rep.radar.topic = o.radar_topic;
+  const std::vector<TimeNs> radar_t = choose_clock(in.clouds, rep.radar);
+  TimeNs last = std::numeric_limits<TimeNs>::min();
+  for (std::size_t i = 0; i < in.clouds.size(); ++i) {
+    RadarScan s;
+    const std::string problem = decode_point_cloud(in.clouds[i], s, non_finite_points);
+    if (!problem.empty()) {
+      ++rep.radar.rejected;
+      rep.problems.push_back(where(o.radar_topic, i, in.clouds[i].bag_t) + ": " + problem);
+      continue;
+    }
+    if (radar_t[i] <= last) {
+      ++rep.radar.reordered;
+      rep.problems.push_back(where(o.radar_topic, i, in.clouds[i].bag_t) + ": time does not increase, dropped");
+      continue;
+    }
+    s.t = last = radar_t[i];
+    // Frame numbers must increase: the header's seq where it does, the next number otherwise.
+    s.frame = in.clouds[i].seq;
+    if (!ds.radar.empty() && s.frame <= ds.radar.back().frame) s.frame = ds.radar.back().frame + 1;
+    rep.points += s.detections.size();
+    if (s.detections.empty()) ++rep.empty_scans;
+    ds.radar.push_back(std::move(s));
+  }
+  rep.radar.imported = ds.radar.size();
+  if (non_finite_points > 0)
+    rep.problems.push_back(o.radar_topic + ": " + std::to_string(non_finite_points) + " non-finite points dropped");
+
+  rep.imu.topic = o.imu_topic;
+  const std::vector<TimeNs> imu_t = choose_clock(in.imu, rep.imu);
+  last = std::numeric_limits<TimeNs>::min();
+  for (std::size_t i = 0; i < in.imu.size(); ++i) {
+    const rosbag_raw::Imu& m = in.imu[i];
+    ImuSample s;
+    s.accel = Eigen::Vector3d(m.accel[0], m.accel[1], m.accel[2]);
+    s.gyro = Eigen::Vector3d(m.gyro[0], m.gyro[1], m.gyro[2]);
+    std::string problem = m.error;
+    if (problem.empty() && (!s.accel.allFinite() || !s.gyro.allFinite()))
+      problem = "non-finite acceleration or angular velocity";
+    if (!problem.empty()) {
+      ++rep.imu.rejected;
+      rep.problems.push_back(where(o.imu_topic, i, m.bag_t) + ": " + problem);
+      continue;
+    }
+    if (imu_t[i] <= last) {
+      ++rep.imu.reordered;
+      rep.problems.push_back(where(o.imu_topic, i, m.bag_t) + ": time does not increase, dropped");
+      continue;
+    }
+    s.t = last = imu_t[i];
+    ds.imu.push_back(s);
+  }
+  rep.imu.imported = ds.imu.size();
+  if (ds.radar.empty()) throw Error(o.bag + ": topic '" + o.radar_topic + "' holds no usable scan");
+
+  // The paper pairs each scan with the IMU sample nearest by host clock: report how far that is.
+  if (!ds.imu.empty()) {
+    std::vector<double> gaps;
+    gaps.reserve(ds.radar.size());
+    for (const auto& s : ds.radar) {
+      auto it =
+          std::lower_bound(ds.imu.begin(), ds.imu.end(), s.t, [](const ImuSample& a, TimeNs t) { return a.t < t; });
+      TimeNs best = std::numeric_limits<TimeNs>::max();
+      if (it != ds.imu.end()) best = it->t - s.t;
+      if (it != ds.imu.begin()) best = std::min(best, s.t - std::prev(it)->t);
+      gaps.push_back(ns_to_seconds(best));
+    }
+    rep.radar_to_nearest_imu_s = median(gaps);
+  }
+
+  auto median_rate = [](const auto& v) {
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < v.size(); ++i) dt.push_back(ns_to_seconds(v[i].t - v[i - 1].t));
+    const double m = median(dt);
+    return m > 0.0 ? 1.0 / m : 0.0;
+  };
+  ds.info.source = "recording";
+  ds.info.radar.model = "TI mmWave (ti_mmwave_rospkg)";
+  ds.info.radar.frame_rate_hz =
+      o.calib && o.calib->radar_rate_hz > 0.0 ? o.calib->radar_rate_hz : median_rate(ds.radar);
+  if (!(ds.info.radar.frame_rate_hz > 0.0)) ds.info.radar.frame_rate_hz = 10.0;  // a single scan: the usual rate
+  ds.info.imu = {0.0, 0.0, 0.0, 0.0, 0.0};
+  ds.info.imu.update_rate_hz = median_rate(ds.imu);
+  if (o.calib) ds.info.rig.T_body_radar = o.calib->T_body_radar;  // the IMU frame is the body frame
+  ds.info.provenance = {
+      {"tool", "mrio import-rosbag 0.1.0"},
+      {"source_file", o.bag},
+      {"radar_topic", o.radar_topic},
+      {"imu_topic", o.imu_topic},
+      {"time", "bag receive time; a topic with header stamps keeps their spacing, moved by its median offset"}};
+  if (report) *report = std::move(rep);
+  return ds;
+}
+
+}  // namespace mrio::hw

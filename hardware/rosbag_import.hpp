@@ -1,0 +1,72 @@
+#pragma once
+/// ROS1 bags recorded with ti_mmwave_rospkg (sensor_msgs/PointCloud2 with x, y, z, intensity, velocity
+/// fields) and an IMU (sensor_msgs/Imu), read with Debian's rosbag_storage library, into a dataset.
+/// No ROS type appears here: rosbag_reader.cpp alone includes ROS headers and hands over plain structs.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimator/dataset.hpp"
+#include "hardware/rosbag_reader.hpp"
+
+namespace mrio::hw {
+
+/// A platform calibration file in the style of the `reve` radar ego-velocity package: the radar's pose in
+/// the IMU body frame (l_b_r_{x,y,z} [m]; q_b_r_{x,y,z,w} the rotation radar -> body) and, optionally, the
+/// topic names and the nominal radar rate.
+struct PlatformCalibration {
+  Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();
+  std::string imu_topic, radar_topic;  ///< empty when the file names none
+  double radar_rate_hz = 0.0;          ///< 0 when not given
+};
+
+/// Reads a calibration file; every missing or malformed key is reported with file and line.
+PlatformCalibration read_platform_calibration(const std::string& path);
+
+/// What to import.
+struct RosbagImportOptions {
+  std::string bag;
+  std::string radar_topic, imu_topic;        ///< imu_topic may be empty (radar only)
+  std::optional<PlatformCalibration> calib;  ///< rig extrinsics (identity when absent)
+};
+
+/// Which clock a topic's messages were stamped with in the dataset.
+struct TopicClock {
+  std::string topic;
+  std::size_t messages = 0;      ///< read from the bag
+  std::size_t imported = 0;      ///< written to the dataset
+  std::size_t rejected = 0;      ///< malformed or non-finite (each named in `problems`)
+  std::size_t reordered = 0;     ///< dropped because their time did not increase
+  bool header_stamps = false;    ///< true: header stamps moved onto the bag clock; false: bag receive time
+  double header_to_bag_s = 0.0;  ///< median (bag time - header stamp) [s] when header stamps are used
+  double jitter_s = 0.0;         ///< std of (bag time - stamp used) [s]
+};
+
+struct RosbagImportReport {
+  TopicClock radar, imu;
+  std::size_t points = 0;
+  std::size_t empty_scans = 0;
+  /// Median time from a radar scan to the IMU sample nearest to it [s] (the paper's nearest-IMU pairing).
+  double radar_to_nearest_imu_s = 0.0;
+  std::vector<std::string> problems;  ///< "topic #index (t=...): what", one per skipped message
+};
+
+/// Reads the bag. Both topics go onto one clock, the bag's receive time: a topic whose header stamps are
+/// all set keeps their spacing and is moved by its median offset to the receive time (its sensor clock may
+/// run on another epoch); a topic with unset stamps (ti_mmwave_rospkg leaves them 0) takes the receive
+/// time. A malformed message is skipped and reported; the rest is kept. Throws Error on an unreadable bag,
+/// a missing topic, or a topic of the wrong type.
+Dataset import_rosbag(const RosbagImportOptions& options, RosbagImportReport* report = nullptr);
+
+/// The same on contents already read (what import_rosbag() does after reading; tests feed it directly).
+Dataset import_rosbag_contents(const rosbag_raw::Contents& contents, const RosbagImportOptions& options,
+                               RosbagImportReport* report = nullptr);
+
+/// Decodes one PointCloud2 (float32 x, y, z, velocity and, optionally, intensity as SNR [dB]) into `scan`'s
+/// detections; points with a non-finite value are dropped and counted. Returns what is wrong with a
+/// malformed message (nothing decoded then), or an empty string.
+std::string decode_point_cloud(const rosbag_raw::Cloud& cloud, RadarScan& scan, std::size_t& non_finite);
+
+}  // namespace mrio::hw

@@ -1,0 +1,58 @@
+#pragma once
+/// The raw contents of a ROS1 bag's radar and IMU topics, as plain structs. This header is C++17 and free of
+/// ROS and milli-rio types: Debian's ROS message headers do not compile as C++20 (they use
+/// std::allocator<void>::rebind), so rosbag_reader.cpp alone is built as C++17 and everything else
+/// (validation, decoding, clocks) happens in rosbag_import.cpp on these structs.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mrio::hw {
+
+/// True when this build has ROS bag support (Debian's librosbag-storage-dev was found).
+bool rosbag_support();
+
+namespace rosbag_raw {
+
+/// sensor_msgs/PointField.
+struct Field {
+  std::string name;
+  std::uint32_t offset = 0;
+  std::uint8_t datatype = 0;  ///< 7: FLOAT32
+  std::uint32_t count = 0;
+};
+
+/// sensor_msgs/PointCloud2 with its receive time.
+struct Cloud {
+  std::int64_t bag_t = 0, header_t = 0;  ///< receive time and header stamp [ns]
+  std::uint32_t seq = 0, height = 0, width = 0, point_step = 0, row_step = 0;
+  bool big_endian = false;
+  std::vector<Field> fields;
+  std::vector<std::uint8_t> data;
+  std::string error;  ///< non-empty when the message could not be deserialized
+};
+
+/// sensor_msgs/Imu with its receive time.
+struct Imu {
+  std::int64_t bag_t = 0, header_t = 0;
+  double accel[3] = {0, 0, 0};  ///< linear_acceleration [m/s^2]
+  double gyro[3] = {0, 0, 0};   ///< angular_velocity [rad/s]
+  std::string error;
+};
+
+struct Contents {
+  std::vector<Cloud> clouds;
+  std::vector<Imu> imu;
+};
+
+/// Topic -> message type of every connection in the bag. Throws std::runtime_error on an unreadable bag.
+std::map<std::string, std::string> topics(const std::string& bag);
+
+/// Every message of the two topics in bag order (imu_topic may be empty). Throws std::runtime_error on an
+/// unreadable or damaged bag.
+Contents read(const std::string& bag, const std::string& radar_topic, const std::string& imu_topic);
+
+}  // namespace rosbag_raw
+}  // namespace mrio::hw

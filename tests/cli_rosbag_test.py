@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""`mrio import-rosbag` on the real ti_mmwave_rospkg bag, cross-checked message by message against an
+independent reader (Debian's python3-rosbag), then `mrio run` on the imported dataset.
+
+usage: cli_rosbag_test.py MRIO SOURCE_DIR WORK_DIR
+"""
+import math
+import os
+import struct
+import subprocess
+import sys
+
+import rosbag
+
+MRIO, SRC, WORK = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+REAL = os.path.join(SRC, "..", "shared", "data", "real")
+BAG = os.path.join(REAL, "ti_mmwave_rospkg_demo.bag")
+CALIB = os.path.join(REAL, "ti_mmwave_rospkg_demo.calib.yaml")
+os.makedirs(WORK, exist_ok=True)
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(*args):
+    p = subprocess.run([MRIO, *args], capture_output=True, text=True, timeout=300)
+    return p.returncode, p.stdout, p.stderr
+
+
+out = os.path.join(WORK, "bag_dataset")
+rc, so, se = run("import-rosbag", BAG, "--calib", CALIB, "--out", out)
+check(rc == 0, f"import-rosbag exit {rc}: {se}")
+check(se == "", f"import-rosbag complained: {se}")
+
+# The reference: every cloud's points (float32 fields by name) and every IMU sample, straight from the bag.
+bag = rosbag.Bag(BAG)
+ref_scans = []
+for _, msg, t in bag.read_messages(topics=["/ti_mmwave/radar_scan_pcl"]):
+    off = {f.name: f.offset for f in msg.fields}
+    pts = []
+    for i in range(msg.width * msg.height):
+        base = i * msg.point_step
+        x, y, z, inten, vel = (struct.unpack_from("<f", msg.data, base + off[k])[0]
+                               for k in ("x", "y", "z", "intensity", "velocity"))
+        pts.append((x, y, z, vel, inten))
+    ref_scans.append((t.to_nsec(), pts))
+ref_imu = [(msg.linear_acceleration, msg.angular_velocity)
+           for _, msg, _ in bag.read_messages(topics=["/sensor_platform/imu"])]
+
+# What mrio wrote.
+rows = {}
+with open(os.path.join(out, "radar.csv")) as f:
+    next(f)
+    for line in f:
+        t, frame, x, y, z, dop, snr, _ = line.strip().split(",")
+        rows.setdefault(int(t), []).append(tuple(float(v) for v in (x, y, z, dop, snr)))
+with open(os.path.join(out, "radar_frames.csv")) as f:
+    frames = [line.strip().split(",") for line in f][1:]
+check(len(frames) == len(ref_scans), f"{len(frames)} frames, the bag holds {len(ref_scans)}")
+worst = 0.0
+for (t, pts), fr in zip(ref_scans, frames):
+    check(int(fr[0]) == t, f"frame time {fr[0]} is not the bag time {t}")
+    got = rows.get(t, [])
+    check(len(got) == len(pts), f"scan at {t}: {len(got)} points, the bag holds {len(pts)}")
+    for a, b in zip(got, pts):
+        worst = max(worst, max(abs(u - v) for u, v in zip(a, b)))
+check(worst == 0.0, f"point values differ from the bag's float32 by up to {worst}")
+with open(os.path.join(out, "imu.csv")) as f:
+    imu = [[float(v) for v in line.split(",")] for line in f if not line.startswith("#")]
+check(len(imu) == len(ref_imu), f"{len(imu)} IMU samples, the bag holds {len(ref_imu)}")
+dev = max(max(abs(r[4] - a.x), abs(r[5] - a.y), abs(r[6] - a.z), abs(r[1] - w.x), abs(r[2] - w.y), abs(r[3] - w.z))
+          for r, (a, w) in zip(imu, ref_imu))
+check(dev == 0.0, f"IMU values differ from the bag's by up to {dev}")
+
+# mrio run completes on the real data with finite poses for every scan.
+run_dir = os.path.join(WORK, "bag_run")
+rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp")
+check(rc == 0, f"run exit {rc}: {se}")
+check("no ground truth" in so, "run did not say the input has no ground truth")
+for v in ("milli-rio", "milli-rio-doppler", "icp"):
+    with open(os.path.join(run_dir, v, "estimate.tum")) as f:
+        poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]
+    check(len(poses) == len(ref_scans), f"{v}: {len(poses)} poses for {len(ref_scans)} scans")
+    check(all(math.isfinite(x) for p in poses for x in p), f"{v}: non-finite pose")
+
+# A wrong topic: exit 1 and the topics the bag has.
+rc, so, se = run("import-rosbag", BAG, "--radar-topic", "/nope", "--out", os.path.join(WORK, "x"))
+check(rc == 1 and "no topic '/nope'; the bag has" in se, f"wrong topic: exit {rc}, stderr {se}")
+
+print(f"{len(ref_scans)} scans, {sum(len(p) for _, p in ref_scans)} points, {len(ref_imu)} IMU samples compared")
+if failures:
+    print(f"{len(failures)} failures")
+    sys.exit(1)
+print("ok")

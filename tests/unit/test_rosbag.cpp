@@ -1,0 +1,264 @@
+// ROS bag import: PointCloud2 decoding and validation on hand-made messages, the clock rules, the calibration
+// file, and the real ti_mmwave_rospkg recording from ../shared/data/real.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "estimator/error.hpp"
+#include "estimator/pipeline.hpp"
+#include "estimator/runner.hpp"
+#include "hardware/rosbag_import.hpp"
+#include "hardware/tlv.hpp"
+
+namespace mrio::hw {
+namespace {
+
+const std::string kRealDir = std::string(MRIO_SOURCE_DIR) + "/../shared/data/real/";
+const std::string kBag = kRealDir + "ti_mmwave_rospkg_demo.bag";
+const std::string kCalib = kRealDir + "ti_mmwave_rospkg_demo.calib.yaml";
+
+void put_float(std::vector<std::uint8_t>& data, std::size_t at, float v, bool big_endian = false) {
+  std::uint8_t b[4];
+  std::memcpy(b, &v, 4);
+  if (big_endian) {
+    std::swap(b[0], b[3]);
+    std::swap(b[1], b[2]);
+  }
+  std::memcpy(data.data() + at, b, 4);
+}
+
+/// A ti_mmwave_rospkg-style cloud: x@0 y@4 z@8 intensity@16 velocity@20, point_step 32.
+rosbag_raw::Cloud make_cloud(const std::vector<std::array<float, 5>>& pts, bool big_endian = false) {
+  rosbag_raw::Cloud c;
+  c.fields = {{"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}, {"intensity", 16, 7, 1}, {"velocity", 20, 7, 1}};
+  c.height = 1;
+  c.width = static_cast<std::uint32_t>(pts.size());
+  c.point_step = 32;
+  c.row_step = 32 * c.width;
+  c.big_endian = big_endian;
+  c.data.assign(c.row_step, 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    put_float(c.data, 32 * i + 0, pts[i][0], big_endian);
+    put_float(c.data, 32 * i + 4, pts[i][1], big_endian);
+    put_float(c.data, 32 * i + 8, pts[i][2], big_endian);
+    put_float(c.data, 32 * i + 16, pts[i][3], big_endian);
+    put_float(c.data, 32 * i + 20, pts[i][4], big_endian);
+  }
+  return c;
+}
+
+TEST(PointCloud2, DecodesFieldsByNameInEitherByteOrder) {
+  for (bool be : {false, true}) {
+    const auto c = make_cloud({{1.5f, -0.25f, 0.125f, 21.5f, -0.75f}, {3.0f, 1.0f, 0.0f, 12.0f, 0.5f}}, be);
+    RadarScan s;
+    std::size_t nf = 0;
+    ASSERT_EQ(decode_point_cloud(c, s, nf), "");
+    ASSERT_EQ(s.detections.size(), 2u);
+    EXPECT_EQ(s.detections[0].p_radar, Eigen::Vector3d(1.5, -0.25, 0.125));
+    EXPECT_EQ(s.detections[0].snr_db, 21.5);
+    EXPECT_EQ(s.detections[0].doppler_mps, -0.75);
+    EXPECT_EQ(s.detections[1].p_radar.x(), 3.0);
+    EXPECT_EQ(nf, 0u);
+  }
+}
+
+TEST(PointCloud2, RejectsMalformedLayoutsWithTheReason) {
+  auto expect_reject = [](rosbag_raw::Cloud c, const std::string& words) {
+    RadarScan s;
+    std::size_t nf = 0;
+    const std::string e = decode_point_cloud(c, s, nf);
+    EXPECT_NE(e.find(words), std::string::npos) << "got '" << e << "'";
+    EXPECT_TRUE(s.detections.empty());
+  };
+  const auto good = make_cloud({{1, 2, 3, 4, 5}});
+  auto c = good;
+  c.fields.pop_back();  // no velocity
+  expect_reject(c, "no field 'velocity'");
+  c = good;
+  c.fields[1].datatype = 8;  // FLOAT64
+  expect_reject(c, "field 'y' is not one float32");
+  c = good;
+  c.fields[4].offset = 30;  // reads past the point
+  expect_reject(c, "lies outside the point step");
+  c = good;
+  c.data.resize(20);  // cut
+  expect_reject(c, "data holds 20 bytes");
+  c = good;
+  c.row_step = 16;
+  expect_reject(c, "row_step 16 is shorter");
+  c = good;
+  c.error = "cannot deserialize: buffer overrun";
+  expect_reject(c, "buffer overrun");
+}
+
+TEST(PointCloud2, DropsNonFinitePointsAndKeepsTheOthers) {
+  const auto c = make_cloud({{1, 0, 0, 20, 0}, {NAN, 0, 0, 20, 0}, {2, 0, 0, INFINITY, 0}, {3, 0, 0, 20, 0}});
+  RadarScan s;
+  std::size_t nf = 0;
+  ASSERT_EQ(decode_point_cloud(c, s, nf), "");
+  ASSERT_EQ(s.detections.size(), 2u);
+  EXPECT_EQ(s.detections[1].p_radar.x(), 3.0);
+  EXPECT_EQ(nf, 2u);
+}
+
+rosbag_raw::Imu make_imu(std::int64_t bag_t, std::int64_t header_t, double az = 9.81) {
+  rosbag_raw::Imu m;
+  m.bag_t = bag_t;
+  m.header_t = header_t;
+  m.accel[2] = az;
+  return m;
+}
+
+TEST(RosbagImport, PutsBothTopicsOnTheBagClockAndLosesOnlyBadMessages) {
+  // GIVEN clouds with unset stamps (as ti_mmwave_rospkg writes them), one cut and one out of order, and IMU
+  // samples stamped by a sensor clock 1000 s behind the bag clock, received with jitter, one holding NaN
+  rosbag_raw::Contents in;
+  const std::int64_t s = 1000000000LL;
+  for (int k = 0; k < 6; ++k) {
+    auto c = make_cloud({{1.0f + k, 0, 0, 20, 0}});
+    c.bag_t = 50 * s + k * s / 10;
+    c.seq = 100 + k;
+    in.clouds.push_back(c);
+  }
+  in.clouds[2].data.resize(10);
+  in.clouds[4].bag_t = in.clouds[3].bag_t - 1;
+  for (int i = 0; i < 40; ++i) {
+    const std::int64_t sensor_t = 40 * s + i * s / 200;
+    in.imu.push_back(make_imu(sensor_t + 1000 * s + (i % 3) * 1000000, sensor_t));
+  }
+  in.imu[7].accel[0] = NAN;
+  RosbagImportOptions o;
+  o.bag = "test.bag";
+  o.radar_topic = "/radar";
+  o.imu_topic = "/imu";
+  // WHEN the contents are imported
+  RosbagImportReport rep;
+  const Dataset ds = import_rosbag_contents(in, o, &rep);
+  // THEN only the cut cloud, the out-of-order cloud and the NaN sample are gone, each reported
+  ASSERT_EQ(ds.radar.size(), 4u);
+  EXPECT_EQ(rep.radar.rejected, 1u);
+  EXPECT_EQ(rep.radar.reordered, 1u);
+  EXPECT_EQ(ds.radar[2].frame, 103u);
+  EXPECT_EQ(ds.radar[2].t, in.clouds[3].bag_t);
+  EXPECT_FALSE(rep.radar.header_stamps);
+  ASSERT_EQ(ds.imu.size(), 39u);
+  EXPECT_EQ(rep.imu.rejected, 1u);
+  ASSERT_EQ(rep.problems.size(), 3u);
+  EXPECT_NE(rep.problems[0].find("/radar message 2"), std::string::npos) << rep.problems[0];
+  EXPECT_NE(rep.problems[2].find("/imu message 7"), std::string::npos) << rep.problems[2];
+  // AND the IMU keeps its sensor spacing, moved onto the bag clock by the median offset (1000 s + 1 ms)
+  EXPECT_TRUE(rep.imu.header_stamps);
+  EXPECT_NEAR(rep.imu.header_to_bag_s, 1000.001, 1e-9);
+  EXPECT_EQ(ds.imu[1].t - ds.imu[0].t, s / 200);
+  EXPECT_NEAR(rep.imu.jitter_s, 0.8e-3, 0.1e-3);
+  // AND the written dataset passes the strict reader
+  const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_rosbag_contents";
+  write_dataset(dir, ds);
+  EXPECT_EQ(read_dataset(dir).radar.size(), 4u);
+}
+
+TEST(RosbagImport, ReadsThePlatformCalibration) {
+  const PlatformCalibration c = read_platform_calibration(kCalib);
+  EXPECT_EQ(c.imu_topic, "/sensor_platform/imu");
+  EXPECT_EQ(c.radar_topic, "/ti_mmwave/radar_scan_pcl");
+  EXPECT_EQ(c.radar_rate_hz, 10.0);
+  EXPECT_EQ(c.T_body_radar.translation(), Eigen::Vector3d(0.03, 0.03, -0.06));
+  // q_b_r is written x, y, z, w: the rotation maps radar axes into the body frame.
+  const Eigen::Quaterniond q(-0.0746967504749, 0.923218461092, 0.375992995522, -0.0267831268675);
+  EXPECT_LT((c.T_body_radar.linear() - q.normalized().toRotationMatrix()).norm(), 1e-12);
+}
+
+TEST(RosbagImport, CalibrationErrorsNameFileAndKey) {
+  const std::string path = std::string(MRIO_BINARY_DIR) + "/bad_calib.yaml";
+  std::ofstream(path) << "l_b_r_x: 0.1\nl_b_r_y: abc\nl_b_r_z: 0\nq_b_r_x: 0\nq_b_r_y: 0\nq_b_r_z: 0\n";
+  try {
+    read_platform_calibration(path);
+    FAIL() << "accepted a bad calibration";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad_calib.yaml:2"), std::string::npos) << m;
+    EXPECT_NE(m.find("l_b_r_y"), std::string::npos) << m;
+    EXPECT_NE(m.find("q_b_r_w"), std::string::npos) << m;
+  }
+}
+
+TEST(RosbagImport, RealRecordingImportsAndRuns) {
+  if (!rosbag_support()) GTEST_SKIP() << "built without ROS bag support";
+  // GIVEN the ti_mmwave_rospkg demo bag and its calibration
+  RosbagImportOptions o;
+  o.bag = kBag;
+  o.calib = read_platform_calibration(kCalib);
+  o.radar_topic = o.calib->radar_topic;
+  o.imu_topic = o.calib->imu_topic;
+  // WHEN it is imported
+  RosbagImportReport rep;
+  const Dataset ds = import_rosbag(o, &rep);
+  // THEN every message of both topics is there (counts the file's README gives), with nothing dropped
+  EXPECT_EQ(ds.radar.size(), 412u);
+  EXPECT_EQ(ds.imu.size(), 8270u);
+  EXPECT_EQ(rep.points, 17872u);
+  EXPECT_TRUE(rep.problems.empty());
+  std::size_t lo = 1000, hi = 0;
+  for (const auto& s : ds.radar) {
+    lo = std::min(lo, s.detections.size());
+    hi = std::max(hi, s.detections.size());
+  }
+  EXPECT_EQ(lo, 19u);
+  EXPECT_EQ(hi, 87u);
+  // AND the radar (unset stamps) takes the bag clock, the IMU its own clock moved by ~338525 s
+  EXPECT_FALSE(rep.radar.header_stamps);
+  EXPECT_TRUE(rep.imu.header_stamps);
+  EXPECT_NEAR(rep.imu.header_to_bag_s, 338525.0, 1.0);
+  EXPECT_NEAR(ns_to_seconds(ds.radar.back().t - ds.radar.front().t), 40.1, 0.3);
+  EXPECT_LT(rep.radar_to_nearest_imu_s, 2.5e-3);  // 200 Hz IMU: within half a period
+  // AND a platform at rest reads about 1 g
+  EXPECT_NEAR(ds.imu.front().accel.norm(), 9.81, 0.3);
+  EXPECT_EQ(ds.info.rig.T_body_radar.translation(), o.calib->T_body_radar.translation());
+  // AND the pipeline runs over it with a finite pose for every scan
+  const RunResult r = run_dataset(ds, config_for(ds, "milli-rio"));
+  ASSERT_EQ(r.poses.size(), ds.radar.size());
+  for (const auto& p : r.poses) ASSERT_TRUE(p.T_world_body.matrix().allFinite());
+}
+
+TEST(RosbagImport, DamagedOrWrongBagsGiveClearErrors) {
+  if (!rosbag_support()) GTEST_SKIP() << "built without ROS bag support";
+  const auto bytes = read_binary_file(kBag);
+  const std::string cut = std::string(MRIO_BINARY_DIR) + "/cut.bag";
+  std::ofstream(cut, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), 100000);
+  const std::string junk = std::string(MRIO_BINARY_DIR) + "/junk.bag";
+  std::ofstream(junk) << "not a bag at all\n";
+  RosbagImportOptions o;
+  o.radar_topic = "/ti_mmwave/radar_scan_pcl";
+  for (const std::string& f : {cut, junk}) {
+    o.bag = f;
+    try {
+      import_rosbag(o);
+      FAIL() << f << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(f + ": ", 0), 0u) << e.what();
+    }
+  }
+  o.bag = kBag;
+  o.radar_topic = "/nope";
+  try {
+    import_rosbag(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no topic '/nope'; the bag has /sensor_platform/baro"), std::string::npos)
+        << e.what();
+  }
+  o.radar_topic = "/sensor_platform/imu";
+  try {
+    import_rosbag(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is sensor_msgs/Imu, expected sensor_msgs/PointCloud2"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mrio::hw
