@@ -399,4 +399,66 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
   }
 }
 
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw Error(p.string() + ": cannot open for reading");
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+/// Cuts a partial last line (no newline) off `text`; returns the bytes removed.
+std::size_t cut_partial_line(std::string& text) {
+  const std::size_t end = text.rfind('\n');
+  const std::size_t keep = end == std::string::npos ? 0 : end + 1;
+  const std::size_t cut = text.size() - keep;
+  text.resize(keep);
+  return cut;
+}
+
+/// The frame number (second field) of a CSV row, if it parses.
+std::optional<std::int64_t> frame_field(std::string_view row) {
+  const auto f = split(row, ',');
+  if (f.size() < 2) return std::nullopt;
+  std::int64_t v = 0;
+  if (to_int64(trim(f[1]), v) != NumberError::kNone) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+DatasetRepair repair_dataset_tail(const std::string& dir) {
+  const fs::path d(dir);
+  if (!fs::is_directory(d)) throw ParseError(dir, 0, "not a dataset folder (no such directory)");
+  DatasetRepair rep;
+  std::string imu = slurp(d / "imu.csv"), frames = slurp(d / "radar_frames.csv"), radar = slurp(d / "radar.csv");
+  rep.imu_bytes_cut = cut_partial_line(imu);
+  rep.frames_bytes_cut = cut_partial_line(frames);
+  rep.radar_bytes_cut = cut_partial_line(radar);
+  // The last frame radar_frames.csv vouches for (none when only the header row is there).
+  std::optional<std::int64_t> last_frame;
+  const auto frame_rows = split(frames, '\n');
+  for (std::size_t i = frame_rows.size(); i-- > 1;) {
+    if (!trim(frame_rows[i]).empty()) {
+      last_frame = frame_field(frame_rows[i]);
+      break;
+    }
+  }
+  // Drop trailing detection rows of later frames (written before the frame row that never came).
+  std::size_t end = radar.size();
+  while (end > 0) {
+    const std::size_t nl = end >= 2 ? radar.rfind('\n', end - 2) : std::string::npos;
+    if (nl == std::string::npos) break;  // what is left is the header row
+    const auto frame = frame_field(std::string_view(radar).substr(nl + 1, end - nl - 1));
+    if (!frame || (last_frame && *frame <= *last_frame)) break;
+    ++rep.orphan_detections;
+    end = nl + 1;
+  }
+  radar.resize(end);
+  if (rep.imu_bytes_cut) write_checked((d / "imu.csv").string(), imu);
+  if (rep.frames_bytes_cut) write_checked((d / "radar_frames.csv").string(), frames);
+  if (rep.radar_bytes_cut || rep.orphan_detections) write_checked((d / "radar.csv").string(), radar);
+  return rep;
+}
+
 }  // namespace mrio

@@ -60,6 +60,19 @@ struct Dataset {
 /// (or Error listing every bad key of dataset.yaml).
 Dataset read_dataset(const std::string& dir);
 
+/// What repair_dataset_tail() removed.
+struct DatasetRepair {
+  std::size_t imu_bytes_cut = 0, frames_bytes_cut = 0, radar_bytes_cut = 0;  ///< partial last lines
+  std::size_t orphan_detections = 0;  ///< detection rows of the frame in flight (no frame row vouches for them)
+  bool changed() const { return imu_bytes_cut + frames_bytes_cut + radar_bytes_cut + orphan_detections > 0; }
+};
+
+/// Repairs a recording cut mid-write (crash, unplug, power loss) in place: drops a partial last line of
+/// each CSV and the trailing detection rows of a frame whose radar_frames.csv row was never written, the
+/// only data a recorder flushing per frame can lose. Nothing before the cut is touched. Throws Error when
+/// a file cannot be read or written.
+DatasetRepair repair_dataset_tail(const std::string& dir);
+
 /// Reads only dataset.yaml.
 DatasetInfo read_dataset_info(const std::string& path);
 

@@ -272,3 +272,53 @@ TEST(Dataset, YamlCollectsEveryBadKeyAtOnce) {
 
 }  // namespace
 }  // namespace mrio
+
+namespace mrio {
+namespace {
+
+TEST(DatasetRepair, CutRecordingLosesOnlyTheFrameInFlight) {
+  // GIVEN a recording that died mid-write: the detection rows of the next frame written (the last one cut
+  // mid-number) but not its frame row, and the last IMU row cut too
+  const Dataset ds = make_dataset(false);
+  const fs::path d = fresh_dir("cut");
+  write_dataset(d.string(), ds);
+  RadarScan next = ds.radar.back();
+  next.t += 50000000;
+  next.frame += 1;
+  std::string rows;
+  append_detection_rows(rows, next, false);
+  rows.resize(rows.size() - 7);
+  std::ofstream(d / "radar.csv", std::ios::app) << rows;
+  std::ofstream(d / "imu.csv", std::ios::app) << "123456789012,0.1,0.2";
+  EXPECT_THROW(read_dataset(d.string()), ParseError);
+  // WHEN it is repaired
+  const DatasetRepair rep = repair_dataset_tail(d.string());
+  // THEN the strict reader accepts it and every complete frame and sample is there, unchanged
+  EXPECT_TRUE(rep.changed());
+  EXPECT_EQ(rep.orphan_detections, next.detections.size() - 1);
+  EXPECT_GT(rep.radar_bytes_cut, 0u);
+  EXPECT_EQ(rep.imu_bytes_cut, std::string("123456789012,0.1,0.2").size());
+  EXPECT_EQ(rep.frames_bytes_cut, 0u);
+  expect_equal(ds, read_dataset(d.string()));
+  // AND a second repair (or one of an intact dataset) changes nothing
+  EXPECT_FALSE(repair_dataset_tail(d.string()).changed());
+}
+
+TEST(DatasetRepair, FrameRowCutMidLineDropsThatFrameOnly) {
+  const Dataset ds = make_dataset(false);
+  const fs::path d = fresh_dir("cut_frame_row");
+  Dataset shorter = ds;
+  shorter.radar.pop_back();
+  write_dataset(d.string(), shorter);
+  std::string rows, frame;
+  append_detection_rows(rows, ds.radar.back(), false);
+  append_frame_row(frame, ds.radar.back());
+  std::ofstream(d / "radar.csv", std::ios::app) << rows;
+  std::ofstream(d / "radar_frames.csv", std::ios::app) << frame.substr(0, frame.size() - 2);
+  const DatasetRepair rep = repair_dataset_tail(d.string());
+  EXPECT_EQ(rep.orphan_detections, ds.radar.back().detections.size());
+  EXPECT_EQ(read_dataset(d.string()).radar.size(), ds.radar.size() - 1);
+}
+
+}  // namespace
+}  // namespace mrio

@@ -4,16 +4,38 @@
 #include <memory>
 
 #include "estimator/dataset.hpp"
+#include "estimator/error.hpp"
 #include "tools/mrio/commands.hpp"
 
 namespace mrio::cli {
 
 Runner register_check(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
+  auto repair = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("check", "Validate a dataset folder strictly and summarise it");
   cmd->add_option("DIR", *dir, "Dataset folder")->required();
-  return [dir]() {
-    const Dataset ds = read_dataset(*dir);
+  cmd->add_flag("--repair", *repair,
+                "First cut a recording's torn tail in place (partial last lines, detections of a frame whose row "
+                "was never written)");
+  return [dir, repair]() {
+    if (*repair) {
+      const DatasetRepair r = repair_dataset_tail(*dir);
+      if (r.changed()) {
+        std::printf(
+            "%s: repaired: cut %zu + %zu + %zu bytes of partial lines (imu.csv, radar_frames.csv, radar.csv), "
+            "dropped %zu detection rows of an unfinished frame\n",
+            dir->c_str(), r.imu_bytes_cut, r.frames_bytes_cut, r.radar_bytes_cut, r.orphan_detections);
+      } else {
+        std::printf("%s: nothing to repair\n", dir->c_str());
+      }
+    }
+    Dataset ds;
+    try {
+      ds = read_dataset(*dir);
+    } catch (const ParseError& e) {
+      if (*repair) throw;
+      throw Error(std::string(e.what()) + "\n(a recording cut mid-write? 'mrio check --repair' drops its torn tail)");
+    }
     std::size_t points = 0, empty = 0;
     for (const auto& s : ds.radar) {
       points += s.detections.size();
