@@ -1,8 +1,10 @@
 #include "estimator/time.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 
 namespace mrio {
@@ -74,6 +76,26 @@ std::string format_seconds(TimeNs t) {
                 static_cast<unsigned long long>(mag / kNsPerSecond),
                 static_cast<unsigned long long>(mag % kNsPerSecond));
   return buf;
+}
+
+std::vector<double> nearest_time_gaps(const std::vector<TimeNs>& a, const std::vector<TimeNs>& b) {
+  std::vector<double> out;
+  if (b.empty()) return out;
+  out.reserve(a.size());
+  for (TimeNs t : a) {
+    auto it = std::lower_bound(b.begin(), b.end(), t);
+    TimeNs best = std::numeric_limits<TimeNs>::max();
+    if (it != b.end()) best = *it - t;
+    if (it != b.begin()) best = std::min(best, t - *std::prev(it));
+    out.push_back(ns_to_seconds(best));
+  }
+  return out;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace mrio

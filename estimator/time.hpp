@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mrio {
 
@@ -29,5 +30,12 @@ std::optional<TimeNs> parse_seconds(std::string_view text);
 /// Formats nanoseconds as decimal seconds with all nine decimals ("1403636580.838555527").
 /// parse_seconds(format_seconds(t)) == t for every t.
 std::string format_seconds(TimeNs t);
+
+/// For each time in `a`, the distance to the nearest time in the sorted `b` [s]; empty when b is empty.
+/// (How far apart two streams are on one clock, e.g. a radar scan and the IMU sample paired with it.)
+std::vector<double> nearest_time_gaps(const std::vector<TimeNs>& a, const std::vector<TimeNs>& sorted_b);
+
+/// Median of a series (the upper median for an even count); 0 for an empty one.
+double median_of(std::vector<double> values);
 
 }  // namespace mrio

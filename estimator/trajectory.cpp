@@ -139,4 +139,10 @@ void write_tum(const std::string& path, const Trajectory& trajectory) {
   if (!out) throw Error(path + ": write failed");
 }
 
+Trajectory shifted(const Trajectory& trajectory, TimeNs dt) {
+  std::vector<StampedPose> poses = trajectory.poses();
+  for (auto& p : poses) p.t += dt;
+  return Trajectory(std::move(poses));
+}
+
 }  // namespace mrio

@@ -62,6 +62,9 @@ Trajectory read_tum(std::istream& in, const std::string& name);
 
 /// Writes a TUM file: times with nine decimals, numbers in shortest round-trip form.
 void write_tum(const std::string& path, const Trajectory& trajectory);
+
+/// The same poses with `dt` added to every timestamp (moving a trajectory onto another clock).
+Trajectory shifted(const Trajectory& trajectory, TimeNs dt);
 void write_tum(std::ostream& out, const Trajectory& trajectory);
 
 }  // namespace mrio

@@ -1,6 +1,8 @@
 #include "hardware/live.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "estimator/error.hpp"
@@ -147,6 +149,9 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
   const auto start = std::chrono::steady_clock::now();
   auto last_data = start;
   std::uint8_t buf[4096];
+  std::vector<TimeNs> scan_times, imu_times;
+  std::vector<double> host_minus_sensor;
+  std::optional<TimeNs> imu_offset;  // host - sensor clock, the least-delayed arrival so far
   while (true) {
     if (stop) {
       out.stop_reason = "stopped";
@@ -169,6 +174,7 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
         // Radar time is the reference: the frame takes the host time of its arrival.
         const RadarScan scan = to_radar_scan(*f, host_now());
         rec.add_scan(scan);
+        scan_times.push_back(scan.t);
         ++out.scans;
         if (on_scan) on_scan(scan);
       }
@@ -179,8 +185,22 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
         last_data = std::chrono::steady_clock::now();
         xs.feed(buf, n);
         while (auto s = xs.next()) {
-          if (auto m = to_imu_sample(*s, host_now())) {
+          // IMU samples keep the sensor's own spacing (SampleTimeFine), put on the host clock by the smallest
+          // arrival delay seen so far: USB/serial arrival jitter stays out of the estimator's timing.
+          const TimeNs arrival = host_now();
+          TimeNs stamp = arrival;
+          if (s->sample_time_fine) {
+            const TimeNs sensor = static_cast<TimeNs>(*s->sample_time_fine) * 100000;
+            const TimeNs delay = arrival - sensor;
+            host_minus_sensor.push_back(ns_to_seconds(delay));
+            if (c.imu_sensor_clock) {
+              if (!imu_offset || delay < *imu_offset) imu_offset = delay;
+              stamp = sensor + *imu_offset;
+            }
+          }
+          if (auto m = to_imu_sample(*s, stamp)) {
             rec.add_imu(*m);
+            if (imu_times.empty() || m->t > imu_times.back()) imu_times.push_back(m->t);
             ++out.imu_samples;
             if (on_imu) on_imu(*m);
           }
@@ -189,6 +209,15 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
     }
   }
   out.radar = tlv.stats();
+  const std::vector<double> gaps = nearest_time_gaps(scan_times, imu_times);
+  out.radar_to_nearest_imu_median_s = median_of(gaps);
+  for (double g : gaps) out.radar_to_nearest_imu_max_s = std::max(out.radar_to_nearest_imu_max_s, g);
+  if (!host_minus_sensor.empty()) {
+    out.imu_host_minus_sensor_s = median_of(host_minus_sensor);
+    double s2 = 0.0;
+    for (double d : host_minus_sensor) s2 += (d - out.imu_host_minus_sensor_s) * (d - out.imu_host_minus_sensor_s);
+    out.imu_arrival_jitter_s = std::sqrt(s2 / static_cast<double>(host_minus_sensor.size()));
+  }
   try {
     send_command(cli, "sensorStop", 500);
   } catch (const Error&) {

@@ -69,14 +69,22 @@ struct LiveConfig {
   std::string out_dir;
   double duration_s = 0.0;  ///< 0: until stop() or the device goes quiet for idle_timeout_s
   double idle_timeout_s = 2.0;
+  /// Stamp IMU samples from their SampleTimeFine moved onto the host clock (true), or by arrival (false).
+  bool imu_sensor_clock = true;
 };
 
-/// Configures the radar with the .cfg, reads both ports, stamps everything with the host clock (radar time
-/// is the reference), records the dataset, and hands each scan and sample to the callbacks.
+/// Configures the radar with the .cfg, reads both ports, stamps everything on the host clock (radar time is
+/// the reference; IMU samples by their own clock moved onto it), records the dataset, and hands each scan and sample to
+/// the callbacks.
 struct LiveResult {
   std::size_t scans = 0, imu_samples = 0;
   TlvParserStats radar;
   std::string stop_reason;
+  /// Radar-IMU alignment as measured on the host clock: distance from each scan to the IMU sample nearest
+  /// to it (the paper's pairing) [s].
+  double radar_to_nearest_imu_median_s = 0.0, radar_to_nearest_imu_max_s = 0.0;
+  /// Host arrival time minus the IMU's own clock (SampleTimeFine) [s]: median and spread (arrival jitter).
+  double imu_host_minus_sensor_s = 0.0, imu_arrival_jitter_s = 0.0;
 };
 LiveResult run_live(const LiveConfig& config, const RadarConfig& cfg, const std::atomic<bool>& stop,
                     const std::function<void(const RadarScan&)>& on_scan = {},

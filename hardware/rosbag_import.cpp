@@ -17,12 +17,6 @@ namespace {
 
 constexpr std::uint8_t kFloat32 = 7;  // sensor_msgs/PointField FLOAT32
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 /// Decides a topic's clock and returns the dataset time of each message (see import_rosbag()).
 template <class Msg>
 std::vector<TimeNs> choose_clock(const std::vector<Msg>& msgs, TopicClock& clock) {
@@ -34,7 +28,7 @@ std::vector<TimeNs> choose_clock(const std::vector<Msg>& msgs, TopicClock& clock
     std::vector<double> offsets;
     offsets.reserve(msgs.size());
     for (const auto& m : msgs) offsets.push_back(static_cast<double>(m.bag_t - m.header_t));
-    const auto off = static_cast<TimeNs>(std::llround(median(offsets)));
+    const auto off = static_cast<TimeNs>(std::llround(median_of(offsets)));
     clock.header_to_bag_s = ns_to_seconds(off);
     for (std::size_t i = 0; i < msgs.size(); ++i) t[i] = msgs[i].header_t + off;
   } else {
@@ -214,24 +208,15 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
   if (ds.radar.empty()) throw Error(o.bag + ": topic '" + o.radar_topic + "' holds no usable scan");
 
   // The paper pairs each scan with the IMU sample nearest by host clock: report how far that is.
-  if (!ds.imu.empty()) {
-    std::vector<double> gaps;
-    gaps.reserve(ds.radar.size());
-    for (const auto& s : ds.radar) {
-      auto it =
-          std::lower_bound(ds.imu.begin(), ds.imu.end(), s.t, [](const ImuSample& a, TimeNs t) { return a.t < t; });
-      TimeNs best = std::numeric_limits<TimeNs>::max();
-      if (it != ds.imu.end()) best = it->t - s.t;
-      if (it != ds.imu.begin()) best = std::min(best, s.t - std::prev(it)->t);
-      gaps.push_back(ns_to_seconds(best));
-    }
-    rep.radar_to_nearest_imu_s = median(gaps);
-  }
+  std::vector<TimeNs> scan_t, imu_times;
+  for (const auto& sc : ds.radar) scan_t.push_back(sc.t);
+  for (const auto& m : ds.imu) imu_times.push_back(m.t);
+  rep.radar_to_nearest_imu_s = median_of(nearest_time_gaps(scan_t, imu_times));
 
   auto median_rate = [](const auto& v) {
     std::vector<double> dt;
     for (std::size_t i = 1; i < v.size(); ++i) dt.push_back(ns_to_seconds(v[i].t - v[i - 1].t));
-    const double m = median(dt);
+    const double m = median_of(dt);
     return m > 0.0 ? 1.0 / m : 0.0;
   };
   ds.info.source = "recording";

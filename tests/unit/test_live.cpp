@@ -2,6 +2,7 @@
 // session configures the radar with the shipped .cfg and records what arrives.
 #include <gtest/gtest.h>
 
+#include "estimator/runner.hpp"
 #include "hardware/live.hpp"
 #include "sim/scenario.hpp"
 
@@ -48,6 +49,64 @@ TEST(Live, RecordsEveryFrameAndSampleTheEmulatorSent) {
   const double span = ns_to_seconds(got.radar.back().t - got.radar.front().t);
   EXPECT_NEAR(span, ns_to_seconds(sent.radar.back().t - sent.radar.front().t), 0.1);
   EXPECT_EQ(got.info.source, "live");
+}
+
+TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
+  // GIVEN the whole default scenario, served in real time by the emulated devices
+  const sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  const Dataset sent = sim::simulate(s, 2).dataset;
+  const PipelineConfig pc = config_for(sent, "milli-rio");
+  EvalConfig eval;
+  eval.alignment = Alignment::kOrigin;
+  const RunResult offline = run_dataset(sent, pc, eval);
+  // WHEN a live session runs the same estimator on what arrives (host clock)
+  DeviceEmulator device(sent, 1.0);
+  LiveConfig c;
+  c.cli_port = device.cli_path();
+  c.data_port = device.data_path();
+  c.imu_port = device.imu_path();
+  c.out_dir = std::string(MRIO_BINARY_DIR) + "/test_live_score";
+  c.idle_timeout_s = 0.7;
+  OdometryPipeline pipe(pc);
+  Trajectory live;
+  std::atomic<bool> stop{false};
+  const LiveResult r = run_live(
+      c, read_radar_cfg(s.radar_config_file), stop,
+      [&](const RadarScan& scan) {
+        for (const auto& p : pipe.feed_radar(scan)) live.push_back(StampedPose::from_isometry(p.t, p.T_world_body));
+      },
+      [&](const ImuSample& m) { pipe.feed_imu(m); });
+  for (const auto& p : pipe.flush()) live.push_back(StampedPose::from_isometry(p.t, p.T_world_body));
+  ASSERT_EQ(live.size(), sent.radar.size());
+  // THEN, moved onto the sensor clock by the offset the frame numbers give, the live poses score like the
+  // offline run of the simulated dataset
+  const Dataset got = read_dataset(c.out_dir);
+  std::vector<double> offsets;
+  for (std::size_t k = 0; k < got.radar.size(); ++k) {
+    ASSERT_EQ(got.radar[k].frame, sent.radar[k].frame);
+    offsets.push_back(static_cast<double>(sent.radar[k].t - got.radar[k].t));
+  }
+  const auto offset = static_cast<TimeNs>(median_of(offsets));
+  // The live path is the offline path: its poses are exactly those of `mrio run` on the recording
+  const RunResult rerun = run_dataset(got, pc, eval);
+  ASSERT_EQ(rerun.estimate.size(), live.size());
+  for (std::size_t k = 0; k < live.size(); ++k) {
+    ASSERT_EQ(live[k].t, rerun.estimate[k].t);
+    ASSERT_LT((live[k].p_world - rerun.estimate[k].p_world).norm(), 1e-9) << "pose " << k;
+  }
+  const EvalResult online = evaluate(*sent.groundtruth, shifted(live, offset), eval);
+  EXPECT_EQ(online.matched, offline.eval.matched);
+  // The host clock adds about a millisecond of arrival jitter, and the estimator is that sensitive: moving
+  // the simulated scans by U(0, 1 ms) alone spreads its offline ATE over 22-50 cm on this scenario (25 cm
+  // without). So "scores like" means within that spread, not equal.
+  EXPECT_LT(online.ate_trans_m.rmse, 0.02 + 2.5 * offline.eval.ate_trans_m.rmse);
+  EXPECT_LT(online.ate_rot_deg.rmse, 0.5 + 2.0 * offline.eval.ate_rot_deg.rmse);
+  // AND the radar-IMU pairing on the host clock is within half an IMU period (200 Hz) plus jitter
+  EXPECT_LT(r.radar_to_nearest_imu_median_s, 3e-3);
+  EXPECT_LT(r.imu_arrival_jitter_s, 5e-3);
+  std::printf("offline ATE %.2f cm / %.2f deg, live %.2f cm / %.2f deg; scan->IMU %.2f ms, IMU jitter %.3f ms\n",
+              100 * offline.eval.ate_trans_m.rmse, offline.eval.ate_rot_deg.rmse, 100 * online.ate_trans_m.rmse,
+              online.ate_rot_deg.rmse, 1e3 * r.radar_to_nearest_imu_median_s, 1e3 * r.imu_arrival_jitter_s);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ Runner register_eval(CLI::App& app) {
   struct Options {
     std::string gt, est, align = "se3";
     double max_dt_s = 0.01;
+    double t_offset_s = 0.0;
     std::vector<double> segments = {1.0, 2.0, 5.0};
     bool json = false;
   };
@@ -26,6 +27,9 @@ Runner register_eval(CLI::App& app) {
   cmd->add_option("--max-dt", opt->max_dt_s, "Max timestamp difference to associate poses [s]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--t-offset", opt->t_offset_s,
+                  "Added to the estimate's timestamps before association [s] (e.g. host clock -> sensor clock)")
+      ->capture_default_str();
   cmd->add_option("--segments", opt->segments, "Sub-trajectory lengths for the relative error [m]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -36,7 +40,7 @@ Runner register_eval(CLI::App& app) {
     config.max_dt = seconds_to_ns(opt->max_dt_s);
     config.rpe_segments_m = opt->segments;
     const Trajectory gt = read_tum(opt->gt);
-    const Trajectory est = read_tum(opt->est);
+    const Trajectory est = shifted(read_tum(opt->est), seconds_to_ns(opt->t_offset_s));
     const EvalResult r = evaluate(gt, est, config);
     if (opt->json) {
       std::cout << eval_json(r).dump(2) << "\n";

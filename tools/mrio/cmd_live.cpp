@@ -75,13 +75,25 @@ Runner register_live(CLI::App& app) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     if (opt->live.duration_s <= 0) opt->live.idle_timeout_s = 1e9;  // run until Ctrl-C
+    // The poses as they come, in TUM format on the host clock, flushed per pose like the recording.
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> tum(nullptr, &std::fclose);
     const hw::LiveResult r = hw::run_live(
         opt->live, cfg, g_stop,
         [&](const RadarScan& s) {
+          if (!tum) {
+            const std::string path = opt->live.out_dir + "/estimate.tum";
+            tum.reset(std::fopen(path.c_str(), "w"));
+            if (!tum) throw Error(path + ": cannot open for writing");
+            std::fputs("# timestamp tx ty tz qx qy qz qw\n", tum.get());
+          }
           for (const auto& p : pipe.feed_radar(s)) {
             const Eigen::Vector3d t = p.T_world_body.translation();
+            const Eigen::Quaterniond q(p.T_world_body.linear());
             std::printf("%s %.3f %.3f %.3f %s\n", format_seconds(p.t).c_str(), t.x(), t.y(), t.z(),
                         p.matched ? "matched" : "predicted");
+            std::fprintf(tum.get(), "%s %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", format_seconds(p.t).c_str(), t.x(),
+                         t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+            std::fflush(tum.get());
           }
           std::fflush(stdout);
         },
@@ -90,6 +102,14 @@ Runner register_live(CLI::App& app) {
                 r.stop_reason.c_str(), r.scans, r.imu_samples, opt->live.out_dir.c_str(),
                 static_cast<unsigned long long>(r.radar.bad_frames),
                 static_cast<unsigned long long>(r.radar.frame_gaps));
+    if (r.imu_samples > 0) {
+      std::printf(
+          "radar-IMU alignment (host clock): nearest IMU sample %.2f ms from a scan (median), %.2f ms at "
+          "most; IMU arrival = its clock + %.6f s, jitter %.3f ms\n",
+          1e3 * r.radar_to_nearest_imu_median_s, 1e3 * r.radar_to_nearest_imu_max_s, r.imu_host_minus_sensor_s,
+          1e3 * r.imu_arrival_jitter_s);
+    }
+    std::printf("poses: %s/estimate.tum\n", opt->live.out_dir.c_str());
     return 0;
   };
 }
