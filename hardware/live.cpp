@@ -88,8 +88,66 @@ DeviceEmulator::~DeviceEmulator() {
   if (thread_.joinable()) thread_.join();
 }
 
+std::vector<XsensOutput> DeviceEmulator::imu_outputs() const {
+  std::lock_guard<std::mutex> lock(imu_mutex_);
+  return imu_outputs_;
+}
+
+bool DeviceEmulator::serve_imu() {
+  std::uint8_t buf[256];
+  const std::size_t n = imu_.master.read_some(buf, sizeof buf, 0);
+  if (n == 0) return imu_measuring_;
+  imu_commands_.feed(buf, n);
+  while (imu_commands_.next()) {
+  }
+  while (auto m = imu_commands_.next_control()) {
+    std::vector<std::uint8_t> reply;
+    switch (m->mid) {
+      case xbus::kGoToConfig:
+        imu_measuring_ = false;
+        reply = encode_xbus(xbus::kGoToConfig + 1, {});
+        break;
+      case xbus::kGoToMeasurement:
+        imu_measuring_ = true;
+        reply = encode_xbus(xbus::kGoToMeasurement + 1, {});
+        break;
+      case xbus::kSetOutputConfiguration: {
+        // This emulator serves the dataset's samples as they are: it accepts the outputs it can fill, at
+        // the dataset's rate, and answers "invalid parameter" (33) to anything else, as an MTi would.
+        const auto outs = decode_output_configuration(m->data);
+        const auto rate = static_cast<std::uint16_t>(std::lround(ds_.info.imu.update_rate_hz));
+        bool ok = outs && !imu_measuring_;
+        for (const auto& o : outs.value_or(std::vector<XsensOutput>{})) {
+          const bool known = o.data_id == 0x1020 || o.data_id == 0x1060 || (o.data_id & 0xFFF0) == 0x4020 ||
+                             (o.data_id & 0xFFF0) == 0x8020;
+          ok = ok && known && (o.rate_hz == 0xFFFF || o.rate_hz == rate);
+        }
+        if (ok) {
+          std::lock_guard<std::mutex> lock(imu_mutex_);
+          imu_outputs_ = *outs;
+          reply = encode_xbus(xbus::kSetOutputConfiguration + 1, m->data);
+        } else {
+          reply = encode_xbus(xbus::kError, {33});
+        }
+        break;
+      }
+      default: reply = encode_xbus(xbus::kError, {4});  // invalid message
+    }
+    imu_.master.write_all(reply.data(), reply.size());
+  }
+  return imu_measuring_;
+}
+
 void DeviceEmulator::stream() {
-  while (running_ && !cli_.sensor_started()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  try {
+    while (running_ && !cli_.sensor_started()) {
+      serve_imu();
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  } catch (const SerialError&) {
+    finished_ = true;
+    return;
+  }
   if (!running_) return;
   const auto t0 = std::chrono::steady_clock::now();
   TimeNs first = std::numeric_limits<TimeNs>::max();
@@ -103,7 +161,9 @@ void DeviceEmulator::stream() {
       const TimeNs t = imu_next ? ds_.imu[i].t : ds_.radar[k].t;
       std::this_thread::sleep_until(
           t0 + std::chrono::nanoseconds(static_cast<TimeNs>(static_cast<double>(t - first) / speed_)));
-      if (imu_next) {
+      if (imu_next && !serve_imu()) {
+        ++i;  // in config mode an MTi does not measure
+      } else if (imu_next) {
         XsensSample s;
         s.packet_counter = counter++;
         s.sample_time_fine = static_cast<std::uint32_t>((ds_.imu[i].t - first) / 100000);
@@ -132,6 +192,7 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
   SerialPort data(c.data_port, c.data_baud);
   std::optional<SerialPort> imu;
   if (!c.imu_port.empty()) imu.emplace(c.imu_port, c.imu_baud);
+  if (imu && c.imu_rate_hz > 0) configure_xsens(*imu, c.imu_rate_hz);
   SerialPort cli(c.cli_port, c.cli_baud);
   upload_config(cli, cfg);
   DatasetInfo info;

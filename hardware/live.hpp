@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "hardware/emulator.hpp"
 #include "hardware/serial_port.hpp"
 #include "hardware/tlv.hpp"
+#include "hardware/xsens.hpp"
 
 namespace mrio::hw {
 
@@ -51,9 +53,17 @@ class DeviceEmulator {
   const std::string& data_path() const { return data_.slave_path; }
   const std::string& imu_path() const { return imu_.slave_path; }
   bool finished() const { return finished_; }
+  /// The IMU output configuration a client set (empty if it never configured the IMU).
+  std::vector<XsensOutput> imu_outputs() const;
 
  private:
   void stream();
+  /// Answers Xbus configuration commands on the IMU port; returns false while the IMU is in config mode.
+  bool serve_imu();
+  XsensParser imu_commands_;
+  bool imu_measuring_ = true;
+  mutable std::mutex imu_mutex_;
+  std::vector<XsensOutput> imu_outputs_;
   Dataset ds_;
   double speed_;
   CliEmulator cli_;
@@ -69,6 +79,8 @@ struct LiveConfig {
   std::string out_dir;
   double duration_s = 0.0;  ///< 0: until stop() or the device goes quiet for idle_timeout_s
   double idle_timeout_s = 2.0;
+  /// Configure the IMU (outputs at this rate) before starting; 0 leaves its configuration alone.
+  std::uint16_t imu_rate_hz = 200;
   /// Stamp IMU samples from their SampleTimeFine moved onto the host clock (true), or by arrival (false).
   bool imu_sensor_clock = true;
 };

@@ -1,6 +1,10 @@
 #include "hardware/xsens.hpp"
 
+#include <chrono>
 #include <cstring>
+
+#include "estimator/error.hpp"
+#include "hardware/serial_port.hpp"
 
 namespace mrio::hw {
 
@@ -79,6 +83,10 @@ std::optional<XsensSample> XsensParser::next() {
         s.rate_of_turn = Eigen::Vector3d(be_f32(d), be_f32(d + 4), be_f32(d + 8));
       p += 3 + size;
     }
+    if (mid != kMtData2 && control_.size() < 64) {  // bounded: a reader that never asks loses old ones only
+      control_.push_back({mid, std::vector<std::uint8_t>(buf_.begin() + static_cast<std::ptrdiff_t>(head),
+                                                         buf_.begin() + static_cast<std::ptrdiff_t>(head + len))});
+    }
     consume(total);
     if (!ok) {
       ++stats_.other_messages;
@@ -116,7 +124,18 @@ std::vector<std::uint8_t> encode_mtdata2(const XsensSample& s) {
     for (int k = 0; k < 3; ++k) put_be_f32(d, static_cast<float>((*vec)[k]));
     packet(id, d);
   }
-  std::vector<std::uint8_t> out = {kPreamble, kBusId, kMtData2};
+  return encode_xbus(kMtData2, payload);
+}
+
+std::optional<XbusMessage> XsensParser::next_control() {
+  if (control_.empty()) return std::nullopt;
+  XbusMessage m = std::move(control_.front());
+  control_.erase(control_.begin());
+  return m;
+}
+
+std::vector<std::uint8_t> encode_xbus(std::uint8_t mid, const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> out = {kPreamble, kBusId, mid};
   if (payload.size() < 0xFF) {
     out.push_back(static_cast<std::uint8_t>(payload.size()));
   } else {
@@ -129,6 +148,64 @@ std::vector<std::uint8_t> encode_mtdata2(const XsensSample& s) {
   for (std::size_t k = 1; k < out.size(); ++k) sum += out[k];
   out.push_back(static_cast<std::uint8_t>((256 - (sum & 0xFF)) & 0xFF));
   return out;
+}
+
+std::vector<std::uint8_t> encode_output_configuration(const std::vector<XsensOutput>& outputs) {
+  std::vector<std::uint8_t> out;
+  for (const auto& o : outputs) {
+    for (std::uint16_t v : {o.data_id, o.rate_hz}) {
+      out.push_back(static_cast<std::uint8_t>(v >> 8));
+      out.push_back(static_cast<std::uint8_t>(v));
+    }
+  }
+  return out;
+}
+
+std::optional<std::vector<XsensOutput>> decode_output_configuration(const std::vector<std::uint8_t>& d) {
+  if (d.size() % 4 != 0) return std::nullopt;
+  std::vector<XsensOutput> out;
+  for (std::size_t i = 0; i < d.size(); i += 4) {
+    out.push_back(
+        {static_cast<std::uint16_t>(d[i] << 8 | d[i + 1]), static_cast<std::uint16_t>(d[i + 2] << 8 | d[i + 3])});
+  }
+  return out;
+}
+
+std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz) {
+  // Counter and sample time go with every message (0xFFFF: "with each packet").
+  return {{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x4020, rate_hz}, {0x8020, rate_hz}};
+}
+
+void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms) {
+  XsensParser parser;
+  auto command = [&](const char* step, std::uint8_t mid, const std::vector<std::uint8_t>& data) {
+    const auto bytes = encode_xbus(mid, data);
+    port.write_all(bytes.data(), bytes.size());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    std::uint8_t buf[512];
+    while (std::chrono::steady_clock::now() < deadline) {
+      const std::size_t n = port.read_some(buf, sizeof buf, 20);
+      parser.feed(buf, n);
+      while (parser.next()) {
+      }  // measurement data still streaming
+      while (auto m = parser.next_control()) {
+        if (m->mid == xbus::kError) {
+          const int code = m->data.empty() ? -1 : m->data[0];
+          throw Error(port.name() + ": Xsens " + step + ": the device answered error " + std::to_string(code));
+        }
+        if (m->mid == mid + 1) return m->data;
+      }
+    }
+    throw Error(port.name() + ": Xsens " + step + ": no acknowledgement within " + std::to_string(timeout_ms) + " ms");
+  };
+  command("GoToConfig", xbus::kGoToConfig, {});
+  const auto wanted = milli_rio_outputs(rate_hz);
+  const auto ack =
+      command("SetOutputConfiguration", xbus::kSetOutputConfiguration, encode_output_configuration(wanted));
+  const auto got = decode_output_configuration(ack);
+  if (!got || *got != wanted)
+    throw Error(port.name() + ": Xsens SetOutputConfiguration: the device acknowledged a different configuration");
+  command("GoToMeasurement", xbus::kGoToMeasurement, {});
 }
 
 std::optional<ImuSample> to_imu_sample(const XsensSample& s, TimeNs t) {

@@ -25,15 +25,38 @@ struct XsensParserStats {
   std::uint64_t messages = 0, bad_checksums = 0, skipped_bytes = 0, other_messages = 0, counter_gaps = 0;
 };
 
-/// Incremental Xbus parser; resyncs on the preamble after a bad checksum or garbage.
+/// Any other Xbus message (configuration commands and their acknowledgements, errors).
+struct XbusMessage {
+  std::uint8_t mid = 0;
+  std::vector<std::uint8_t> data;
+};
+
+/// Xbus message ids used to configure an MTi (an acknowledgement is the command's id + 1).
+namespace xbus {
+constexpr std::uint8_t kGoToMeasurement = 0x10, kGoToConfig = 0x30, kSetOutputConfiguration = 0xC0, kMtData2 = 0x36,
+                       kError = 0x42;
+}  // namespace xbus
+
+/// One entry of the output configuration: a data id at a rate.
+struct XsensOutput {
+  std::uint16_t data_id = 0;
+  std::uint16_t rate_hz = 0;
+  bool operator==(const XsensOutput&) const = default;
+};
+
+/// Incremental Xbus parser; resyncs on the preamble after a bad checksum or garbage. MTData2 messages come
+/// out of next(); every other valid message met while next() parses is queued for next_control() (so drain
+/// next() first).
 class XsensParser {
  public:
   void feed(const std::uint8_t* data, std::size_t n);
   std::optional<XsensSample> next();
+  std::optional<XbusMessage> next_control();
   const XsensParserStats& stats() const { return stats_; }
 
  private:
   std::vector<std::uint8_t> buf_;
+  std::vector<XbusMessage> control_;
   std::uint64_t offset_ = 0;
   std::optional<std::uint16_t> last_counter_;
   XsensParserStats stats_;
@@ -41,6 +64,24 @@ class XsensParser {
 
 /// Encodes an MTData2 message with the fields present (float32 precision), for the emulator and tests.
 std::vector<std::uint8_t> encode_mtdata2(const XsensSample& sample);
+
+/// Any Xbus message (preamble, bus id 0xFF, id, length, data, checksum).
+std::vector<std::uint8_t> encode_xbus(std::uint8_t mid, const std::vector<std::uint8_t>& data);
+
+/// SetOutputConfiguration's payload and back (big-endian {uint16 id, uint16 rate} pairs); decoding a
+/// payload whose length is not a multiple of 4 returns nullopt.
+std::vector<std::uint8_t> encode_output_configuration(const std::vector<XsensOutput>& outputs);
+std::optional<std::vector<XsensOutput>> decode_output_configuration(const std::vector<std::uint8_t>& payload);
+
+/// The outputs milli-rio needs: packet counter, sample time fine, acceleration, rate of turn, at rate_hz.
+std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz);
+
+class SerialPort;
+/// Configures an MTi over its port: GoToConfig, SetOutputConfiguration(milli_rio_outputs(rate_hz)),
+/// GoToMeasurement, each waiting up to timeout_ms for its acknowledgement (measurement data still arriving
+/// is skipped). Throws Error naming the step on a timeout, an Xbus error reply (with its code) or an
+/// acknowledged configuration that differs from the one sent.
+void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms = 1000);
 
 /// An IMU sample from a message carrying acceleration and rate of turn, at host time t.
 std::optional<ImuSample> to_imu_sample(const XsensSample& s, TimeNs t);

@@ -51,6 +51,34 @@ TEST(Live, RecordsEveryFrameAndSampleTheEmulatorSent) {
   EXPECT_EQ(got.info.source, "live");
 }
 
+TEST(Live, ConfiguresTheImuAndReportsWhatTheDeviceRefuses) {
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 0.5;
+  DeviceEmulator device(sim::simulate(s, 2).dataset, 1.0);
+  SerialPort imu(device.imu_path(), 921600);
+  // A rate the device cannot give: its error reply, named with the step
+  try {
+    configure_xsens(imu, 100, 500);
+    FAIL() << "configured an impossible rate";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("SetOutputConfiguration: the device answered error 33"), std::string::npos)
+        << e.what();
+  }
+  // The dataset's rate: acknowledged, and the device now holds the configuration sent
+  configure_xsens(imu, 200, 500);
+  EXPECT_EQ(device.imu_outputs(), milli_rio_outputs(200));
+  // A port where nothing answers: a timeout naming the step
+  PtyPair silent = open_pty("silent");
+  SerialPort client(silent.slave_path, 921600);
+  try {
+    configure_xsens(client, 200, 200);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("GoToConfig: no acknowledgement within 200 ms"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // GIVEN the whole default scenario, served in real time by the emulated devices
   const sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");

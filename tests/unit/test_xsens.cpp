@@ -63,3 +63,32 @@ TEST(Xsens, ResyncsAfterGarbageAndBadChecksumsLosingOnlyTheDamagedMessage) {
 
 }  // namespace
 }  // namespace mrio::hw
+
+namespace mrio::hw {
+namespace {
+
+TEST(Xbus, OutputConfigurationRoundTripsAndControlMessagesQueueBesideData) {
+  const auto outs = milli_rio_outputs(200);
+  ASSERT_EQ(outs.size(), 4u);
+  EXPECT_EQ(decode_output_configuration(encode_output_configuration(outs)), outs);
+  EXPECT_FALSE(decode_output_configuration({0x40, 0x20, 0x00}));
+  // An acknowledgement between two data messages: both samples come out of next(), the ack out of
+  // next_control().
+  std::vector<std::uint8_t> bytes = encode_mtdata2(sample(1));
+  const auto ack = encode_xbus(xbus::kGoToConfig + 1, {});
+  EXPECT_EQ(ack, (std::vector<std::uint8_t>{0xFA, 0xFF, 0x31, 0x00, 0xD0}));  // the documented GoToConfigAck
+  bytes.insert(bytes.end(), ack.begin(), ack.end());
+  const auto m2 = encode_mtdata2(sample(2));
+  bytes.insert(bytes.end(), m2.begin(), m2.end());
+  XsensParser p;
+  p.feed(bytes.data(), bytes.size());
+  EXPECT_EQ(*p.next()->packet_counter, 1);
+  EXPECT_EQ(*p.next()->packet_counter, 2);
+  const auto c = p.next_control();
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->mid, 0x31);
+  EXPECT_FALSE(p.next_control());
+}
+
+}  // namespace
+}  // namespace mrio::hw

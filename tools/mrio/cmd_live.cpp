@@ -67,6 +67,10 @@ Runner register_live(CLI::App& app) {
   cmd->add_option("--out", opt->live.out_dir, "Dataset folder to record into")->required();
   cmd->add_option("--duration", opt->live.duration_s, "Stop after this long [s] (0: until Ctrl-C or silence)");
   cmd->add_option("--variant", opt->variant, "Estimator variant")->capture_default_str();
+  cmd->add_option("--imu-rate", opt->live.imu_rate_hz,
+                  "Configure the Xsens outputs (counter, sample time, acceleration, rate of turn) at this rate "
+                  "[Hz]; 0 leaves the device as it is")
+      ->capture_default_str();
   return [opt]() {
     const RadarConfig cfg = read_radar_cfg(opt->cfg);
     PipelineConfig pc = variant_config(opt->variant);
