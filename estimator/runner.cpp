@@ -126,8 +126,22 @@ RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const Eva
   return r;
 }
 
+namespace {
+PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& base);
+}  // namespace
+
 PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfig& base) {
   detail::YamlReader y(path);
+  return read_pipeline_yaml(y, base);
+}
+
+PipelineConfig read_pipeline_config_text(const std::string& text, const std::string& name, const PipelineConfig& base) {
+  detail::YamlReader y(text, name);
+  return read_pipeline_yaml(y, base);
+}
+
+namespace {
+PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& base) {
   PipelineConfig c = base;
   const YAML::Node& root = y.root();
   y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler"});
@@ -230,6 +244,7 @@ PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfi
   y.finish();
   return c;
 }
+}  // namespace
 
 std::string pipeline_config_yaml(const PipelineConfig& c) {
   YAML::Emitter e;

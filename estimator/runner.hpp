@@ -45,6 +45,9 @@ PipelineConfig config_for(const Dataset& dataset, const std::string& variant, co
 /// Reads pipeline parameters from YAML (sections association, matcher, noise, ukf; every key optional,
 /// unknown keys rejected with file:line) on top of `base`.
 PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfig& base = {});
+/// The same from YAML text held in memory; `name` stands for the file in messages.
+PipelineConfig read_pipeline_config_text(const std::string& text, const std::string& name,
+                                         const PipelineConfig& base = {});
 /// The resolved configuration as YAML (what read_pipeline_config reads).
 std::string pipeline_config_yaml(const PipelineConfig& config);
 

@@ -36,6 +36,7 @@ mrio_test(test_awr_cli LIBS hardware)
 mrio_test(test_xsens LIBS hardware)
 mrio_test(test_live LIBS hardware sim)
 mrio_test(test_rosbag LIBS hardware)
+mrio_test(test_sweep LIBS sweep)
 # The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -50,6 +51,10 @@ add_test(NAME cli.eval COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli
 add_test(NAME cli.evo_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/evo_reference.py
                                         $<TARGET_FILE:mrio> ${CMAKE_CURRENT_BINARY_DIR}/evo_work)
 set_tests_properties(cli.eval cli.evo_reference PROPERTIES LABELS "unit;cli")
+# Sweeps: resume after a kill, shards merged equal the unsharded sweep.
+add_test(NAME cli.sweep COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.py $<TARGET_FILE:mrio>
+                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+set_tests_properties(cli.sweep PROPERTIES LABELS "unit;cli")
 # The ROS bag import against an independent reader (python3-rosbag) on the real recording in ../shared.
 if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_test.py

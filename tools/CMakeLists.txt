@@ -1,3 +1,4 @@
+add_subdirectory(sweep)
 add_executable(mrio
   mrio/main.cpp
   mrio/cmd_eval.cpp
@@ -7,6 +8,7 @@ add_executable(mrio
   mrio/cmd_import_tlv.cpp
   mrio/cmd_live.cpp
   mrio/cmd_import_rosbag.cpp
+  mrio/cmd_sweep.cpp
   mrio/report.cpp
 )
-target_link_libraries(mrio PRIVATE estimator sim hardware CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+target_link_libraries(mrio PRIVATE estimator sim hardware sweep CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
