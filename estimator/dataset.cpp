@@ -401,12 +401,6 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw Error(p.string() + ": cannot open for reading");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
 /// Cuts a partial last line (no newline) off `text`; returns the bytes removed.
 std::size_t cut_partial_line(std::string& text) {
   const std::size_t end = text.rfind('\n');
@@ -431,7 +425,9 @@ DatasetRepair repair_dataset_tail(const std::string& dir) {
   const fs::path d(dir);
   if (!fs::is_directory(d)) throw ParseError(dir, 0, "not a dataset folder (no such directory)");
   DatasetRepair rep;
-  std::string imu = slurp(d / "imu.csv"), frames = slurp(d / "radar_frames.csv"), radar = slurp(d / "radar.csv");
+  std::string imu = read_text_file((d / "imu.csv").string()),
+              frames = read_text_file((d / "radar_frames.csv").string()),
+              radar = read_text_file((d / "radar.csv").string());
   rep.imu_bytes_cut = cut_partial_line(imu);
   rep.frames_bytes_cut = cut_partial_line(frames);
   rep.radar_bytes_cut = cut_partial_line(radar);

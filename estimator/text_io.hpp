@@ -34,6 +34,9 @@ std::vector<std::string_view> split_whitespace(std::string_view line);
 /// Removes leading and trailing spaces, tabs and carriage returns.
 std::string_view trim(std::string_view s);
 
+/// The whole file as bytes; throws Error "path: cannot open for reading".
+std::string read_text_file(const std::string& path);
+
 /// Reads a text file line by line, counting lines (1-based) and stripping a trailing '\r'.
 class LineReader {
  public:

@@ -122,14 +122,22 @@ Trajectory read_tum(std::istream& in, const std::string& name) {
   return read_tum_lines(reader);
 }
 
-void write_tum(std::ostream& out, const Trajectory& trajectory) {
-  out << "# timestamp tx ty tz qx qy qz qw\n";
-  for (const auto& p : trajectory) {
-    const auto& q = p.q_world_body;
-    out << format_seconds(p.t) << ' ' << format_double(p.p_world.x()) << ' ' << format_double(p.p_world.y()) << ' '
-        << format_double(p.p_world.z()) << ' ' << format_double(q.x()) << ' ' << format_double(q.y()) << ' '
-        << format_double(q.z()) << ' ' << format_double(q.w()) << '\n';
+const char* const kTumHeader = "# timestamp tx ty tz qx qy qz qw\n";
+
+std::string tum_row(const StampedPose& p) {
+  const auto& q = p.q_world_body;
+  std::string row = format_seconds(p.t);
+  for (double v : {p.p_world.x(), p.p_world.y(), p.p_world.z(), q.x(), q.y(), q.z(), q.w()}) {
+    row.push_back(' ');
+    row += format_double(v);
   }
+  row.push_back('\n');
+  return row;
+}
+
+void write_tum(std::ostream& out, const Trajectory& trajectory) {
+  out << kTumHeader;
+  for (const auto& p : trajectory) out << tum_row(p);
 }
 
 void write_tum(const std::string& path, const Trajectory& trajectory) {

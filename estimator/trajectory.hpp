@@ -63,6 +63,11 @@ Trajectory read_tum(std::istream& in, const std::string& name);
 /// Writes a TUM file: times with nine decimals, numbers in shortest round-trip form.
 void write_tum(const std::string& path, const Trajectory& trajectory);
 
+/// The header line write_tum() starts with, and one pose as write_tum() writes it (with the newline), for
+/// writers that append pose by pose.
+extern const char* const kTumHeader;
+std::string tum_row(const StampedPose& pose);
+
 /// The same poses with `dt` added to every timestamp (moving a trajectory onto another clock).
 Trajectory shifted(const Trajectory& trajectory, TimeNs dt);
 void write_tum(std::ostream& out, const Trajectory& trajectory);

@@ -7,8 +7,10 @@ usage: cli_rosbag_test.py MRIO SOURCE_DIR WORK_DIR
 import math
 import os
 import struct
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_util import CliTest  # noqa: E402
 
 import rosbag
 
@@ -17,18 +19,8 @@ REAL = os.path.join(SRC, "..", "shared", "data", "real")
 BAG = os.path.join(REAL, "ti_mmwave_rospkg_demo.bag")
 CALIB = os.path.join(REAL, "ti_mmwave_rospkg_demo.calib.yaml")
 os.makedirs(WORK, exist_ok=True)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([MRIO, *args], capture_output=True, text=True, timeout=300)
-    return p.returncode, p.stdout, p.stderr
+T = CliTest(MRIO, timeout=300)
+check, run = T.check, T.run
 
 
 out = os.path.join(WORK, "bag_dataset")
@@ -92,7 +84,4 @@ rc, so, se = run("import-rosbag", BAG, "--radar-topic", "/nope", "--out", os.pat
 check(rc == 1 and "no topic '/nope'; the bag has" in se, f"wrong topic: exit {rc}, stderr {se}")
 
 print(f"{len(ref_scans)} scans, {sum(len(p) for _, p in ref_scans)} points, {len(ref_imu)} IMU samples compared")
-if failures:
-    print(f"{len(failures)} failures")
-    sys.exit(1)
-print("ok")
+T.finish()

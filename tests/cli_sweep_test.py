@@ -6,24 +6,16 @@ usage: cli_sweep_test.py MRIO SOURCE_DIR WORK_DIR
 """
 import os
 import shutil
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_util import CliTest  # noqa: E402
 
 MRIO, SRC, WORK = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([MRIO, *args], capture_output=True, text=True, timeout=600)
-    return p.returncode, p.stdout, p.stderr
+T = CliTest(MRIO, timeout=600)
+check, run = T.check, T.run
 
 
 spec = os.path.join(WORK, "spec.yaml")
@@ -91,7 +83,4 @@ with open(spec2, "w") as f:
 rc, so, se = run("sweep", spec2, "--out", os.path.join(WORK, "bad"), "--quiet")
 check(rc == 1 and "association.max_valu" in se, f"bad path: exit {rc}, {se}")
 
-if failures:
-    print(f"{len(failures)} failures")
-    sys.exit(1)
-print("ok")
+T.finish()

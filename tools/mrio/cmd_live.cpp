@@ -10,6 +10,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "estimator/pipeline.hpp"
+#include "estimator/trajectory.hpp"
 #include "hardware/live.hpp"
 #include "sim/scenario.hpp"
 #include "tools/mrio/commands.hpp"
@@ -88,15 +89,13 @@ Runner register_live(CLI::App& app) {
             const std::string path = opt->live.out_dir + "/estimate.tum";
             tum.reset(std::fopen(path.c_str(), "w"));
             if (!tum) throw Error(path + ": cannot open for writing");
-            std::fputs("# timestamp tx ty tz qx qy qz qw\n", tum.get());
+            std::fputs(kTumHeader, tum.get());
           }
           for (const auto& p : pipe.feed_radar(s)) {
             const Eigen::Vector3d t = p.T_world_body.translation();
-            const Eigen::Quaterniond q(p.T_world_body.linear());
             std::printf("%s %.3f %.3f %.3f %s\n", format_seconds(p.t).c_str(), t.x(), t.y(), t.z(),
                         p.matched ? "matched" : "predicted");
-            std::fprintf(tum.get(), "%s %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", format_seconds(p.t).c_str(), t.x(),
-                         t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+            std::fputs(tum_row(StampedPose::from_isometry(p.t, p.T_world_body)).c_str(), tum.get());
             std::fflush(tum.get());
           }
           std::fflush(stdout);

@@ -280,9 +280,7 @@ std::string fmt_duration(double s) {
 }  // namespace
 
 CellsFile read_cells(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path + ": cannot open for reading");
-  const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  const std::string text = read_text_file(path);
   CellsFile out;
   const auto lines = split(text, '\n');
   const bool torn = !text.empty() && text.back() != '\n';
