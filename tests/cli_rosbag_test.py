@@ -73,6 +73,10 @@ run_dir = os.path.join(WORK, "bag_run")
 rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp")
 check(rc == 0, f"run exit {rc}: {se}")
 check("no ground truth" in so, "run did not say the input has no ground truth")
+report = open(os.path.join(run_dir, "report.md")).read()
+check("![topview.png](topview.png)" in report and "![association.png](association.png)" in report,
+      "report.md lacks the figures")
+check(not os.path.exists(os.path.join(run_dir, "errors.png")), "errors.png drawn without ground truth")
 for v in ("milli-rio", "milli-rio-doppler", "icp"):
     with open(os.path.join(run_dir, v, "estimate.tum")) as f:
         poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]

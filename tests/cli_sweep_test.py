@@ -41,6 +41,16 @@ head, ref = rows(full)
 check(len(ref) == 14, f"{len(ref)} cells, expected (1 default + 6) settings x 2 seeds = 14")
 check("Best setting by mean ATE" in so, "summary does not name the best setting")
 check(os.path.exists(os.path.join(full, "summary.md")), "no summary.md")
+for fig in ("heatmap_ghost_fraction.png", "heatmap_matches_per_frame.png", "heatmap_f1.png",
+            "heatmap_ate_trans_rmse_m.png", "pareto.png"):
+    path = os.path.join(full, fig)
+    check(os.path.exists(path) and os.path.getsize(path) > 8000, f"{fig} missing or trivial")
+    check(f"]({fig})" in open(os.path.join(full, "report.md")).read(), f"report.md does not show {fig}")
+rc, so, se = run("sweep-plot", full, "--spec", spec, "--x", "association.use_predicted_motion", "--y",
+                 "association.max_value_m2", "--metric", "recall", "precision")
+check(rc == 0 and so.count("wrote") == 2, f"sweep-plot exit {rc}: {se}")
+rc, so, se = run("sweep-plot", full, "--spec", spec, "--x", "association.d_tau", "--y", "association.max_value_m2")
+check(rc == 1 and "'association.d_tau' is not a parameter" in se, f"sweep-plot of an unswept parameter: {rc} {se}")
 
 # Killed midway: keep 5 finished rows and half of the 6th (torn write), then rerun.
 cut = os.path.join(WORK, "cut")

@@ -1,4 +1,5 @@
 add_subdirectory(sweep)
+add_subdirectory(plot)
 add_executable(mrio
   mrio/main.cpp
   mrio/cmd_eval.cpp
@@ -9,6 +10,7 @@ add_executable(mrio
   mrio/cmd_live.cpp
   mrio/cmd_import_rosbag.cpp
   mrio/cmd_sweep.cpp
+  mrio/cmd_plot.cpp
   mrio/report.cpp
 )
-target_link_libraries(mrio PRIVATE estimator sim hardware sweep CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "estimator/dataset.hpp"
@@ -13,6 +14,7 @@
 #include "sim/scenario.hpp"
 #include "tools/mrio/commands.hpp"
 #include "tools/mrio/report.hpp"
+#include "tools/plot/figures.hpp"
 
 namespace mrio::cli {
 
@@ -64,11 +66,47 @@ std::string run_table(const std::vector<RunResult>& runs) {
   return out;
 }
 
+void write_run_report(const std::string& out, const std::string& input, const std::string& align, const Dataset& ds,
+                      const std::vector<RunResult>& runs, const std::string& table,
+                      const std::vector<std::string>& figures) {
+  std::ostringstream r;
+  std::size_t points = 0;
+  for (const auto& s : ds.radar) points += s.detections.size();
+  r << "# mrio run: " << input << "\n\n"
+    << ds.radar.size() << " radar frames (" << points << " points), " << ds.imu.size() << " IMU samples, source "
+    << ds.info.source
+    << (ds.groundtruth ? "; scored against the ground truth, alignment " + align : "; no ground truth") << ".\n\n"
+    << "Translational ATE in cm, rotational RMSE in deg, drift in % of the path, association precision against "
+       "simulation truth, per-frame latency:\n\n```\n"
+    << table
+    << "```\n\n| variant | frames | matched | gated | matcher failures | keyframes | assoc recall | ghosts accepted |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& v : runs) {
+    std::size_t matched = 0;
+    for (const auto& p : v.poses) matched += p.matched ? 1 : 0;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %zu | %zu | %zu | %zu | %.3f | %.3f |\n", v.variant.c_str(),
+                  v.poses.size(), matched, static_cast<std::size_t>(v.stats.gated_updates),
+                  static_cast<std::size_t>(v.stats.matcher_failures), static_cast<std::size_t>(v.stats.keyframes),
+                  v.association.recall, v.association.ghost_fraction);
+    r << buf;
+  }
+  r << "\n";
+  for (const auto& f : figures) {
+    const std::string name = fs::path(f).filename().string();
+    r << "![" << name << "](" << name << ")\n\n";
+  }
+  r << "Files: `metrics.json`, `<variant>/estimate.tum`, `<variant>/config.yaml` (rerun with `--config`), "
+       "`<variant>/registered_points.csv`, `<variant>/association_frame.csv`.\n";
+  std::ofstream(fs::path(out) / "report.md") << r.str();
+}
+
 Runner register_run(CLI::App& app) {
   struct Options {
     std::string input, out, config;
     std::vector<std::string> variants = known_variants();
     std::uint64_t seed = 0;
+    bool no_figures = false;
     std::string align = "origin";
   };
   auto opt = std::make_shared<Options>();
@@ -86,6 +124,7 @@ Runner register_run(CLI::App& app) {
                   "Alignment for the scores (origin: first poses made equal, the odometry convention)")
       ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
       ->capture_default_str();
+  cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures (report.md keeps the tables)");
   return [opt]() {
     Dataset ds;
     if (fs::is_directory(opt->input)) {
@@ -114,13 +153,18 @@ Runner register_run(CLI::App& app) {
         f << "# Resolved pipeline configuration of variant " << v << " (readable by --config)\n"
           << pipeline_config_yaml(c);
       }
+      plot::write_run_extras(dir.string(), ds, r);
       variants[v] = run_json(r);
       runs.push_back(std::move(r));
     }
     nlohmann::json metrics = {{"input", opt->input}, {"alignment", opt->align}, {"variants", variants}};
     std::ofstream(fs::path(opt->out) / "metrics.json") << metrics.dump(2) << "\n";
-    std::cout << run_table(runs);
+    const std::string table = run_table(runs);
+    std::cout << table;
     if (!ds.groundtruth) std::cout << "(no ground truth in the input: accuracy not scored)\n";
+    std::vector<std::string> figures;
+    if (!opt->no_figures) figures = plot::write_run_figures(opt->out, opt->variants.front());
+    write_run_report(opt->out, opt->input, opt->align, ds, runs, table, figures);
     std::cout << "wrote " << opt->out << "\n";
     return 0;
   };

@@ -19,5 +19,7 @@ Runner register_live(CLI::App& app);
 Runner register_import_rosbag(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 Runner register_sweep_merge(CLI::App& app);
+Runner register_sweep_plot(CLI::App& app);
+Runner register_plot(CLI::App& app);
 
 }  // namespace mrio::cli

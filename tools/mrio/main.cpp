@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   runners["import-rosbag"] = mrio::cli::register_import_rosbag(app);
   runners["sweep"] = mrio::cli::register_sweep(app);
   runners["sweep-merge"] = mrio::cli::register_sweep_merge(app);
+  runners["sweep-plot"] = mrio::cli::register_sweep_plot(app);
+  runners["plot"] = mrio::cli::register_plot(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

@@ -231,6 +231,15 @@ std::string spec_fingerprint(const Spec& spec, const std::vector<Setting>& sets)
   return buf;
 }
 
+std::string setting_value(const Spec& spec, const std::vector<Setting>& sets, std::size_t index,
+                          const std::string& path) {
+  if (index < sets.size()) {
+    for (const auto& [p, v] : sets[index])
+      if (p == path) return v;
+  }
+  return effective_value(base_config(spec), path);
+}
+
 std::string columns(const Spec& spec) {
   std::string c = "cell_id,setting,scenario,seed";
   for (const auto& p : spec.parameters) c += "," + p.path;
@@ -511,12 +520,7 @@ std::string summary(const Spec& spec, const std::vector<Setting>& sets, const st
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) o << "---|";
   o << "---|---|---|---|---|---|---|---|---|\n";
   std::optional<std::size_t> best;
-  const PipelineConfig base = base_config(spec);
-  auto value_of = [&](std::size_t s, const std::string& path) {
-    for (const auto& [p, v] : sets[s])
-      if (p == path) return v;
-    return effective_value(base, path);
-  };
+  auto value_of = [&](std::size_t s, const std::string& path) { return setting_value(spec, sets, s, path); };
   for (std::size_t s = 0; s < sets.size(); ++s) {
     const Acc& a = acc[s];
     if (a.n == 0) continue;

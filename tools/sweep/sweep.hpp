@@ -100,6 +100,10 @@ CellsFile merge(const std::vector<std::string>& cell_files);
 /// and how far it is from the default, and how many cells are missing.
 std::string summary(const Spec& spec, const std::vector<Setting>& settings, const std::vector<CellResult>& rows);
 
+/// The value parameter `path` has in setting `index` (the base config's for a parameter it leaves alone).
+std::string setting_value(const Spec& spec, const std::vector<Setting>& settings, std::size_t index,
+                          const std::string& path);
+
 /// The CSV column names for a spec (cell_id, setting, scenario, seed, parameters, metrics).
 std::string columns(const Spec& spec);
 

@@ -1,0 +1,91 @@
+// Figures: each is produced and shows what it should (the colours of its series, its heatmap cells), and
+// bad input is refused with a clear error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "estimator/error.hpp"
+#include "estimator/runner.hpp"
+#include "sim/scenario.hpp"
+#include "tools/plot/chart.hpp"
+#include "tools/plot/figures.hpp"
+
+namespace mrio::plot {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Share of pixels within 40 of colour c (RGB), and share of non-white pixels.
+std::pair<double, double> coverage(const std::string& path, const Color& c) {
+  const cv::Mat img = cv::imread(path);
+  EXPECT_FALSE(img.empty()) << path;
+  std::size_t hit = 0, ink = 0;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (std::abs(p[2] - c[0]) + std::abs(p[1] - c[1]) + std::abs(p[0] - c[2]) < 40) ++hit;
+      if (p[0] < 240 || p[1] < 240 || p[2] < 240) ++ink;
+    }
+  }
+  const double n = static_cast<double>(img.total());
+  return {hit / n, ink / n};
+}
+
+TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {
+  // GIVEN a short simulated run scored for two variants, written as mrio run writes it
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 5.0;
+  const Dataset ds = sim::simulate(s, 2).dataset;
+  const fs::path dir = fs::path(MRIO_BINARY_DIR) / "test_plot_run";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_tum((dir / "groundtruth.tum").string(), *ds.groundtruth);
+  for (const std::string v : {"milli-rio", "icp"}) {
+    const RunResult r = run_dataset(ds, config_for(ds, v));
+    fs::create_directories(dir / v);
+    write_tum((dir / v / "estimate.tum").string(), r.estimate);
+    write_run_extras((dir / v).string(), ds, r);
+  }
+  // WHEN the figures are drawn
+  const auto files = write_run_figures(dir.string());
+  // THEN all three exist, with ink on them and the series' own colours
+  ASSERT_EQ(files.size(), 3u);
+  const auto [icp, ink] = coverage((dir / "topview.png").string(), palette(0));  // icp sorts first
+  EXPECT_GT(ink, 0.03);
+  EXPECT_GT(icp, 0.0005);
+  EXPECT_GT(coverage((dir / "topview.png").string(), {185, 185, 185}).first, 0.002);  // map points
+  EXPECT_GT(coverage((dir / "errors.png").string(), palette(1)).first, 0.001);        // milli-rio's curves
+  EXPECT_GT(coverage((dir / "association.png").string(), kRed).first, 0.002);         // current scan
+  EXPECT_GT(coverage((dir / "association.png").string(), kBlue).first, 0.0005);  // previous scan (mostly under red)
+  // AND the association frame lists matches into the previous scan
+  std::ifstream f(dir / "milli-rio" / "association_frame.csv");
+  std::string line;
+  int matched = 0;
+  while (std::getline(f, line))
+    if (line.rfind("current,", 0) == 0 && line.substr(line.rfind(',') + 1) != "-1") ++matched;
+  EXPECT_GT(matched, 3);
+}
+
+TEST(Figures, HeatmapColoursEveryCellAndMarksMissingOnes) {
+  const std::string path = std::string(MRIO_BINARY_DIR) + "/test_heatmap.png";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  save_heatmap(path, "t", "x", {"a", "b", "c"}, "y", {"1", "2"}, {{0.0, 1.0, 2.0}, {3.0, nan, 5.0}}, "v");
+  const auto [dark, ink] = coverage(path, {68, 1, 84});  // viridis at the minimum
+  EXPECT_GT(dark, 0.01);
+  EXPECT_GT(ink, 0.3);
+  EXPECT_THROW(save_heatmap(path, "t", "x", {"a"}, "y", {"1", "2"}, {{0.0}}, "v"), Error);
+}
+
+TEST(Figures, EmptyChartsAndUnknownMetricsAreRefused) {
+  EXPECT_THROW(Chart("t", "x", "y").save(std::string(MRIO_BINARY_DIR) + "/empty.png"), Error);
+  EXPECT_THROW(write_run_figures(MRIO_BINARY_DIR), Error);  // not a run folder
+  EXPECT_THROW(metric_of(sweep::CellResult{}, "speed"), Error);
+  const auto t = nice_ticks(0.0, 9.3, 6);
+  EXPECT_EQ(t.front(), 0.0);
+  EXPECT_EQ(t[1], 2.0);
+}
+
+}  // namespace
+}  // namespace mrio::plot
