@@ -46,6 +46,7 @@ struct RadarSimConfig {
   double array_phase_error_deg = 6.0;    ///< rms residual calibration phase error per virtual antenna [deg]
   double noise_floor_db = 55.0;          ///< reported noise level [dB]
   double stamp_jitter_s = 0.0005;        ///< std of the host timestamp error of a frame [s]
+  double time_offset_s = 0.0;            ///< constant radar stamp - true time (a radar-IMU clock offset) [s]
   RadarPhenomena phenomena;
 };
 

@@ -179,7 +179,7 @@ Scenario load_scenario(const std::string& path) {
         n, p,
         {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
          "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
-         "array_phase_error_deg", "noise_floor_db", "stamp_jitter"});
+         "array_phase_error_deg", "noise_floor_db", "stamp_jitter", "time_offset"});
     r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
     r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
     r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
@@ -194,6 +194,7 @@ Scenario load_scenario(const std::string& path) {
     r.array_phase_error_deg = y.get_double(n, "array_phase_error_deg", p, r.array_phase_error_deg);
     r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
     r.stamp_jitter_s = y.get_double(n, "stamp_jitter", p, r.stamp_jitter_s);
+    r.time_offset_s = y.get_double(n, "time_offset", p, r.time_offset_s);
     for (const char* k :
          {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg"}) {
       if (n[k] && y.get_double(n, k, p, 1.0) <= 0.0) y.error(n[k], p + "." + k, "must be > 0");
@@ -326,6 +327,7 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "array_phase_error_deg" << YAML::Value << num(r.array_phase_error_deg);
   e << YAML::Key << "noise_floor_db" << YAML::Value << num(r.noise_floor_db);
   e << YAML::Key << "stamp_jitter" << YAML::Value << num(r.stamp_jitter_s);
+  e << YAML::Key << "time_offset" << YAML::Value << num(r.time_offset_s);
   e << YAML::EndMap;
   e << YAML::Key << "phenomena" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "multipath" << YAML::Value << (r.phenomena.multipath ? "true" : "false");
@@ -383,7 +385,8 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
     const Eigen::Vector3d v_world = st.v_world + st.T_world_body.linear() * st.omega_body.cross(T_br.translation());
     const Eigen::Vector3d v_radar = T_wr.linear().transpose() * v_world;
     Rng jitter(derive_seed(seed, 5000 + static_cast<std::uint64_t>(k)));
-    const TimeNs stamp = s.start_time + seconds_to_ns(t + jitter.normal(s.radar.stamp_jitter_s));
+    const TimeNs stamp =
+        s.start_time + seconds_to_ns(t + s.radar.time_offset_s + jitter.normal(s.radar.stamp_jitter_s));
     result.frames[static_cast<std::size_t>(k)] =
         radar.simulate(stamp, static_cast<std::uint64_t>(k + 1), T_wr, v_radar, static_cast<std::uint64_t>(k));
   };

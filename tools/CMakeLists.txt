@@ -1,5 +1,6 @@
 add_subdirectory(sweep)
 add_subdirectory(plot)
+add_subdirectory(calibrate)
 add_executable(mrio
   mrio/main.cpp
   mrio/cmd_eval.cpp
@@ -11,6 +12,7 @@ add_executable(mrio
   mrio/cmd_import_rosbag.cpp
   mrio/cmd_sweep.cpp
   mrio/cmd_plot.cpp
+  mrio/cmd_calibrate.cpp
   mrio/report.cpp
 )
-target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)

@@ -21,5 +21,6 @@ Runner register_sweep(CLI::App& app);
 Runner register_sweep_merge(CLI::App& app);
 Runner register_sweep_plot(CLI::App& app);
 Runner register_plot(CLI::App& app);
+Runner register_calibrate(CLI::App& app);
 
 }  // namespace mrio::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   runners["sweep-merge"] = mrio::cli::register_sweep_merge(app);
   runners["sweep-plot"] = mrio::cli::register_sweep_plot(app);
   runners["plot"] = mrio::cli::register_plot(app);
+  runners["calibrate"] = mrio::cli::register_calibrate(app);
   if (argc < 2) {
     std::cerr << app.help();
     return 2;
