@@ -14,6 +14,7 @@ add_library(estimator STATIC
   association.cpp
   ukf.cpp
   motion_model.cpp
+  lstm_motion.cpp
   scan_matcher.cpp
   pipeline.cpp
   runner.cpp
@@ -23,6 +24,7 @@ add_library(estimator STATIC
 target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${PCL_LIBRARIES} mrio_warnings)
 target_include_directories(estimator SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS})
+target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS}
+                                            MRIO_DEFAULT_MOTION_MODEL="${PROJECT_SOURCE_DIR}/models/motion_lstm.mrio")
 # PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen; the warning is theirs, not ours.
 set_source_files_properties(scan_matcher.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

@@ -19,6 +19,9 @@ class MotionModel {
  public:
   virtual ~MotionModel() = default;
   virtual std::string name() const = 0;
+  /// Called once per prediction, with the filter mean, before propagate() runs on the sigma points.
+  virtual void begin_step(const NavState& /*mean*/, const std::vector<BodyImu>& /*imu*/, TimeNs /*t0*/, TimeNs /*t1*/) {
+  }
   virtual NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const = 0;
 };
 

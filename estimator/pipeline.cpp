@@ -6,19 +6,27 @@
 
 #include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
+#include "estimator/lstm_motion.hpp"
 
 namespace mrio {
 
+std::string default_motion_model_file() {
+  return MRIO_DEFAULT_MOTION_MODEL;
+}
+
 std::vector<std::string> known_variants() {
-  return {"milli-rio", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
+  return {"milli-rio", "milli-rio-lstm", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
 }
 
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base) {
   PipelineConfig c = base;
   c.variant = name;
   if (name == "milli-rio" || name == "cv") {
-    // Until the learned motion model lands, milli-rio runs the constant-velocity model too.
+    // The learned model does not beat constant velocity inside the filter yet (scenarios/RESULTS.md), so
+    // the main variant keeps constant velocity and the learned one runs as milli-rio-lstm.
     c.motion_model = "constant-velocity";
+  } else if (name == "milli-rio-lstm") {
+    c.motion_model = "lstm";
   } else if (name == "icp") {
     c.matcher.type = MatcherType::kIcp;
   } else if (name == "imu-only") {
@@ -41,8 +49,11 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config) : config_(confi
     model_ = std::make_unique<ConstantVelocityModel>();
   } else if (config_.motion_model == "imu-integration") {
     model_ = std::make_unique<ImuIntegrationModel>(config_.gravity_mps2);
+  } else if (config_.motion_model == "lstm") {
+    model_ = std::make_unique<LstmMotionModel>(
+        read_lstm_model(config_.motion_model_file.empty() ? default_motion_model_file() : config_.motion_model_file));
   } else {
-    throw Error("unknown motion model '" + config_.motion_model + "' (constant-velocity, imu-integration)");
+    throw Error("unknown motion model '" + config_.motion_model + "' (constant-velocity, imu-integration, lstm)");
   }
   matcher_ = std::make_unique<ScanMatcher>(config_.matcher);
 }
@@ -160,6 +171,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         Eigen::Vector3d::Constant(nc.acceleration_density * nc.acceleration_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_bias_random_walk * nc.gyro_bias_random_walk * dt);
     const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
+    model_->begin_step(ukf_.state(), imu_, t0, t1);
     ukf_.predict([&](const NavState& x) { return model_->propagate(x, imu_, t0, t1); }, StateCov(q.asDiagonal()));
 
     if (config_.use_doppler) {

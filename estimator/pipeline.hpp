@@ -48,7 +48,8 @@ struct PipelineConfig {
   double doppler_gate_chi2 = 13.82;                ///< chi^2, 2 dof, 99.9%
   double doppler_vertical_scale = 0.0;             ///< > 0: also use the vertical component, its variance times this
   double doppler_covariance_scale = 4.0;           ///< inflation of the least-squares covariance (angle errors)
-  std::string motion_model = "constant-velocity";  ///< or "imu-integration"
+  std::string motion_model = "constant-velocity";  ///< or "imu-integration", "lstm"
+  std::string motion_model_file;  ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
   AssociationConfig association;
   MatcherConfig matcher;
   UkfConfig ukf;
@@ -118,5 +119,7 @@ class OdometryPipeline {
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base = {});
 /// The variants `mrio run` knows.
 std::vector<std::string> known_variants();
+/// The shipped learned motion model (models/motion_lstm.mrio in the source tree).
+std::string default_motion_model_file();
 
 }  // namespace mrio

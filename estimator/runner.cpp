@@ -147,15 +147,17 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
   y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler"});
   if (YAML::Node n = y.child(root, "pipeline", "", false)) {
     const std::string p = "pipeline";
-    y.check_keys(n, p, {"use_association", "use_matcher", "use_doppler", "map_all_points", "motion_model"});
+    y.check_keys(
+        n, p, {"use_association", "use_matcher", "use_doppler", "map_all_points", "motion_model", "motion_model_file"});
     c.use_association = y.get_bool(n, "use_association", p, c.use_association);
     c.use_matcher = y.get_bool(n, "use_matcher", p, c.use_matcher);
     c.use_doppler = y.get_bool(n, "use_doppler", p, c.use_doppler);
     c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
     c.motion_model = y.get_string(n, "motion_model", p, c.motion_model);
-    if (c.motion_model != "constant-velocity" && c.motion_model != "imu-integration")
+    if (c.motion_model != "constant-velocity" && c.motion_model != "imu-integration" && c.motion_model != "lstm")
       y.error(n["motion_model"], p + ".motion_model",
-              "'" + c.motion_model + "' is not constant-velocity or imu-integration");
+              "'" + c.motion_model + "' is not constant-velocity, imu-integration or lstm");
+    c.motion_model_file = y.get_string(n, "motion_model_file", p, c.motion_model_file);
   }
   if (YAML::Node n = y.child(root, "doppler", "", false)) {
     const std::string p = "doppler";
@@ -257,6 +259,9 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kb("use_doppler", c.use_doppler);
   kb("map_all_points", c.map_all_points);
   e << YAML::Key << "motion_model" << YAML::Value << c.motion_model;
+  if (c.motion_model == "lstm")
+    e << YAML::Key << "motion_model_file" << YAML::Value
+      << (c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file);
   e << YAML::EndMap;
   e << YAML::Key << "doppler" << YAML::Value << YAML::BeginMap;
   kv("min_snr_db", c.doppler.min_snr_db);

@@ -39,6 +39,10 @@ mrio_test(test_rosbag LIBS hardware)
 mrio_test(test_sweep LIBS sweep)
 mrio_test(test_plot LIBS plot sim opencv_core opencv_imgcodecs)
 mrio_test(test_calibrate LIBS calibrate)
+mrio_test(test_lstm_motion)
+if(MRIO_HAVE_TORCH)
+  mrio_test(test_lstm_torch LIBS motion_train)
+endif()
 # The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

@@ -1,6 +1,7 @@
 add_subdirectory(sweep)
 add_subdirectory(plot)
 add_subdirectory(calibrate)
+add_subdirectory(motion_train)
 add_executable(mrio
   mrio/main.cpp
   mrio/cmd_eval.cpp
@@ -16,3 +17,8 @@ add_executable(mrio
   mrio/report.cpp
 )
 target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+if(MRIO_HAVE_TORCH)
+  target_sources(mrio PRIVATE mrio/cmd_train_motion.cpp)
+  target_link_libraries(mrio PRIVATE motion_train)
+  target_compile_definitions(mrio PRIVATE MRIO_HAVE_TORCH)
+endif()

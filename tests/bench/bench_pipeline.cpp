@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "estimator/lstm_motion.hpp"
 #include "estimator/runner.hpp"
 #include "sim/scenario.hpp"
 
@@ -44,6 +45,30 @@ void BM_PipelineLatency(benchmark::State& state) {
 }
 // 1 lap ~ 12 m, 8 laps ~ 100 m.
 BENCHMARK(BM_PipelineLatency)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One prediction of the learned motion model (bi-LSTM over 20 IMU samples) at a given size, Eigen on one
+// core. The weights are random: the cost does not depend on their values.
+void BM_LstmPredict(benchmark::State& state) {
+  const int H = static_cast<int>(state.range(0));
+  LstmMotionNet n;
+  n.hidden = H;
+  for (auto* d : {&n.forward, &n.backward}) {
+    d->w_ih = Eigen::MatrixXd::Random(4 * H, 6) * 0.1;
+    d->w_hh = Eigen::MatrixXd::Random(4 * H, H) * 0.1;
+    d->b = Eigen::VectorXd::Zero(4 * H);
+  }
+  n.bn_mean = Eigen::VectorXd::Zero(2 * H), n.bn_var = n.bn_gamma = Eigen::VectorXd::Ones(2 * H);
+  n.bn_beta = Eigen::VectorXd::Zero(2 * H);
+  n.head_w = Eigen::MatrixXd::Random(6, 2 * H + 3), n.head_b = Eigen::VectorXd::Zero(6);
+  n.in_mean = Eigen::VectorXd::Zero(6), n.in_std = Eigen::VectorXd::Ones(6);
+  n.extra_mean = Eigen::VectorXd::Zero(3), n.extra_std = Eigen::VectorXd::Ones(3);
+  n.out_mean = Eigen::VectorXd::Zero(6), n.out_std = Eigen::VectorXd::Ones(6);
+  std::vector<Eigen::VectorXd> w(20, Eigen::VectorXd::Random(6));
+  const Eigen::VectorXd v = Eigen::Vector3d(0.5, 0, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(n.predict(w, v));
+  state.counters["parameters"] = static_cast<double>(n.parameters());
+}
+BENCHMARK(BM_LstmPredict)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   runners["sweep-plot"] = mrio::cli::register_sweep_plot(app);
   runners["plot"] = mrio::cli::register_plot(app);
   runners["calibrate"] = mrio::cli::register_calibrate(app);
+#ifdef MRIO_HAVE_TORCH
+  runners["train-motion"] = mrio::cli::register_train_motion(app);
+#endif
   if (argc < 2) {
     std::cerr << app.help();
     return 2;

@@ -1,0 +1,158 @@
+// The learned motion model's file and forward pass: exact round trip, clear errors on corrupt or mismatched
+// files, and the transition it gives the UKF.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "estimator/error.hpp"
+#include "estimator/lstm_motion.hpp"
+
+namespace mrio {
+namespace {
+
+LstmMotionNet random_net(int hidden, unsigned seed) {
+  std::mt19937 g(seed);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  auto mat = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = static_cast<float>(u(g));  // float-exact, as the file stores
+    return m;
+  };
+  LstmMotionNet n;
+  n.hidden = hidden;
+  n.window = 20;
+  for (auto* d : {&n.forward, &n.backward}) {
+    d->w_ih = mat(4 * hidden, 6);
+    d->w_hh = mat(4 * hidden, hidden);
+    d->b = mat(4 * hidden, 1);
+  }
+  n.bn_mean = mat(2 * hidden, 1);
+  n.bn_var = mat(2 * hidden, 1).cwiseAbs().array() + 0.5;
+  n.bn_gamma = mat(2 * hidden, 1).array() + 1.0;
+  n.bn_beta = mat(2 * hidden, 1);
+  n.head_w = mat(6, 2 * hidden + 3);
+  n.head_b = mat(6, 1);
+  n.in_mean = mat(6, 1);
+  n.in_std = mat(6, 1).cwiseAbs().array() + 0.5;
+  n.extra_mean = mat(3, 1);
+  n.extra_std = mat(3, 1).cwiseAbs().array() + 0.5;
+  n.out_mean = mat(6, 1) * 0.01;
+  n.out_std = mat(6, 1).cwiseAbs().array() * 0.01 + 0.001;
+  return n;
+}
+
+std::vector<Eigen::VectorXd> random_window(unsigned seed) {
+  std::mt19937 g(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::vector<Eigen::VectorXd> w(20, Eigen::VectorXd(6));
+  for (auto& x : w)
+    for (int k = 0; k < 6; ++k) x[k] = nd(g);
+  return w;
+}
+
+const std::string kDir = std::string(MRIO_BINARY_DIR) + "/";
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+TEST(LstmMotion, FileRoundTripsAndPredictsTheSame) {
+  // The file stores float32: round the derived values once, then the round trip is exact.
+  write_lstm_model(kDir + "net0.mrio", random_net(16, 3));
+  const LstmMotionNet n = read_lstm_model(kDir + "net0.mrio");
+  write_lstm_model(kDir + "net.mrio", n);
+  const LstmMotionNet m = read_lstm_model(kDir + "net.mrio");
+  EXPECT_EQ(m.forward.w_hh, n.forward.w_hh);
+  EXPECT_EQ(m.head_w, n.head_w);
+  const auto w = random_window(5);
+  const Eigen::Vector3d v(0.4, 0.01, 0.0);
+  EXPECT_EQ(m.predict(w, v), n.predict(w, v));
+  // The window matters, and so does the order of its samples (a bidirectional pass is not symmetric).
+  auto rev = w;
+  std::reverse(rev.begin(), rev.end());
+  EXPECT_GT((n.predict(rev, v) - n.predict(w, v)).norm(), 1e-6);
+  EXPECT_EQ(m.parameters(), 2u * (4 * 16 * 6 + 4 * 16 * 16 + 4 * 16) + 2u * 32 + 6u * 35 + 6u);
+}
+
+TEST(LstmMotion, CorruptTruncatedOrForeignFilesAreRefusedAtLoad) {
+  write_lstm_model(kDir + "good.mrio", random_net(8, 1));
+  const std::string good = slurp(kDir + "good.mrio");
+  auto expect_error = [&](const std::string& bytes, const std::string& words) {
+    std::ofstream(kDir + "bad.mrio", std::ios::binary) << bytes;
+    try {
+      read_lstm_model(kDir + "bad.mrio");
+      FAIL() << "accepted: " << words;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind(kDir + "bad.mrio: ", 0), 0u) << e.what();
+    }
+  };
+  std::string flipped = good;
+  flipped[200] ^= 0x40;
+  expect_error(flipped, "checksum mismatch");
+  expect_error(good.substr(0, good.size() / 2), "checksum mismatch");
+  expect_error("GGUF" + good.substr(4), "no 'MRIOLSTM' magic");
+  expect_error("", "no 'MRIOLSTM' magic");
+  EXPECT_THROW(read_lstm_model(kDir + "does_not_exist.mrio"), Error);
+}
+
+TEST(LstmMotion, ModelWithOtherInputsIsRefused) {
+  LstmMotionNet n = random_net(8, 2);
+  n.extra_dim = 2;
+  n.extra_mean.resize(2);
+  n.extra_std = Eigen::VectorXd::Ones(2);
+  n.head_w = Eigen::MatrixXd::Zero(6, 18);
+  EXPECT_THROW(LstmMotionModel{n}, Error);
+  LstmMotionNet bad = random_net(8, 2);
+  bad.head_w.resize(5, 19);
+  EXPECT_THROW(bad.validate("x"), Error);
+}
+
+TEST(LstmMotion, TransitionMovesEachSigmaPointByItsVelocity) {
+  const LstmMotionModel model(random_net(8, 4));
+  std::vector<BodyImu> imu;
+  for (int k = 0; k < 40; ++k) {
+    BodyImu s;
+    s.t = 1'000'000'000 + k * 5'000'000;
+    s.accel = Eigen::Vector3d(0.1, 0, 9.81);
+    imu.push_back(s);
+  }
+  NavState mean;
+  mean.v_world = Eigen::Vector3d(0.5, 0, 0);
+  const TimeNs t0 = imu[30].t, t1 = imu[39].t + 5'000'000;
+  LstmMotionModel m = model;
+  m.begin_step(mean, imu, t0, t1);
+  const NavState a = m.propagate(mean, imu, t0, t1);
+  NavState faster = mean;
+  faster.v_world.x() += 0.2;
+  const NavState b = m.propagate(faster, imu, t0, t1);
+  // The network's step at the mean, and for the other sigma point that step plus dv * dt
+  const double dt = ns_to_seconds(t1 - t0);
+  EXPECT_NEAR((b.p_world - a.p_world).x(), 0.2 * dt, 1e-12);
+  const Eigen::VectorXd y = model.net().predict(imu_window(imu, t1, 20), Eigen::Vector3d(0.5, 0, 0));
+  EXPECT_LT((a.p_world - y.head<3>() * (dt / model.net().interval_s)).norm(), 1e-12);
+}
+
+TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedNotExtrapolated) {
+  LstmMotionModel m(random_net(8, 6));
+  std::vector<BodyImu> imu(30);
+  for (int k = 0; k < 30; ++k) imu[static_cast<std::size_t>(k)].t = 1'000'000'000 + k * 5'000'000;
+  const TimeNs t0 = imu[19].t, t1 = imu[29].t;
+  NavState a, b;
+  const LstmMotionNet& n = m.net();
+  a.v_world = n.extra_mean + 4.0 * n.extra_std;    // at the bound
+  b.v_world = n.extra_mean + 400.0 * n.extra_std;  // a diverged filter
+  m.begin_step(a, imu, t0, t1);
+  const NavState pa = m.propagate(a, imu, t0, t1);
+  m.begin_step(b, imu, t0, t1);
+  const NavState pb = m.propagate(a, imu, t0, t1);  // same sigma point: only the network's input differs
+  // b's step differs from a's by the first-order velocity term alone, not by an extrapolated network
+  const double dt = ns_to_seconds(t1 - t0);
+  EXPECT_LT((pb.p_world - pa.p_world - (a.v_world - b.v_world) * dt).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace mrio
