@@ -25,6 +25,16 @@ double rotation_deg(const Eigen::Matrix3d& R) {
   return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI;
 }
 
+/// The position of the extremum at curve[k] refined by the parabola through it and its neighbours
+/// (kept on the grid point when the neighbours do not bracket an extremum of that kind).
+double refine_extremum(const std::vector<std::pair<double, double>>& curve, std::size_t k, double step, bool maximum) {
+  if (k == 0 || k + 1 >= curve.size()) return k < curve.size() ? curve[k].first : 0.0;
+  const double y0 = curve[k - 1].second, y1 = curve[k].second, y2 = curve[k + 1].second;
+  const double den = y0 - 2 * y1 + y2;
+  if (maximum ? den >= 0 : den <= 0) return curve[k].first;
+  return curve[k].first + 0.5 * step * (y0 - y2) / den;
+}
+
 cv::Mat to_cv(const Eigen::Matrix3d& R) {
   cv::Mat m(3, 3, CV_64F);
   for (int i = 0; i < 3; ++i)
@@ -35,11 +45,6 @@ cv::Mat to_cv(const Eigen::Vector3d& t) {
   cv::Mat m(3, 1, CV_64F);
   for (int i = 0; i < 3; ++i) m.at<double>(i) = t[i];
   return m;
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -115,13 +120,9 @@ TimeOffsetResult estimate_time_offset(const Trajectory& radar, const std::vector
     curve.emplace_back(d, c);
     if (c > best.correlation) best = {d, c};
   }
-  // Parabola through the peak and its neighbours.
-  for (std::size_t k = 1; k + 1 < curve.size(); ++k) {
-    if (curve[k].first != best.offset_s) continue;
-    const double y0 = curve[k - 1].second, y1 = curve[k].second, y2 = curve[k + 1].second;
-    const double den = y0 - 2 * y1 + y2;
-    if (den < 0) best.offset_s += 0.5 * step_s * (y0 - y2) / den;
-  }
+  std::size_t k = 0;
+  while (k < curve.size() && curve[k].first != best.offset_s) ++k;
+  best.offset_s = refine_extremum(curve, k, step_s, /*maximum=*/true);
   return best;
 }
 
@@ -167,7 +168,7 @@ HandEyeResult hand_eye(const Trajectory& body, const Trajectory& radar, const Ha
   for (int i = 0; i < 3; ++i) {
     std::vector<double> v;
     for (const auto& t : ts) v.push_back(t[i]);
-    med[i] = median(v);
+    med[i] = median_of(v);
   }
   double r2 = 0, d2 = 0;
   for (std::size_t k = 0; k < qs.size(); ++k) {
@@ -316,12 +317,7 @@ DopplerCalibResult doppler_calibration(const Dataset& ds, const Trajectory& body
   std::size_t best = 0;
   for (std::size_t k = 1; k < curve.size(); ++k)
     if (curve[k].second < curve[best].second) best = k;
-  double offset = curve[best].first;
-  if (best > 0 && best + 1 < curve.size()) {
-    const double y0 = curve[best - 1].second, y1 = curve[best].second, y2 = curve[best + 1].second;
-    const double den = y0 - 2 * y1 + y2;
-    if (den > 0) offset += 0.5 * c.offset_step_s * (y0 - y2) / den;
-  }
+  const double offset = refine_extremum(curve, best, c.offset_step_s, /*maximum=*/false);
   const Fit f = fit_extrinsic(samples, body, seconds_to_ns(offset), c);
   DopplerCalibResult out;
   out.T_body_radar.linear() = f.R;
