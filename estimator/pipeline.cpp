@@ -174,6 +174,32 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     model_->begin_step(ukf_.state(), imu_, t0, t1);
     ukf_.predict([&](const NavState& x) { return model_->propagate(x, imu_, t0, t1); }, StateCov(q.asDiagonal()));
 
+    if (config_.use_gravity) {
+      // Mean specific force over the interval, modelled as gravity seen in the body plus the centripetal
+      // term omega x v: roll and pitch stay tied to gravity (radar alone observes them weakly, and every
+      // degree of tilt lifts points 9 cm at 5 m). Longitudinal acceleration is left as noise.
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (auto it = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu&s, TimeNs t) { return s.t < t; });
+           it != imu_.end() && it->t <= t1; ++it) {
+        f += it->accel;
+        w += it->gyro;
+        ++n;
+      }
+      if (n > 0) {
+        f /= n;
+        w /= n;
+        const double g = config_.gravity_mps2;
+        const auto h = [&](const NavState& x) -> Eigen::VectorXd {
+          const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
+          return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + (w - x.b_g).cross(v_body));
+        };
+        const double s2 = config_.gravity_sigma_mps2 * config_.gravity_sigma_mps2;
+        ukf_.update_vector(h, Eigen::VectorXd(f), Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()),
+                           config_.gravity_gate_chi2);
+      }
+    }
+
     if (config_.use_doppler) {
       // Radar velocity in the radar frame predicted from the state: R_br^T (R_wb^T v + omega x r_br).
       const EgoVelocityResult ev = estimate_ego_velocity(scan, config_.doppler, scan.frame);
@@ -202,23 +228,28 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     // Points to register: the associated ones (or all of them for the no-association ablation). The map
     // takes every point: radar maps are sparse, and ghosts do not pile up where the walls are.
     std::vector<Eigen::Vector3d> pts_body, all_body;
+    std::vector<Eigen::Matrix3d> pts_cov;
     for (const auto& d : scan.detections) {
       if (d.snr_db >= config_.association.min_intensity_db) all_body.push_back(T_br * d.p_radar);
     }
+    const auto use_point = [&](const RadarDetection& d) {
+      pts_body.push_back(T_br * d.p_radar);
+      pts_cov.push_back(T_br.linear() * radar_point_covariance(d.p_radar, config_.point_noise) *
+                        T_br.linear().transpose());
+    };
     if (config_.use_association && previous_) {
       const Eigen::Isometry3d T_wr_prev = T_wb_prev * T_br;
       const Eigen::Isometry3d T_wr_pred = ukf_.state().T_world_body() * T_br;
       const AssociationResult a =
           associate_scans(*previous_, scan, config_.association, T_wr_pred.inverse() * T_wr_prev);
       est.matches = a.matches;
-      for (const auto& m : a.matches)
-        pts_body.push_back(T_br * scan.detections[static_cast<std::size_t>(m.current)].p_radar);
+      for (const auto& m : a.matches) use_point(scan.detections[static_cast<std::size_t>(m.current)]);
     } else {
-      for (const auto& d : scan.detections) pts_body.push_back(T_br * d.p_radar);
+      for (const auto& d : scan.detections) use_point(d);
     }
 
     if (config_.use_matcher) {
-      const ScanMatchResult r = matcher_->match(pts_body, ukf_.state().T_world_body());
+      const ScanMatchResult r = matcher_->match(pts_body, ukf_.state().T_world_body(), pts_cov);
       if (r.converged) {
         Matrix6d R = r.covariance;
         for (int i = 0; i < 3; ++i) {

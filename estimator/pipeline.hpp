@@ -43,15 +43,19 @@ struct PipelineConfig {
   bool use_association = true;        ///< false: match all points (the no-association ablation)
   bool use_matcher = true;            ///< false: prediction only (the IMU-only ablation)
   bool use_doppler = false;           ///< add the Doppler ego-velocity as a UKF measurement (beyond the paper)
+  bool use_gravity = true;            ///< add the accelerometer's gravity direction as a UKF measurement
+  double gravity_sigma_mps2 = 0.3;    ///< unmodelled acceleration in that measurement [m/s^2]
+  double gravity_gate_chi2 = 16.27;   ///< chi^2, 3 dof, 99.9%
   DopplerConfig doppler;
-  bool map_all_points = true;                      ///< map every valid point (true) or only the associated ones
-  double doppler_gate_chi2 = 13.82;                ///< chi^2, 2 dof, 99.9%
-  double doppler_vertical_scale = 0.0;             ///< > 0: also use the vertical component, its variance times this
+  bool map_all_points = true;           ///< map every valid point (true) or only the associated ones
+  double doppler_gate_chi2 = 13.82;     ///< chi^2, 2 dof, 99.9%
+  double doppler_vertical_scale = 8.0;  ///< > 0: also use the vertical component, its variance times this (0: drop it)
   double doppler_covariance_scale = 4.0;           ///< inflation of the least-squares covariance (angle errors)
   std::string motion_model = "constant-velocity";  ///< or "imu-integration", "lstm"
   std::string motion_model_file;  ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
   AssociationConfig association;
   MatcherConfig matcher;
+  RadarPointNoise point_noise;  ///< per-detection noise behind the registration covariance
   UkfConfig ukf;
   FilterNoiseConfig noise;
   RigExtrinsics rig;

@@ -147,11 +147,15 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
   y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler"});
   if (YAML::Node n = y.child(root, "pipeline", "", false)) {
     const std::string p = "pipeline";
-    y.check_keys(
-        n, p, {"use_association", "use_matcher", "use_doppler", "map_all_points", "motion_model", "motion_model_file"});
+    y.check_keys(n, p,
+                 {"use_association", "use_matcher", "use_doppler", "use_gravity", "gravity_sigma_mps2",
+                  "gravity_gate_chi2", "map_all_points", "motion_model", "motion_model_file"});
     c.use_association = y.get_bool(n, "use_association", p, c.use_association);
     c.use_matcher = y.get_bool(n, "use_matcher", p, c.use_matcher);
     c.use_doppler = y.get_bool(n, "use_doppler", p, c.use_doppler);
+    c.use_gravity = y.get_bool(n, "use_gravity", p, c.use_gravity);
+    c.gravity_sigma_mps2 = y.get_double(n, "gravity_sigma_mps2", p, c.gravity_sigma_mps2);
+    c.gravity_gate_chi2 = y.get_double(n, "gravity_gate_chi2", p, c.gravity_gate_chi2);
     c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
     c.motion_model = y.get_string(n, "motion_model", p, c.motion_model);
     if (c.motion_model != "constant-velocity" && c.motion_model != "imu-integration" && c.motion_model != "lstm")
@@ -198,10 +202,12 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     } else {
       y.error(n["type"], p + ".type", "'" + type + "' is not ndt or icp");
     }
-    y.check_keys(n, p,
-                 {"type", "ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
-                  "icp_max_correspondence_m", "min_points", "keyframe_distance_m", "keyframe_angle_deg",
-                  "keyframe_interval_s", "max_keyframes", "map_voxel_m", "min_point_sigma_m"});
+    y.check_keys(
+        n, p,
+        {"type", "ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
+         "icp_max_correspondence_m", "min_points", "keyframe_distance_m", "keyframe_angle_deg", "keyframe_interval_s",
+         "max_keyframes", "map_voxel_m", "min_point_sigma_m", "covariance", "covariance_neighbours",
+         "covariance_radius_m", "point_range_sigma_m", "point_azimuth_sigma_deg", "point_elevation_sigma_deg"});
     m.ndt_resolution_m = y.get_double(n, "ndt_resolution_m", p, m.ndt_resolution_m);
     m.ndt_step_size_m = y.get_double(n, "ndt_step_size_m", p, m.ndt_step_size_m);
     m.transformation_epsilon = y.get_double(n, "transformation_epsilon", p, m.transformation_epsilon);
@@ -214,6 +220,21 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     m.max_keyframes = static_cast<int>(y.get_int(n, "max_keyframes", p, m.max_keyframes));
     m.map_voxel_m = y.get_double(n, "map_voxel_m", p, m.map_voxel_m);
     m.min_point_sigma_m = y.get_double(n, "min_point_sigma_m", p, m.min_point_sigma_m);
+    const std::string cov =
+        y.get_string(n, "covariance", p, m.covariance == MatcherCovariance::kDistribution ? "distribution" : "point");
+    if (cov == "distribution") {
+      m.covariance = MatcherCovariance::kDistribution;
+    } else if (cov == "point") {
+      m.covariance = MatcherCovariance::kPointToPoint;
+    } else {
+      y.error(n["covariance"], p + ".covariance", "'" + cov + "' is not distribution or point");
+    }
+    m.covariance_neighbours = static_cast<int>(y.get_int(n, "covariance_neighbours", p, m.covariance_neighbours));
+    m.covariance_radius_m = y.get_double(n, "covariance_radius_m", p, m.covariance_radius_m);
+    RadarPointNoise& pn = c.point_noise;
+    pn.range_sigma_m = y.get_double(n, "point_range_sigma_m", p, pn.range_sigma_m);
+    pn.azimuth_sigma_deg = y.get_double(n, "point_azimuth_sigma_deg", p, pn.azimuth_sigma_deg);
+    pn.elevation_sigma_deg = y.get_double(n, "point_elevation_sigma_deg", p, pn.elevation_sigma_deg);
   }
   if (YAML::Node n = y.child(root, "noise", "", false)) {
     FilterNoiseConfig& f = c.noise;
@@ -257,6 +278,9 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kb("use_association", c.use_association);
   kb("use_matcher", c.use_matcher);
   kb("use_doppler", c.use_doppler);
+  kb("use_gravity", c.use_gravity);
+  kv("gravity_sigma_mps2", c.gravity_sigma_mps2);
+  kv("gravity_gate_chi2", c.gravity_gate_chi2);
   kb("map_all_points", c.map_all_points);
   e << YAML::Key << "motion_model" << YAML::Value << c.motion_model;
   if (c.motion_model == "lstm")
@@ -296,6 +320,13 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   e << YAML::Key << "max_keyframes" << YAML::Value << c.matcher.max_keyframes;
   kv("map_voxel_m", c.matcher.map_voxel_m);
   kv("min_point_sigma_m", c.matcher.min_point_sigma_m);
+  e << YAML::Key << "covariance" << YAML::Value
+    << (c.matcher.covariance == MatcherCovariance::kDistribution ? "distribution" : "point");
+  e << YAML::Key << "covariance_neighbours" << YAML::Value << c.matcher.covariance_neighbours;
+  kv("covariance_radius_m", c.matcher.covariance_radius_m);
+  kv("point_range_sigma_m", c.point_noise.range_sigma_m);
+  kv("point_azimuth_sigma_deg", c.point_noise.azimuth_sigma_deg);
+  kv("point_elevation_sigma_deg", c.point_noise.elevation_sigma_deg);
   e << YAML::EndMap;
   e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
   kv("gyro_noise_density", c.noise.gyro_noise_density);

@@ -77,7 +77,23 @@ std::vector<Eigen::Vector3d> ScanMatcher::map_points() const {
   return out;
 }
 
-ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& guess) {
+Eigen::Matrix3d radar_point_covariance(const Eigen::Vector3d& p_radar, const RadarPointNoise& noise) {
+  const double range = p_radar.norm();
+  if (range <= 0.0) return Eigen::Matrix3d::Identity() * noise.range_sigma_m * noise.range_sigma_m;
+  // Line of sight, the horizontal direction across it (azimuth) and the one completing the frame
+  // (elevation): range error along the first, angle errors times range across.
+  const Eigen::Vector3d u = p_radar / range;
+  Eigen::Vector3d e_az = Eigen::Vector3d::UnitZ().cross(u);
+  e_az = e_az.norm() > 1e-9 ? Eigen::Vector3d(e_az.normalized()) : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e_el = u.cross(e_az);
+  const double s_az = range * deg_to_rad(noise.azimuth_sigma_deg);
+  const double s_el = range * deg_to_rad(noise.elevation_sigma_deg);
+  return noise.range_sigma_m * noise.range_sigma_m * u * u.transpose() + s_az * s_az * e_az * e_az.transpose() +
+         s_el * s_el * e_el * e_el.transpose();
+}
+
+ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& guess,
+                                   const std::vector<Eigen::Matrix3d>& point_covariances) {
   ScanMatchResult r;
   r.T_world_body = guess;
   r.points = static_cast<int>(points_body.size());
@@ -109,33 +125,67 @@ ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_bo
   Td.linear() = project_to_so3(T.topLeftCorner<3, 3>().cast<double>());
   Td.translation() = T.topRightCorner<3, 1>().cast<double>();
   r.T_world_body = Td;
-  // Covariance by linearising point-to-point residuals against the nearest map points (a Censi-style
-  // estimate): H = sum J^T J with J = [I, -R [p]x] for a body-frame rotation perturbation; Cov = s^2 H^-1.
+  // Covariance by linearising the residuals at the solution: H = sum J^T W J with J = [I, -R [p]x] for a
+  // body-frame rotation perturbation, Cov = H^-1 scaled by the residuals' chi^2 per degree of freedom.
+  // kDistribution takes W from the local map distribution around each point plus the point's own sensor
+  // noise, so directions the scene does not constrain (height along walls, the corridor axis) stay
+  // uncertain; kPointToPoint is the isotropic nearest-point version.
+  const MatcherConfig& c = impl_->config;
+  const bool distribution = c.covariance == MatcherCovariance::kDistribution;
+  const int k = distribution ? std::max(3, c.covariance_neighbours) : 1;
+  const float max_d2 = static_cast<float>(distribution ? c.covariance_radius_m * c.covariance_radius_m : 1.0);
+  const double floor2 = c.min_point_sigma_m * c.min_point_sigma_m;
   Matrix6d H = Matrix6d::Zero();
-  double sum_sq = 0.0;
+  double sum_sq = 0.0, chi2 = 0.0;
   int used = 0;
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
+  std::vector<int> idx(static_cast<std::size_t>(k));
+  std::vector<float> d2(static_cast<std::size_t>(k));
   const Eigen::Matrix3d R = Td.linear();
-  for (const auto& p : points_body) {
+  for (std::size_t i = 0; i < points_body.size(); ++i) {
+    const Eigen::Vector3d& p = points_body[i];
     const Eigen::Vector3d pw = Td * p;
-    if (impl_->kdtree.nearestKSearch(
-            pcl::PointXYZ(static_cast<float>(pw.x()), static_cast<float>(pw.y()), static_cast<float>(pw.z())), 1, idx,
-            d2) < 1)
-      continue;
-    if (d2[0] > 1.0f) continue;  // not a correspondence
+    const pcl::PointXYZ q(static_cast<float>(pw.x()), static_cast<float>(pw.y()), static_cast<float>(pw.z()));
+    // The distribution is that of the map within the radius (the scale NDT sees), nearest first.
+    const int found = distribution
+                          ? impl_->kdtree.radiusSearch(q, c.covariance_radius_m, idx, d2, static_cast<unsigned int>(k))
+                          : impl_->kdtree.nearestKSearch(q, 1, idx, d2);
+    if (found < 1 || d2[0] > max_d2) continue;  // not a correspondence
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>() = Eigen::Matrix3d::Identity();
     J.rightCols<3>() = -R * skew(p);
-    H += J.transpose() * J;
     sum_sq += d2[0];
+    if (distribution) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+      int n = 0;
+      for (int j = 0; j < found; ++j) {
+        const auto& m = (*impl_->map)[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
+        const Eigen::Vector3d v(m.x, m.y, m.z);
+        mean += v;
+        second += v * v.transpose();
+        ++n;
+      }
+      if (n < 3) continue;  // too few neighbours to describe a distribution
+      mean /= n;
+      Eigen::Matrix3d S = second / n - mean * mean.transpose() + floor2 * Eigen::Matrix3d::Identity();
+      if (i < point_covariances.size()) S += R * point_covariances[i] * R.transpose();
+      const Eigen::Matrix3d W = S.inverse();
+      const Eigen::Vector3d res = pw - mean;
+      H += J.transpose() * W * J;
+      chi2 += res.dot(W * res);
+    } else {
+      const double s2 = i < point_covariances.size() ? point_covariances[i].trace() / 3.0 + floor2 : floor2;
+      H += J.transpose() * J / s2;
+      chi2 += d2[0] / s2;
+    }
     ++used;
   }
   r.fitness = used ? sum_sq / used : 1e9;
-  const double s2 = std::max(r.fitness, impl_->config.min_point_sigma_m * impl_->config.min_point_sigma_m);
-  if (used >= impl_->config.min_points) {
-    Eigen::LDLT<Matrix6d> ldlt(H + 1e-6 * Matrix6d::Identity());
-    r.covariance = s2 * ldlt.solve(Matrix6d::Identity());
+  if (used >= c.min_points) {
+    // Three residual components per point, six parameters; never shrink below the modelled noise.
+    const double scale = std::max(1.0, chi2 / std::max(1, 3 * used - 6));
+    Eigen::LDLT<Matrix6d> ldlt(H + 1e-9 * Matrix6d::Identity());
+    r.covariance = scale * ldlt.solve(Matrix6d::Identity());
     r.covariance = 0.5 * (r.covariance + r.covariance.transpose());
   } else {
     r.converged = false;

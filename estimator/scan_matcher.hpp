@@ -15,6 +15,22 @@ namespace mrio {
 
 enum class MatcherType { kNdt, kIcp };
 
+/// How the covariance of a registration is estimated.
+enum class MatcherCovariance {
+  kDistribution,  ///< residuals against the local map distribution plus each point's sensor noise (default)
+  kPointToPoint,  ///< isotropic point-to-point residuals (Censi-style; overconfident along walls)
+};
+
+/// Measurement noise of one radar detection in spherical terms, for the registration covariance.
+struct RadarPointNoise {
+  double range_sigma_m = 0.05;       ///< [m]
+  double azimuth_sigma_deg = 2.0;    ///< [deg]
+  double elevation_sigma_deg = 6.0;  ///< coarse on single-chip arrays [deg]
+};
+
+/// Covariance of a detection at p_radar (radar frame) under the noise model, in the radar frame.
+Eigen::Matrix3d radar_point_covariance(const Eigen::Vector3d& p_radar, const RadarPointNoise& noise);
+
 /// Matcher and map parameters.
 struct MatcherConfig {
   MatcherType type = MatcherType::kNdt;
@@ -30,6 +46,9 @@ struct MatcherConfig {
   int max_keyframes = 30;                 ///< local window of the map
   double map_voxel_m = 0.1;               ///< map downsampling [m]
   double min_point_sigma_m = 0.05;        ///< floor of the per-point residual std in the covariance [m]
+  MatcherCovariance covariance = MatcherCovariance::kDistribution;
+  int covariance_neighbours = 8;     ///< at most this many map points (nearest first) describe the local distribution
+  double covariance_radius_m = 1.0;  ///< of the map within this radius of a point (NDT's scale) [m]
 };
 
 /// Outcome of one registration.
@@ -52,8 +71,10 @@ class ScanMatcher {
 
   /// True once the map holds points.
   bool has_map() const;
-  /// Aligns points_body to the map starting from guess (T_world_body).
-  ScanMatchResult match(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& guess);
+  /// Aligns points_body to the map starting from guess (T_world_body). point_covariances (body frame, one
+  /// per point, or empty for isotropic min_point_sigma_m) feed the covariance of the result.
+  ScanMatchResult match(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& guess,
+                        const std::vector<Eigen::Matrix3d>& point_covariances = {});
   /// Adds the points as a keyframe if the pose moved or turned far enough from the last keyframe, enough
   /// time passed, or the map is empty; returns whether it did.
   bool maybe_add_keyframe(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Isometry3d& T_world_body,

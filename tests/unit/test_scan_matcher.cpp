@@ -1,0 +1,126 @@
+// The registration's covariance means what the scene constrains, and the accelerometer's gravity update
+// keeps the tilt where radar alone cannot.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimator/geometry.hpp"
+#include "estimator/pipeline.hpp"
+#include "estimator/scan_matcher.hpp"
+
+namespace mrio {
+namespace {
+
+TEST(RadarPointCovariance, RangeAlongTheLineOfSightAnglesTimesRangeAcross) {
+  RadarPointNoise n;
+  n.range_sigma_m = 0.04;
+  n.azimuth_sigma_deg = 2.0;
+  n.elevation_sigma_deg = 6.0;
+  const Eigen::Vector3d p(4.0, 3.0, 0.0);  // 5 m away, 36.9 deg to the left, level
+  const Eigen::Matrix3d C = radar_point_covariance(p, n);
+  const Eigen::Vector3d u = p.normalized();
+  const Eigen::Vector3d across(-0.6, 0.8, 0.0);
+  EXPECT_NEAR(u.dot(C * u), 0.04 * 0.04, 1e-12);
+  EXPECT_NEAR(across.dot(C * across), std::pow(5.0 * deg_to_rad(2.0), 2), 1e-12);
+  EXPECT_NEAR(C(2, 2), std::pow(5.0 * deg_to_rad(6.0), 2), 1e-12);
+  EXPECT_NEAR(u.dot(C * Eigen::Vector3d::UnitZ()), 0.0, 1e-12);
+  EXPECT_LT((C - C.transpose()).norm(), 1e-15);
+}
+
+// A corridor: two walls 1.5 m either side of the x axis, 1 m below to 1 m above the sensor, sampled with
+// a little noise over x in [x0, x1].
+std::vector<Eigen::Vector3d> corridor(std::mt19937& rng, int n, double x0, double x1) {
+  std::uniform_real_distribution<double> x(x0, x1), z(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(x(rng), (i % 2 ? 1.5 : -1.5) + noise(rng), z(rng));
+  return pts;
+}
+
+// Registers a scan of the corridor ahead (2-7 m, as a radar sees it, from 3 cm off) and returns the position sigmas of
+// the result. With radar_noise the scan's points carry the covariance of detections seen from the origin.
+Eigen::Vector3d position_sigmas(MatcherConfig c, bool radar_noise) {
+  std::mt19937 rng(7);
+  c.map_voxel_m = 0.05;
+  ScanMatcher m(c);
+  EXPECT_TRUE(m.maybe_add_keyframe(corridor(rng, 1000, -3.0, 10.0), Eigen::Isometry3d::Identity(), 0.0));
+  const std::vector<Eigen::Vector3d> scan = corridor(rng, 60, 2.0, 7.0);
+  std::vector<Eigen::Matrix3d> covs;
+  if (radar_noise)
+    for (const auto& p : scan) covs.push_back(radar_point_covariance(p, RadarPointNoise{}));
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.translation() = Eigen::Vector3d(0.0, 0.03, 0.0);
+  const ScanMatchResult r = m.match(scan, guess, covs);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(r.T_world_body.translation().y(), 0.0, 0.05);  // the walls fix the lateral position
+  return r.covariance.diagonal().head<3>().cwiseSqrt();
+}
+
+TEST(ScanMatcherCovariance, CoarseElevationLeavesTheHeightUncertain) {
+  // GIVEN a corridor and a scan whose points carry the radar's noise (elevation 3x coarser than azimuth),
+  // WHEN registered with the default distribution model, THEN the height is far less certain than the
+  // lateral position, for NDT and ICP alike, and relatively more so than the isotropic point-to-point
+  // model says (whose marginals differ only through the lever arm of the points ahead).
+  for (MatcherType type : {MatcherType::kNdt, MatcherType::kIcp}) {
+    MatcherConfig c;
+    c.type = type;
+    const Eigen::Vector3d d = position_sigmas(c, true);
+    c.covariance = MatcherCovariance::kPointToPoint;
+    const Eigen::Vector3d p = position_sigmas(c, false);
+    EXPECT_GT(d.z(), 3.0 * d.y()) << d.transpose();
+    EXPECT_GT(d.z() / d.y(), 2.0 * p.z() / p.y()) << d.transpose() << " vs " << p.transpose();
+  }
+}
+
+TEST(ScanMatcherCovariance, WideNeighbourhoodSeesTheUnconstrainedCorridorAxis) {
+  // GIVEN exact points and a neighbourhood wide enough to see the walls' extent (64 neighbours), THEN the
+  // corridor axis is relatively less certain against the lateral position than point-to-point says.
+  MatcherConfig c;
+  c.type = MatcherType::kIcp;
+  c.covariance_neighbours = 64;
+  const Eigen::Vector3d d = position_sigmas(c, false);
+  c.covariance = MatcherCovariance::kPointToPoint;
+  const Eigen::Vector3d p = position_sigmas(c, false);
+  EXPECT_GT(d.x() / d.y(), 2.0 * p.x() / p.y()) << d.transpose() << " vs " << p.transpose();
+  EXPECT_GT(d.z() / d.y(), 2.0 * p.z() / p.y()) << d.transpose() << " vs " << p.transpose();
+}
+
+double tilt_after_static_run(bool use_gravity, Eigen::Vector3d* bias_estimate) {
+  // A platform at rest for 20 s whose gyro has an unknown 0.01 rad/s bias about x; radar sees nothing.
+  PipelineConfig c;
+  c.use_gravity = use_gravity;
+  OdometryPipeline pipe(c);
+  const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
+  TimeNs t = 0;
+  for (int k = 0; k <= 400; ++k) {
+    for (TimeNs ti = t - dt_radar + dt_imu; ti <= t; ti += dt_imu) {
+      ImuSample s;
+      s.t = std::max<TimeNs>(ti, 0);
+      s.gyro = Eigen::Vector3d(0.01, 0.0, 0.0);
+      s.accel = Eigen::Vector3d(0.0, 0.0, 9.81);
+      pipe.feed_imu(s);
+    }
+    RadarScan scan;
+    scan.t = t + 1;
+    pipe.feed_radar(scan);
+    t += dt_radar;
+  }
+  const std::vector<PoseEstimate> rest = pipe.flush();
+  (void)rest;
+  *bias_estimate = pipe.filter().state().b_g;
+  const Eigen::Vector3d up = pipe.filter().state().q_world_body * Eigen::Vector3d::UnitZ();
+  return std::acos(std::clamp(up.z(), -1.0, 1.0));
+}
+
+TEST(Pipeline, GravityUpdateHoldsTheTiltAndFindsTheGyroBias) {
+  Eigen::Vector3d b_on, b_off;
+  const double tilt_on = tilt_after_static_run(true, &b_on);
+  const double tilt_off = tilt_after_static_run(false, &b_off);
+  EXPECT_GT(tilt_off, 0.15);            // 0.01 rad/s over 20 s, nothing to stop it
+  EXPECT_LT(tilt_on, deg_to_rad(0.5));  // held by gravity
+  EXPECT_NEAR(b_on.x(), 0.01, 0.002);   // and the bias that caused it is estimated
+}
+
+}  // namespace
+}  // namespace mrio
