@@ -125,8 +125,8 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   const EvalResult online = evaluate(*sent.groundtruth, shifted(live, offset), eval);
   EXPECT_EQ(online.matched, offline.eval.matched);
   // The host clock adds about a millisecond of arrival jitter, and the estimator is that sensitive: moving
-  // the simulated scans by U(0, 1 ms) alone spreads its offline ATE over 22-50 cm on this scenario (25 cm
-  // without). So "scores like" means within that spread, not equal.
+  // the simulated scans by U(0, 1 ms) alone spreads its offline ATE over 20-28 cm on this scenario (22 cm
+  // without; live runs score 16-33 cm, with IMU jitter too). So "scores like" means within that spread.
   EXPECT_LT(online.ate_trans_m.rmse, 0.02 + 2.5 * offline.eval.ate_trans_m.rmse);
   EXPECT_LT(online.ate_rot_deg.rmse, 0.5 + 2.0 * offline.eval.ate_rot_deg.rmse);
   // AND the radar-IMU pairing on the host clock is within half an IMU period (200 Hz) plus jitter
