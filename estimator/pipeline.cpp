@@ -15,18 +15,18 @@ std::string default_motion_model_file() {
 }
 
 std::vector<std::string> known_variants() {
-  return {"milli-rio", "milli-rio-lstm", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
+  return {"milli-rio", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
 }
 
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base) {
   PipelineConfig c = base;
   c.variant = name;
-  if (name == "milli-rio" || name == "cv") {
-    // The learned model does not beat constant velocity inside the filter yet (scenarios/RESULTS.md), so
-    // the main variant keeps constant velocity and the learned one runs as milli-rio-lstm.
+  // The radar variants keep the base's motion model (the learned one unless a config says otherwise), so
+  // that the ablations differ from milli-rio in one thing each.
+  if (name == "milli-rio") {
+    // as configured
+  } else if (name == "cv") {
     c.motion_model = "constant-velocity";
-  } else if (name == "milli-rio-lstm") {
-    c.motion_model = "lstm";
   } else if (name == "icp") {
     c.matcher.type = MatcherType::kIcp;
   } else if (name == "imu-only") {

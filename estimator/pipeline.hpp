@@ -50,9 +50,9 @@ struct PipelineConfig {
   bool map_all_points = true;           ///< map every valid point (true) or only the associated ones
   double doppler_gate_chi2 = 13.82;     ///< chi^2, 2 dof, 99.9%
   double doppler_vertical_scale = 8.0;  ///< > 0: also use the vertical component, its variance times this (0: drop it)
-  double doppler_covariance_scale = 4.0;           ///< inflation of the least-squares covariance (angle errors)
-  std::string motion_model = "constant-velocity";  ///< or "imu-integration", "lstm"
-  std::string motion_model_file;  ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
+  double doppler_covariance_scale = 4.0;  ///< inflation of the least-squares covariance (angle errors)
+  std::string motion_model = "lstm";  ///< the learned model (the paper's), or "constant-velocity", "imu-integration"
+  std::string motion_model_file;      ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
   AssociationConfig association;
   MatcherConfig matcher;
   RadarPointNoise point_noise;  ///< per-detection noise behind the registration covariance
@@ -118,8 +118,8 @@ class OdometryPipeline {
   PipelineStats stats_;
 };
 
-/// Parses a variant name into its pipeline configuration ("milli-rio", "icp", "cv", "imu-only",
-/// "no-association"); throws Error naming the variants for anything else.
+/// Parses a variant name into its pipeline configuration ("milli-rio", "milli-rio-doppler", "icp", "cv",
+/// "imu-only", "no-association"); throws Error naming the variants for anything else.
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base = {});
 /// The variants `mrio run` knows.
 std::vector<std::string> known_variants();

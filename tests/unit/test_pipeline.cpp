@@ -115,8 +115,7 @@ TEST(Pipeline, UnknownVariantIsAClearError) {
     variant_config("lstm-magic");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "known: milli-rio, milli-rio-lstm, milli-rio-doppler, icp, cv, imu-only, no-association"),
+    EXPECT_NE(std::string(e.what()).find("known: milli-rio, milli-rio-doppler, icp, cv, imu-only, no-association"),
               std::string::npos);
   }
 }
