@@ -120,5 +120,22 @@ TEST(Pipeline, UnknownVariantIsAClearError) {
   }
 }
 
+TEST(Pipeline, AblationsDifferFromMilliRioInOneThing) {
+  const PipelineConfig main = variant_config("milli-rio");
+  EXPECT_EQ(main.motion_model, "lstm");  // the paper's learned model
+  EXPECT_TRUE(main.use_gravity);
+  EXPECT_EQ(variant_config("cv").motion_model, "constant-velocity");
+  EXPECT_EQ(variant_config("icp").motion_model, "lstm");
+  EXPECT_EQ(variant_config("icp").matcher.type, MatcherType::kIcp);
+  EXPECT_FALSE(variant_config("no-association").use_association);
+  EXPECT_TRUE(variant_config("milli-rio-doppler").use_doppler);
+  EXPECT_EQ(variant_config("milli-rio-doppler").motion_model, "lstm");
+  // A configured motion model carries through every radar variant but cv.
+  PipelineConfig base;
+  base.motion_model = "constant-velocity";
+  EXPECT_EQ(variant_config("icp", base).motion_model, "constant-velocity");
+  EXPECT_EQ(variant_config("milli-rio", base).motion_model, "constant-velocity");
+}
+
 }  // namespace
 }  // namespace mrio
