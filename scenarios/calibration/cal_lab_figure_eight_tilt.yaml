@@ -2,7 +2,7 @@
 name: cal_lab_figure_eight_tilt
 description: "Calibration with tilting: a figure-eight of two 1.2 m circles in the lab at 0.4 m/s (0.33 rad/s), about 15 m"
 scene: ../../scenes/mocap_lab.yaml
-radar_config: ../../hardware/configs/awr1843_milli_rio_20fps.cfg
+radar_config: ../../hardware/configs/awr1843_calibration_fine_doppler.cfg
 seed: 31
 rig:
   # The platform of every shipped run: radar 15 cm ahead and 20 cm above the body origin, yawed 3 deg and

@@ -46,6 +46,19 @@ TEST(RadarConfig, TiDefaultDerivesItsFigures) {
   EXPECT_DOUBLE_EQ(d.frame_rate_hz, 10.0);
 }
 
+TEST(RadarConfig, CalibrationConfigTradesRangeForDopplerResolution) {
+  // Four times the Doppler resolution of the 20 fps configuration, half its range resolution, the same
+  // maximum range and radial velocity (the figures in its header).
+  const RadarDerived fine = derive(read_radar_cfg(kConfigs + "awr1843_calibration_fine_doppler.cfg"));
+  const RadarDerived base = derive(read_radar_cfg(kConfigs + "awr1843_milli_rio_20fps.cfg"));
+  EXPECT_NEAR(fine.range_resolution_m, 0.0878, 1e-4);
+  EXPECT_NEAR(fine.radial_velocity_resolution_mps, 0.0713, 1e-4);
+  EXPECT_NEAR(fine.radial_velocity_resolution_mps * 4.0, base.radial_velocity_resolution_mps, 1e-9);
+  EXPECT_NEAR(fine.max_range_m, base.max_range_m, 1e-9);
+  EXPECT_NEAR(fine.max_radial_velocity_mps, base.max_radial_velocity_mps, 1e-9);
+  EXPECT_DOUBLE_EQ(fine.frame_rate_hz, 20.0);
+}
+
 TEST(RadarConfig, SummaryForDatasets) {
   const RadarSummary s = summarize(read_radar_cfg(kConfigs + "awr1843_milli_rio_20fps.cfg"));
   EXPECT_EQ(s.config, "awr1843_milli_rio_20fps.cfg");
