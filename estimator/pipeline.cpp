@@ -234,7 +234,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     }
     const auto use_point = [&](const RadarDetection& d) {
       pts_body.push_back(T_br * d.p_radar);
-      pts_cov.push_back(T_br.linear() * radar_point_covariance(d.p_radar, config_.point_noise) *
+      pts_cov.push_back(T_br.linear() * radar_point_covariance(d.p_radar, config_.matcher.point_noise) *
                         T_br.linear().transpose());
     };
     if (config_.use_association && previous_) {

@@ -55,7 +55,6 @@ struct PipelineConfig {
   std::string motion_model_file;      ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
   AssociationConfig association;
   MatcherConfig matcher;
-  RadarPointNoise point_noise;  ///< per-detection noise behind the registration covariance
   UkfConfig ukf;
   FilterNoiseConfig noise;
   RigExtrinsics rig;

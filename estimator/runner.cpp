@@ -231,7 +231,7 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     }
     m.covariance_neighbours = static_cast<int>(y.get_int(n, "covariance_neighbours", p, m.covariance_neighbours));
     m.covariance_radius_m = y.get_double(n, "covariance_radius_m", p, m.covariance_radius_m);
-    RadarPointNoise& pn = c.point_noise;
+    RadarPointNoise& pn = m.point_noise;
     pn.range_sigma_m = y.get_double(n, "point_range_sigma_m", p, pn.range_sigma_m);
     pn.azimuth_sigma_deg = y.get_double(n, "point_azimuth_sigma_deg", p, pn.azimuth_sigma_deg);
     pn.elevation_sigma_deg = y.get_double(n, "point_elevation_sigma_deg", p, pn.elevation_sigma_deg);
@@ -324,9 +324,9 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
     << (c.matcher.covariance == MatcherCovariance::kDistribution ? "distribution" : "point");
   e << YAML::Key << "covariance_neighbours" << YAML::Value << c.matcher.covariance_neighbours;
   kv("covariance_radius_m", c.matcher.covariance_radius_m);
-  kv("point_range_sigma_m", c.point_noise.range_sigma_m);
-  kv("point_azimuth_sigma_deg", c.point_noise.azimuth_sigma_deg);
-  kv("point_elevation_sigma_deg", c.point_noise.elevation_sigma_deg);
+  kv("point_range_sigma_m", c.matcher.point_noise.range_sigma_m);
+  kv("point_azimuth_sigma_deg", c.matcher.point_noise.azimuth_sigma_deg);
+  kv("point_elevation_sigma_deg", c.matcher.point_noise.elevation_sigma_deg);
   e << YAML::EndMap;
   e << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
   kv("gyro_noise_density", c.noise.gyro_noise_density);

@@ -155,19 +155,17 @@ ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_bo
     J.rightCols<3>() = -R * skew(p);
     sum_sq += d2[0];
     if (distribution) {
+      if (found < 3) continue;  // too few neighbours to describe a distribution
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-      int n = 0;
       for (int j = 0; j < found; ++j) {
         const auto& m = (*impl_->map)[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
         const Eigen::Vector3d v(m.x, m.y, m.z);
         mean += v;
         second += v * v.transpose();
-        ++n;
       }
-      if (n < 3) continue;  // too few neighbours to describe a distribution
-      mean /= n;
-      Eigen::Matrix3d S = second / n - mean * mean.transpose() + floor2 * Eigen::Matrix3d::Identity();
+      mean /= found;
+      Eigen::Matrix3d S = second / found - mean * mean.transpose() + floor2 * Eigen::Matrix3d::Identity();
       if (i < point_covariances.size()) S += R * point_covariances[i] * R.transpose();
       const Eigen::Matrix3d W = S.inverse();
       const Eigen::Vector3d res = pw - mean;

@@ -49,6 +49,7 @@ struct MatcherConfig {
   MatcherCovariance covariance = MatcherCovariance::kDistribution;
   int covariance_neighbours = 8;     ///< at most this many map points (nearest first) describe the local distribution
   double covariance_radius_m = 1.0;  ///< of the map within this radius of a point (NDT's scale) [m]
+  RadarPointNoise point_noise;       ///< per-detection noise the pipeline attaches to the points it matches
 };
 
 /// Outcome of one registration.
