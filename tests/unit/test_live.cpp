@@ -9,6 +9,17 @@
 namespace mrio::hw {
 namespace {
 
+// A live session on the emulator's ports, recording into the build tree, ending when the devices go quiet.
+LiveConfig emulated_session(const DeviceEmulator& device, const std::string& name) {
+  LiveConfig c;
+  c.cli_port = device.cli_path();
+  c.data_port = device.data_path();
+  c.imu_port = device.imu_path();
+  c.out_dir = std::string(MRIO_BINARY_DIR) + "/" + name;
+  c.idle_timeout_s = 0.7;
+  return c;
+}
+
 TEST(Live, RecordsEveryFrameAndSampleTheEmulatorSent) {
   // GIVEN two seconds of the default scenario served by the emulated devices in real time
   sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
@@ -16,12 +27,7 @@ TEST(Live, RecordsEveryFrameAndSampleTheEmulatorSent) {
   const Dataset sent = sim::simulate(s, 2).dataset;
   DeviceEmulator device(sent, 1.0);
   // WHEN a live session configures the radar and records until the devices go quiet
-  LiveConfig c;
-  c.cli_port = device.cli_path();
-  c.data_port = device.data_path();
-  c.imu_port = device.imu_path();
-  c.out_dir = std::string(MRIO_BINARY_DIR) + "/test_live";
-  c.idle_timeout_s = 0.7;
+  const LiveConfig c = emulated_session(device, "test_live");
   std::atomic<bool> stop{false};
   const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
   const LiveResult r = run_live(c, cfg, stop);
@@ -89,12 +95,7 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   const RunResult offline = run_dataset(sent, pc, eval);
   // WHEN a live session runs the same estimator on what arrives (host clock)
   DeviceEmulator device(sent, 1.0);
-  LiveConfig c;
-  c.cli_port = device.cli_path();
-  c.data_port = device.data_path();
-  c.imu_port = device.imu_path();
-  c.out_dir = std::string(MRIO_BINARY_DIR) + "/test_live_score";
-  c.idle_timeout_s = 0.7;
+  const LiveConfig c = emulated_session(device, "test_live_score");
   OdometryPipeline pipe(pc);
   Trajectory live;
   std::atomic<bool> stop{false};

@@ -223,6 +223,17 @@ TEST(RosbagImport, RealRecordingImportsAndRuns) {
   for (const auto& p : r.poses) ASSERT_TRUE(p.T_world_body.matrix().allFinite());
 }
 
+// The message import_rosbag fails with; a test failure (and "") when it succeeds.
+std::string import_error(const RosbagImportOptions& o) {
+  try {
+    import_rosbag(o);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << o.bag << " with radar topic " << o.radar_topic << " was accepted";
+  return "";
+}
+
 TEST(RosbagImport, DamagedOrWrongBagsGiveClearErrors) {
   if (!rosbag_support()) GTEST_SKIP() << "built without ROS bag support";
   const auto bytes = read_binary_file(kBag);
@@ -234,30 +245,16 @@ TEST(RosbagImport, DamagedOrWrongBagsGiveClearErrors) {
   o.radar_topic = "/ti_mmwave/radar_scan_pcl";
   for (const std::string& f : {cut, junk}) {
     o.bag = f;
-    try {
-      import_rosbag(o);
-      FAIL() << f << " accepted";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(f + ": ", 0), 0u) << e.what();
-    }
+    const std::string m = import_error(o);
+    EXPECT_EQ(m.rfind(f + ": ", 0), 0u) << m;
   }
   o.bag = kBag;
   o.radar_topic = "/nope";
-  try {
-    import_rosbag(o);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no topic '/nope'; the bag has /sensor_platform/baro"), std::string::npos)
-        << e.what();
-  }
+  std::string m = import_error(o);
+  EXPECT_NE(m.find("no topic '/nope'; the bag has /sensor_platform/baro"), std::string::npos) << m;
   o.radar_topic = "/sensor_platform/imu";
-  try {
-    import_rosbag(o);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("is sensor_msgs/Imu, expected sensor_msgs/PointCloud2"), std::string::npos)
-        << e.what();
-  }
+  m = import_error(o);
+  EXPECT_NE(m.find("is sensor_msgs/Imu, expected sensor_msgs/PointCloud2"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -106,8 +106,7 @@ double tilt_after_static_run(bool use_gravity, Eigen::Vector3d* bias_estimate) {
     pipe.feed_radar(scan);
     t += dt_radar;
   }
-  const std::vector<PoseEstimate> rest = pipe.flush();
-  (void)rest;
+  pipe.flush();
   *bias_estimate = pipe.filter().state().b_g;
   const Eigen::Vector3d up = pipe.filter().state().q_world_body * Eigen::Vector3d::UnitZ();
   return std::acos(std::clamp(up.z(), -1.0, 1.0));
