@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -15,23 +16,9 @@ namespace {
 
 // Commands of the SDK 3.x out-of-box demo that carry nothing the simulator models; accepted by name.
 const std::set<std::string> kAcceptedCommands = {
-    "sensorStop",
-    "flushCfg",
-    "dfeDataOutputMode",
-    "adcCfg",
-    "adcbufCfg",
-    "lowPower",
-    "calibDcRangeSig",
-    "lvdsStreamCfg",
-    "compRangeBiasAndRxChanPhase",
-    "measureRangeBiasAndRxChanPhase",
-    "CQRxSatMonitor",
-    "CQSigImgMonitor",
-    "analogMonitor",
-    "calibData",
-    "sensorStart",
-    "bpmCfg",
-    "idlePowerDown",
+    "sensorStop",    "flushCfg",        "dfeDataOutputMode", "adcCfg",         "adcbufCfg",
+    "lowPower",      "calibDcRangeSig", "lvdsStreamCfg",     "CQRxSatMonitor", "CQSigImgMonitor",
+    "analogMonitor", "calibData",       "sensorStart",       "bpmCfg",         "idlePowerDown",
 };
 
 class CfgParser {
@@ -208,6 +195,31 @@ class CfgParser {
       expect_args(2, "subFrameIdx enabled");
       check_subframe(1);
       cfg_.extended_max_velocity = integer(2, "enabled") != 0;
+    } else if (c == "compRangeBiasAndRxChanPhase") {
+      expect_args(1 + 2 * kCompVirtualAntennas, "rangeBias then Re Im for each of the 12 virtual antennas");
+      RangePhaseCompCfg& comp = cfg_.range_phase_comp;
+      comp.range_bias_m = num(1, "rangeBias");
+      for (int k = 0; k < kCompVirtualAntennas; ++k) {
+        const double re = num(2 + 2 * k, "Re"), im = num(3 + 2 * k, "Im");
+        // The chip holds the coefficients in Q15: magnitudes above 1 do not fit, 0 silences the antenna.
+        if (std::fabs(re) > 1.0 || std::fabs(im) > 1.0)
+          r_.fail("compRangeBiasAndRxChanPhase: coefficient of virtual antenna " + std::to_string(k) +
+                  " outside -1..1 (Q15)");
+        if (std::hypot(re, im) < 1e-4)
+          r_.fail("compRangeBiasAndRxChanPhase: coefficient of virtual antenna " + std::to_string(k) +
+                  " is zero (the antenna would be switched off)");
+        comp.coefficients[static_cast<std::size_t>(k)] = {re, im};
+      }
+      if (std::fabs(comp.range_bias_m) > 1.0)
+        r_.fail("compRangeBiasAndRxChanPhase: range bias " + format_double(comp.range_bias_m) + " m is implausible");
+    } else if (c == "measureRangeBiasAndRxChanPhase") {
+      expect_args(3, "enabled targetDistance searchWin");
+      MeasureRangePhaseCfg& m = cfg_.measure_range_phase;
+      m.enabled = integer(1, "enabled") != 0;
+      m.target_distance_m = num(2, "targetDistance");
+      m.search_window_m = num(3, "searchWin");
+      if (m.target_distance_m <= 0.0 || m.search_window_m <= 0.0)
+        r_.fail("measureRangeBiasAndRxChanPhase: targetDistance and searchWin must be positive");
     } else if (c == "advFrameCfg" || c == "subFrameCfg") {
       r_.fail(c + ": advanced (multi-subframe) frame configurations are not supported");
     } else if (!kAcceptedCommands.count(c)) {
@@ -282,6 +294,37 @@ RadarConfig read_radar_cfg(const std::string& path) {
   cfg.name = path;
   CfgParser(reader, cfg).run();
   return cfg;
+}
+
+std::string format_range_phase_comp(const RangePhaseCompCfg& comp) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.5f", comp.range_bias_m);
+  std::string line = std::string("compRangeBiasAndRxChanPhase ") + buf;
+  for (const std::complex<double>& c : comp.coefficients) {
+    std::snprintf(buf, sizeof buf, " %.5f %.5f", c.real(), c.imag());
+    line += buf;
+  }
+  return line;
+}
+
+std::string replace_range_phase_comp(const std::string& cfg_text, const std::string& command) {
+  std::istringstream in(cfg_text);
+  std::string out, raw;
+  bool done = false;
+  while (std::getline(in, raw)) {
+    const std::string_view line = trim(raw);
+    const bool is_comp = line.starts_with("compRangeBiasAndRxChanPhase");
+    if (!done && (is_comp || line.starts_with("sensorStart"))) {
+      out += command + "\n";
+      done = true;
+      if (is_comp) continue;
+    } else if (is_comp) {
+      continue;  // a second one would override the first on the chip
+    }
+    out += raw + "\n";
+  }
+  if (!done) out += command + "\n";
+  return out;
 }
 
 RadarDerived derive(const RadarConfig& c) {

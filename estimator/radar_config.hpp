@@ -3,6 +3,7 @@
 /// derived from it. The same file is uploaded to the chip by the hardware layer and read by the simulator,
 /// so it lives in the estimator core, which both depend on.
 
+#include <complex>
 #include <cstdint>
 #include <istream>
 #include <optional>
@@ -59,6 +60,26 @@ struct CfarCfg {
   bool peak_grouping = true;
 };
 
+/// Virtual antennas the AWR1843's phase compensation has coefficients for (3 TX x 4 RX).
+constexpr int kCompVirtualAntennas = 12;
+
+/// compRangeBiasAndRxChanPhase: what the chip subtracts from every range, and the complex coefficient it
+/// multiplies each virtual antenna's samples by before angle estimation. Antennas in radar-cube order: the TX
+/// of chirp 0, 1, 2 (the shipped .cfgs fire TX1, TX3, TX2), RX 0-3 within each. Unity when not given.
+struct RangePhaseCompCfg {
+  double range_bias_m = 0.0;  ///< [m]
+  std::vector<std::complex<double>> coefficients =
+      std::vector<std::complex<double>>(kCompVirtualAntennas, std::complex<double>(1.0, 0.0));
+};
+
+/// measureRangeBiasAndRxChanPhase: the chip's own measurement of those coefficients against a corner
+/// reflector on boresight at target_distance_m, its peak searched within +-search_window_m.
+struct MeasureRangePhaseCfg {
+  bool enabled = false;
+  double target_distance_m = 1.5;  ///< [m]
+  double search_window_m = 0.2;    ///< [m]
+};
+
 /// The parsed configuration.
 struct RadarConfig {
   std::string name;               ///< file name it was read from
@@ -76,6 +97,8 @@ struct RadarConfig {
   bool multi_obj_beamforming = false;
   double multi_obj_threshold = 0.5;
   bool extended_max_velocity = false;
+  RangePhaseCompCfg range_phase_comp;
+  MeasureRangePhaseCfg measure_range_phase;
 };
 
 /// Radar quantities derived from a RadarConfig by TI's formulas (REFERENCE.md section 2).
@@ -111,6 +134,13 @@ RadarConfig read_radar_cfg(std::istream& in, const std::string& name);
 /// problem, or nothing when the line is acceptable. Cross-line checks (chirps covering the frame) are
 /// left to read_radar_cfg.
 std::optional<std::string> check_cfg_command(const std::string& line);
+
+/// The compRangeBiasAndRxChanPhase command line for these values (TI's argument order, 5 decimals).
+std::string format_range_phase_comp(const RangePhaseCompCfg& comp);
+
+/// The .cfg text with its compRangeBiasAndRxChanPhase line replaced by `command` (inserted before
+/// sensorStart, or appended, when the text has none). Comments and every other line stay as they are.
+std::string replace_range_phase_comp(const std::string& cfg_text, const std::string& command);
 
 /// Derives the radar quantities.
 RadarDerived derive(const RadarConfig& config);

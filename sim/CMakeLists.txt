@@ -6,6 +6,7 @@ add_library(sim STATIC
   motion.cpp
   imu_sim.cpp
   radar_sim.cpp
+  phase_calibration.cpp
   scenario.cpp
   topview.cpp
 )

@@ -102,13 +102,19 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
     const double w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0 / kAngleFft;
     for (int n = 0; n < kAz; ++n) twiddle_[k][n] = std::polar(1.0f, static_cast<float>(-kPi * w * n));
   }
-  Rng rng(derive_seed(seed_, 201));
-  for (auto& c : calibration_)
-    c = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
+  // The device's phase mismatch belongs to the radar, not to the run: a device seed fixes it across runs.
+  Rng rng(derive_seed(config_.device_seed ? config_.device_seed : seed_, 201));
+  for (int n = 0; n < kAnt; ++n) {
+    mismatch_[n] = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
+    // The chip multiplies each antenna's samples by its coefficient; applied here to the signal, which
+    // differs from scaling signal and noise alike only by the coefficients' departure from unit magnitude.
+    calibration_[n] = mismatch_[n] * cf(cfg_.range_phase_comp.coefficients[static_cast<std::size_t>(n)]);
+  }
 }
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
-                                    const Eigen::Vector3d& v_radar, std::uint64_t stream) const {
+                                    const Eigen::Vector3d& v_radar, std::uint64_t stream,
+                                    ZeroDopplerProfile* zero_doppler) const {
   Rng rng(derive_seed(seed_, 1000 + stream));
   const RadarPhenomena& ph = config_.phenomena;
   const double res = derived_.range_resolution_m;
@@ -303,6 +309,17 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     c.power = pp / kAnt;
     c.signal_power = 10.0f * log_sum / kAnt;  // detection value [dB]
   }
+  if (zero_doppler) {
+    zero_doppler->range_bin.clear();
+    zero_doppler->antennas.clear();
+    for (const Cell& c : cells) {
+      if (c.doppler_bin != n_dop / 2) continue;
+      zero_doppler->range_bin.push_back(c.range_bin);
+      std::array<cf, kAnt> x;
+      std::copy(c.x, c.x + kAnt, x.begin());
+      zero_doppler->antennas.push_back(x);
+    }
+  }
   // An empty cell holds noise only: E[10 log10 of a unit exponential] = -10 gamma / ln 10 = -2.507 dB.
   constexpr float kNoiseDb = -2.5068f;
   auto detection_db = [&](int rb, int db) -> float {
@@ -357,7 +374,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // floor's scale (0 dB estimate = the thermal floor).
     const double snr_db = cut - noise_db;
     const double noise_level_db = noise_db - kNoiseDb;
-    const double range = rb * res;
+    const double range = rb * res - cfg_.range_phase_comp.range_bias_m;  // the chip removes the measured bias
     const int d_signed = db - n_dop / 2;
     const double doppler = d_signed * v_res;
     if (range < cfg_.cfar_range_min_m || range > max_range) continue;
@@ -440,7 +457,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     for (int i = 0; i < n; ++i) {
       const double r_min = std::max(cfg_.cfar_range_min_m, 0.3);
       const int rb = static_cast<int>(std::lround(rng.uniform(r_min, max_range) / res));
-      const double range = rb * res;
+      const double range = rb * res - cfg_.range_phase_comp.range_bias_m;
       const double az = rng.uniform(std::max(cfg_.aoa_az_min_deg, -config_.fov_az_deg / 2),
                                     std::min(cfg_.aoa_az_max_deg, config_.fov_az_deg / 2)) *
                         kPi / 180;

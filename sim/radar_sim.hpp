@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <complex>
 #include <cstdint>
 #include <vector>
@@ -43,10 +44,11 @@ struct RadarSimConfig {
   double false_alarms_per_frame = 1.0;   ///< mean number of false-alarm points per frame
   double multipath_min_specular = 0.15;  ///< surfaces at least this specular act as mirrors
   double platform_radius_m = 0.3;        ///< bounces passing this close to the radar are shadowed by its platform [m]
-  double array_phase_error_deg = 6.0;    ///< rms residual calibration phase error per virtual antenna [deg]
-  double noise_floor_db = 55.0;          ///< reported noise level [dB]
-  double stamp_jitter_s = 0.0005;        ///< std of the host timestamp error of a frame [s]
-  double time_offset_s = 0.0;            ///< constant radar stamp - true time (a radar-IMU clock offset) [s]
+  double array_phase_error_deg = 6.0;  ///< rms phase mismatch per virtual antenna, before the .cfg's compensation [deg]
+  std::uint64_t device_seed = 0;       ///< draws that mismatch: one physical radar (0: the run's seed)
+  double noise_floor_db = 55.0;        ///< reported noise level [dB]
+  double stamp_jitter_s = 0.0005;      ///< std of the host timestamp error of a frame [s]
+  double time_offset_s = 0.0;          ///< constant radar stamp - true time (a radar-IMU clock offset) [s]
   RadarPhenomena phenomena;
 };
 
@@ -59,6 +61,13 @@ struct RadarFrame {
   int secondary_rays = 0;                     ///< multipath rays cast
 };
 
+/// The zero-Doppler column of the radar cube: per range bin with energy, its 12 virtual antennas (after the
+/// .cfg's phase compensation, noise included). What the chip's range-bias and phase measurement reads.
+struct ZeroDopplerProfile {
+  std::vector<int> range_bin;
+  std::vector<std::array<std::complex<float>, 12>> antennas;
+};
+
 /// The simulator, built once per scene and configuration; simulate() is const and thread-safe.
 class RadarSimulator {
  public:
@@ -66,9 +75,15 @@ class RadarSimulator {
                  std::uint64_t seed);
 
   /// Simulates one frame at radar pose T_world_radar moving with v_radar (radar-frame linear velocity of the
-  /// radar's origin, rotation included). `stream` seeds this frame's noise (use the frame index).
+  /// radar's origin, rotation included). `stream` seeds this frame's noise (use the frame index). With
+  /// `zero_doppler`, also returns the cube's zero-Doppler column.
   RadarFrame simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
-                      const Eigen::Vector3d& v_radar, std::uint64_t stream) const;
+                      const Eigen::Vector3d& v_radar, std::uint64_t stream,
+                      ZeroDopplerProfile* zero_doppler = nullptr) const;
+
+  /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order), before
+  /// compensation: the truth a phase calibration is scored against.
+  const std::array<std::complex<float>, 12>& antenna_mismatch() const { return mismatch_; }
 
   int rays_per_frame() const { return static_cast<int>(directions_.size()); }
   const RadarDerived& derived() const { return derived_; }
@@ -80,11 +95,12 @@ class RadarSimulator {
   RadarDerived derived_;
   RadarSimConfig config_;
   std::uint64_t seed_;
-  std::vector<Eigen::Vector3f> directions_;  // unit rays in the radar frame
-  std::vector<float> ray_gain_;              // two-way antenna gain x solid angle of each ray (linear)
-  std::complex<float> calibration_[12];      // static per-antenna residual calibration phase
-  std::complex<float> twiddle_[64][8];       // azimuth DFT twiddles
-  double max_backscatter_ = 0.0;             // brightest backscatter of any scene material (bounds multipath)
+  std::vector<Eigen::Vector3f> directions_;       // unit rays in the radar frame
+  std::vector<float> ray_gain_;                   // two-way antenna gain x solid angle of each ray (linear)
+  std::array<std::complex<float>, 12> mismatch_;  // the device's per-antenna phase mismatch
+  std::complex<float> calibration_[12];           // mismatch times the .cfg's compensation coefficient
+  std::complex<float> twiddle_[64][8];            // azimuth DFT twiddles
+  double max_backscatter_ = 0.0;                  // brightest backscatter of any scene material (bounds multipath)
 };
 
 }  // namespace mrio::sim

@@ -179,7 +179,7 @@ Scenario load_scenario(const std::string& path) {
         n, p,
         {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
          "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
-         "array_phase_error_deg", "noise_floor_db", "stamp_jitter", "time_offset"});
+         "array_phase_error_deg", "device_seed", "noise_floor_db", "stamp_jitter", "time_offset"});
     r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
     r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
     r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
@@ -192,6 +192,11 @@ Scenario load_scenario(const std::string& path) {
     r.multipath_min_specular = y.get_double(n, "multipath_min_specular", p, r.multipath_min_specular);
     r.platform_radius_m = y.get_double(n, "platform_radius", p, r.platform_radius_m);
     r.array_phase_error_deg = y.get_double(n, "array_phase_error_deg", p, r.array_phase_error_deg);
+    if (n["device_seed"]) {
+      const long long d = y.get_int(n, "device_seed", p, 0);
+      if (d < 0) y.error(n["device_seed"], p + ".device_seed", "must be >= 0 (0: the run's seed)");
+      r.device_seed = static_cast<std::uint64_t>(d);
+    }
     r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
     r.stamp_jitter_s = y.get_double(n, "stamp_jitter", p, r.stamp_jitter_s);
     r.time_offset_s = y.get_double(n, "time_offset", p, r.time_offset_s);
@@ -325,6 +330,7 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "multipath_min_specular" << YAML::Value << num(r.multipath_min_specular);
   e << YAML::Key << "platform_radius" << YAML::Value << num(r.platform_radius_m);
   e << YAML::Key << "array_phase_error_deg" << YAML::Value << num(r.array_phase_error_deg);
+  e << YAML::Key << "device_seed" << YAML::Value << r.device_seed;
   e << YAML::Key << "noise_floor_db" << YAML::Value << num(r.noise_floor_db);
   e << YAML::Key << "stamp_jitter" << YAML::Value << num(r.stamp_jitter_s);
   e << YAML::Key << "time_offset" << YAML::Value << num(r.time_offset_s);

@@ -29,6 +29,7 @@ mrio_test(test_motion LIBS sim)
 mrio_test(test_imu_sim LIBS sim)
 mrio_test(test_scene LIBS sim)
 mrio_test(test_radar_sim LIBS sim LABEL sim)
+mrio_test(test_phase_calibration LIBS sim LABEL sim)
 mrio_test(test_ukf)
 mrio_test(test_pipeline LIBS sim)
 mrio_test(test_scan_matcher)
@@ -48,6 +49,7 @@ endif()
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   mrio_test(test_regression LIBS sim LABEL scenario)
+  mrio_test(test_calibration_scenarios LIBS sim calibrate LABEL scenario)
 endif()
 
 # The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`

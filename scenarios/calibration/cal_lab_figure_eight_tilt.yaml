@@ -21,4 +21,5 @@ trajectory:
   # calibration needs rotation about more than one axis, which the planar figure-eight alone lacks.
   vibration: {roll_pitch_deg: 6, z: 0.05, frequency: 0.3}
 radar:
+  device_seed: 1843  # one physical radar: the same phase mismatch in every run of it (see the _phasecal run)
   time_offset: 0.015  # radar stamps run 15 ms late against the IMU clock: what mrio calibrate must find

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <complex>
 #include <sstream>
 
 #include "estimator/error.hpp"
@@ -124,8 +125,51 @@ INSTANTIATE_TEST_SUITE_P(
         BadCfg{"cfar_dir", "cfarCfg -1 2 2 8 4 3 0 15 1\n", "bad.cfg:1: cfarCfg: procDirection must be"},
         BadCfg{"fov", "aoaFovCfg -1 60 -60 -20 20\n", "bad.cfg:1: aoaFovCfg: need"},
         BadCfg{"loops", "frameCfg 0 0 0 0 100 1 0\n", "bad.cfg:1: frameCfg: numLoops must be in 1..255"},
-        BadCfg{"nan", "frameCfg 0 0 16 0 nan 1 0\n", "bad.cfg:1: column 'framePeriodicity': non-finite value"}),
+        BadCfg{"nan", "frameCfg 0 0 16 0 nan 1 0\n", "bad.cfg:1: column 'framePeriodicity': non-finite value"},
+        BadCfg{"comp_count", "compRangeBiasAndRxChanPhase 0.0 1 0 1 0\n",
+               "bad.cfg:1: compRangeBiasAndRxChanPhase: expected 25 arguments"},
+        BadCfg{"comp_q15", "compRangeBiasAndRxChanPhase 0.0 1 0 1 0 1 0 1.5 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0\n",
+               "bad.cfg:1: compRangeBiasAndRxChanPhase: coefficient of virtual antenna 3 outside -1..1"},
+        BadCfg{"comp_zero", "compRangeBiasAndRxChanPhase 0.0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 0 0 1 0 1 0 1 0\n",
+               "bad.cfg:1: compRangeBiasAndRxChanPhase: coefficient of virtual antenna 8 is zero"},
+        BadCfg{"measure_distance", "measureRangeBiasAndRxChanPhase 1 -1.5 0.2\n",
+               "bad.cfg:1: measureRangeBiasAndRxChanPhase: targetDistance and searchWin must be positive"}),
     [](const ::testing::TestParamInfo<BadCfg>& p) { return std::string(p.param.name); });
+
+TEST(RadarConfig, PhaseCompensationWritesAndReadsBack) {
+  // The shipped configurations carry unity coefficients and TI's measurement setup.
+  const RadarConfig plain =
+      read_radar_cfg(std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_milli_rio_20fps.cfg");
+  for (const auto& c : plain.range_phase_comp.coefficients) EXPECT_EQ(c, std::complex<double>(1.0, 0.0));
+  EXPECT_FALSE(plain.measure_range_phase.enabled);
+  EXPECT_DOUBLE_EQ(plain.measure_range_phase.target_distance_m, 1.5);
+  EXPECT_DOUBLE_EQ(plain.measure_range_phase.search_window_m, 0.2);
+
+  RangePhaseCompCfg comp;
+  comp.range_bias_m = -0.0123;
+  for (int k = 0; k < kCompVirtualAntennas; ++k)
+    comp.coefficients[static_cast<std::size_t>(k)] = std::polar(0.9 + 0.01 * k, 0.3 * k - 1.5);
+  const std::string text =
+      "% a comment\nchannelCfg 15 1 0\n" GOOD_PROFILE
+      "compRangeBiasAndRxChanPhase 0.0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0 1 0\n" GOOD_TAIL "sensorStart\n";
+  const std::string replaced = replace_range_phase_comp(text, format_range_phase_comp(comp));
+  std::stringstream ss(replaced);
+  const RadarConfig cfg = read_radar_cfg(ss, "replaced.cfg");
+  EXPECT_NEAR(cfg.range_phase_comp.range_bias_m, comp.range_bias_m, 1e-9);
+  for (std::size_t k = 0; k < comp.coefficients.size(); ++k)
+    EXPECT_NEAR(std::abs(cfg.range_phase_comp.coefficients[k] - comp.coefficients[k]), 0.0, 1e-5) << k;
+  // Every other line stays, in place: the comment, and the same commands in the same order.
+  std::stringstream orig(text);
+  const RadarConfig before = read_radar_cfg(orig, "orig.cfg");
+  ASSERT_EQ(cfg.commands.size(), before.commands.size());
+  for (std::size_t i = 0; i < cfg.commands.size(); ++i)
+    EXPECT_EQ(cfg.commands[i].text.substr(0, 12), before.commands[i].text.substr(0, 12));
+  EXPECT_EQ(replaced.rfind("% a comment\n", 0), 0u);
+  // Without a compensation line, it goes in before sensorStart (the chip reads it before it starts).
+  const std::string no_comp = "channelCfg 15 1 0\n" GOOD_PROFILE GOOD_TAIL "sensorStart\n";
+  const std::string added = replace_range_phase_comp(no_comp, format_range_phase_comp(comp));
+  EXPECT_LT(added.find("compRangeBiasAndRxChanPhase"), added.find("sensorStart"));
+}
 
 TEST(RadarConfig, AcceptsTrailingCommentsAndCrLf) {
   std::stringstream ss("channelCfg 15 1 0 % one TX\r\n" GOOD_PROFILE GOOD_TAIL "sensorStart\r\n");

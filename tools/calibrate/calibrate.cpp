@@ -301,6 +301,11 @@ Fit fit_extrinsic(const std::vector<DopplerSample>& samples, const Trajectory& b
 DopplerCalibResult doppler_calibration(const Dataset& ds, const Trajectory& body, const DopplerCalibConfig& c) {
   std::vector<DopplerSample> samples;
   DopplerConfig dc;
+  const double v_res = ds.info.radar.radial_velocity_resolution_mps;  // 0 when the dataset does not say
+  if (c.inlier_threshold_mps > 0.0)
+    dc.inlier_threshold_mps = c.inlier_threshold_mps;
+  else if (v_res > 0.0)
+    dc.inlier_threshold_mps = std::max(0.1, 0.7 * v_res);
   for (std::size_t k = 0; k < ds.radar.size(); ++k) {
     const EgoVelocityResult ev = estimate_ego_velocity(ds.radar[k], dc, 1000 + k);
     if (!ev.valid) continue;

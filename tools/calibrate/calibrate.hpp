@@ -59,6 +59,11 @@ struct DopplerCalibConfig {
   double offset_step_s = 0.002;
   double min_speed_mps = 0.05;  ///< scans slower than this carry no direction
   int iterations = 15;
+  /// RANSAC inlier band of the per-scan ego-velocity [m/s]; 0: max(0.1, 0.7 x the dataset's Doppler bin),
+  /// or the pipeline's when the dataset gives no bin.
+  /// The pipeline's 0.2 m/s suits 0.285 m/s bins; with 0.071 m/s bins it lets angle-corrupted points in
+  /// (0.95 against 0.48 deg on the tilting figure-eight with a perfect array).
+  double inlier_threshold_mps = 0.0;
   /// Weight each scan by its ego-velocity's inverse covariance. Off by default: on the simulated AWR1843
   /// the RANSAC covariance understates the vertical error (a bias from the coarse elevation), and the
   /// weighted fit tilts further (15.7 deg against 7.9 deg on cal_lab_figure_eight_tilt).

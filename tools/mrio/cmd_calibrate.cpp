@@ -7,10 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
+#include "sim/phase_calibration.hpp"
 #include "sim/scenario.hpp"
 #include "tools/calibrate/calibrate.hpp"
 #include "tools/mrio/commands.hpp"
@@ -51,6 +54,9 @@ Runner register_calibrate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--window", opt->he.window_s, "Seconds of odometry per hand-eye solve")->capture_default_str();
   cmd->add_option("--max-offset", opt->dc.max_offset_s, "Radar-IMU time offsets searched: +-this [s]")
+      ->capture_default_str();
+  cmd->add_option("--inlier-threshold", opt->dc.inlier_threshold_mps,
+                  "Doppler: RANSAC inlier band of each scan's ego-velocity [m/s] (0: from the Doppler bin)")
       ->capture_default_str();
   return [opt]() {
     Dataset ds;
@@ -121,6 +127,69 @@ Runner register_calibrate(CLI::App& app) {
       f << "# " << buf << "\n";
     }
     std::printf("wrote %s/calibration.yaml\n", opt->out.c_str());
+    return 0;
+  };
+}
+
+Runner register_phase_calibrate(CLI::App& app) {
+  struct Options {
+    std::string scenario, out;
+    std::optional<double> distance, window;
+    sim::PhaseCalibrationSetup setup;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "phase-calibrate",
+      "Measure a simulated radar's range bias and RX channel phases against a corner reflector (TI's "
+      "measureRangeBiasAndRxChanPhase) and write its .cfg with the compRangeBiasAndRxChanPhase line");
+  cmd->add_option("SCENARIO", opt->scenario, "Scenario YAML: its .cfg and its radar (radar.device_seed)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out, "The compensated .cfg to write")->required();
+  cmd->add_option("--distance", opt->distance,
+                  "Reflector distance on boresight [m] (default: the .cfg's measureRangeBiasAndRxChanPhase)");
+  cmd->add_option("--window", opt->window, "Peak search window: +-this [m] (default: the .cfg's)");
+  cmd->add_option("--placement-sigma", opt->setup.placement_sigma_m, "Error of the reflector's placement, per axis [m]")
+      ->capture_default_str();
+  cmd->add_option("--rcs", opt->setup.reflector_rcs_dbsm, "Reflector RCS [dBsm]")->capture_default_str();
+  cmd->add_option("--frames", opt->setup.frames, "Frames averaged")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", opt->setup.seed, "Seed of the placement error and the noise")->capture_default_str();
+  return [opt]() {
+    const sim::Scenario s = sim::load_scenario(opt->scenario);
+    const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
+    sim::PhaseCalibrationSetup setup = opt->setup;
+    setup.target_distance_m = opt->distance.value_or(cfg.measure_range_phase.target_distance_m);
+    setup.search_window_m = opt->window.value_or(cfg.measure_range_phase.search_window_m);
+    if (!s.radar.device_seed)
+      std::fprintf(stderr,
+                   "mrio phase-calibrate: warning: %s sets no radar.device_seed; the device measured is the one of "
+                   "seed %llu only (mrio run --seed draws another)\n",
+                   opt->scenario.c_str(), static_cast<unsigned long long>(s.seed));
+    const sim::PhaseCalibrationResult r = sim::measure_range_bias_and_phase(cfg, s.radar, s.seed, setup);
+    const std::string line = format_range_phase_comp(r.comp);
+    std::ifstream in(s.radar_config_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%% compRangeBiasAndRxChanPhase measured by mrio phase-calibrate on simulated device %llu: corner "
+                  "reflector %.1f dBsm at %.3f m (placed at [%.3f %.3f %.3f] m), %d frames, seed %llu\n"
+                  "%% from: mrio phase-calibrate %s\n",
+                  static_cast<unsigned long long>(s.radar.device_seed ? s.radar.device_seed : s.seed),
+                  setup.reflector_rcs_dbsm, setup.target_distance_m, r.reflector_radar.x(), r.reflector_radar.y(),
+                  r.reflector_radar.z(), setup.frames, static_cast<unsigned long long>(setup.seed),
+                  opt->scenario.c_str());
+    const std::string out = buf + replace_range_phase_comp(text.str(), line);
+    {
+      std::ofstream f(opt->out);
+      if (!(f << out)) throw Error(opt->out + ": cannot write");
+    }
+    read_radar_cfg(opt->out);  // what was written must read back
+    std::printf(
+        "%s\npeak at %.4f m, SNR %.1f dB per antenna; range bias %.4f m\nphase mismatch %.2f deg rms before, %.2f "
+        "deg rms after compensation (against the simulated device)\nwrote %s\n",
+        line.c_str(), r.peak_range_m, r.peak_snr_db, r.comp.range_bias_m, r.mismatch_rms_deg, r.residual_rms_deg,
+        opt->out.c_str());
     return 0;
   };
 }

@@ -1,0 +1,126 @@
+// The range-bias and RX-channel phase calibration of the simulated AWR1843: the device's mismatch is a
+// property of the radar (device_seed), the measurement finds coefficients that undo it, and the simulator
+// applies a .cfg's coefficients the way the chip does, so compensated angles are right again.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "estimator/error.hpp"
+#include "sim/phase_calibration.hpp"
+#include "sim/raycaster.hpp"
+
+namespace mrio::sim {
+namespace {
+
+const std::string kCfg = std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_calibration_fine_doppler.cfg";
+constexpr double kPi = 3.14159265358979323846;
+
+RadarSimConfig mismatched_radar(double rms_deg, std::uint64_t device) {
+  RadarSimConfig r;
+  r.array_phase_error_deg = rms_deg;
+  r.device_seed = device;
+  r.phenomena.false_alarms = false;
+  r.phenomena.fluctuation = false;
+  return r;
+}
+
+/// One point reflector in an empty (absorber) room, at p in the radar frame.
+Scene one_reflector(const Eigen::Vector3f& p) {
+  Scene s;
+  Material foam;
+  foam.reflectivity = 1e-3;
+  foam.specular = 0.0;
+  s.materials.push_back(foam);
+  s.objects.push_back({"backdrop", "wall", 0});
+  s.objects.push_back({"reflector", "mesh", 0});
+  const float x = 12.0f, h = 8.0f;
+  s.add_triangle({x, -h, -h}, {x, h, -h}, {x, h, h}, 0);
+  s.add_triangle({x, -h, -h}, {x, h, h}, {x, -h, h}, 0);
+  s.scatterers.push_back({p, -Eigen::Vector3f::UnitX(), 10.0f, 1});
+  return s;
+}
+
+/// Mean angle [deg] between the reflector's true direction and the strongest detection near its range.
+double mean_direction_error_deg(const RadarConfig& cfg, const RadarSimConfig& radar, const Eigen::Vector3f& p) {
+  const Scene scene = one_reflector(p);
+  const RayCaster caster(scene);
+  const RadarSimulator sim(scene, caster, cfg, radar, 5);
+  double sum = 0.0;
+  int n = 0;
+  for (int f = 0; f < 20; ++f) {
+    const RadarFrame fr = sim.simulate(0, static_cast<std::uint64_t>(f), Eigen::Isometry3d::Identity(),
+                                       Eigen::Vector3d::Zero(), static_cast<std::uint64_t>(f));
+    const RadarDetection* best = nullptr;
+    for (const RadarDetection& d : fr.scan.detections)
+      if (std::fabs(d.p_radar.norm() - p.norm()) < 0.3 && (!best || d.snr_db > best->snr_db)) best = &d;
+    if (!best) continue;
+    const double c = best->p_radar.normalized().dot(p.cast<double>().normalized());
+    sum += std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi;
+    ++n;
+  }
+  EXPECT_GT(n, 15);
+  return sum / std::max(n, 1);
+}
+
+TEST(PhaseCalibration, TheMismatchBelongsToTheDeviceNotToTheRun) {
+  const RadarConfig cfg = read_radar_cfg(kCfg);
+  const Scene scene = one_reflector({3.0f, 0.0f, 0.0f});
+  const RayCaster caster(scene);
+  const RadarSimulator a(scene, caster, cfg, mismatched_radar(6.0, 42), 1),
+      b(scene, caster, cfg, mismatched_radar(6.0, 42), 2);
+  const RadarSimulator c(scene, caster, cfg, mismatched_radar(6.0, 43), 1);
+  const RadarSimulator d(scene, caster, cfg, mismatched_radar(6.0, 0), 1),
+      e(scene, caster, cfg, mismatched_radar(6.0, 0), 2);
+  EXPECT_EQ(a.antenna_mismatch(), b.antenna_mismatch());  // same radar, other run
+  EXPECT_NE(a.antenna_mismatch(), c.antenna_mismatch());  // another radar
+  EXPECT_NE(d.antenna_mismatch(), e.antenna_mismatch());  // no device seed: the run's seed draws it
+}
+
+TEST(PhaseCalibration, CoefficientsUndoTheMismatch) {
+  const RadarConfig cfg = read_radar_cfg(kCfg);
+  PhaseCalibrationSetup setup;
+  setup.placement_sigma_m = 0.0;  // the reflector exactly on boresight at the target distance
+  const PhaseCalibrationResult r = measure_range_bias_and_phase(cfg, mismatched_radar(15.0, 7), 1, setup);
+  EXPECT_GT(r.mismatch_rms_deg, 8.0);
+  EXPECT_LT(r.residual_rms_deg, 0.3);
+  EXPECT_GT(r.peak_snr_db, 50.0);
+  // No range bias in the simulated device: what is measured is the interpolation error, under 1 cm.
+  EXPECT_LT(std::fabs(r.comp.range_bias_m), 0.01);
+  double max_mag = 0.0;
+  for (const auto& k : r.comp.coefficients) max_mag = std::max(max_mag, std::abs(k));
+  EXPECT_LE(max_mag, 1.0 + 1e-5);  // TI's scaling: the weakest antenna gets 1
+  EXPECT_GT(max_mag, 0.99);
+}
+
+TEST(PhaseCalibration, CompensatedAnglesAreRightAgain) {
+  RadarConfig cfg = read_radar_cfg(kCfg);
+  const RadarSimConfig radar = mismatched_radar(15.0, 7);
+  PhaseCalibrationSetup setup;
+  setup.placement_sigma_m = 0.0;
+  const PhaseCalibrationResult r = measure_range_bias_and_phase(cfg, radar, 1, setup);
+  // A reflector off boresight in azimuth and elevation, at another range than the calibration's.
+  const Eigen::Vector3f p =
+      4.0f * Eigen::Vector3f(std::cos(0.15f) * std::cos(0.4f), std::cos(0.15f) * std::sin(0.4f), std::sin(0.15f));
+  RadarSimConfig perfect = radar;
+  perfect.array_phase_error_deg = 0.0;
+  const double ideal = mean_direction_error_deg(cfg, perfect, p);
+  const double uncompensated = mean_direction_error_deg(cfg, radar, p);
+  cfg.range_phase_comp = r.comp;
+  const double compensated = mean_direction_error_deg(cfg, radar, p);
+  RecordProperty("ideal_deg", std::to_string(ideal));
+  RecordProperty("uncompensated_deg", std::to_string(uncompensated));
+  RecordProperty("compensated_deg", std::to_string(compensated));
+  EXPECT_GT(uncompensated, ideal + 1.0);
+  EXPECT_LT(compensated, ideal + 0.3);
+}
+
+TEST(PhaseCalibration, NoReflectorInTheWindowIsAnError) {
+  const RadarConfig cfg = read_radar_cfg(kCfg);
+  PhaseCalibrationSetup setup;
+  setup.target_distance_m = 40.0;  // beyond the configuration's 22.5 m
+  EXPECT_THROW(measure_range_bias_and_phase(cfg, mismatched_radar(6.0, 7), 1, setup), Error);
+}
+
+}  // namespace
+}  // namespace mrio::sim
