@@ -34,6 +34,18 @@ Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vect
   return out.normalized();
 }
 
+Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1,
+                                   double gravity_mps2) {
+  Eigen::Vector3d v = x.v_world;
+  Eigen::Quaterniond q = x.q_world_body;
+  const Eigen::Vector3d g(0.0, 0.0, -gravity_mps2);
+  for_each_piece(imu, t0, t1, [&](const BodyImu& s, double dt) {
+    v += (q * s.accel + g) * dt;
+    q = (q * Eigen::Quaterniond(so3_exp((s.gyro - x.b_g) * dt))).normalized();
+  });
+  return v;
+}
+
 NavState ConstantVelocityModel::propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0,
                                           TimeNs t1) const {
   NavState y = x;

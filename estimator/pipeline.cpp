@@ -165,14 +165,23 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   } else {
     const TimeNs t0 = last_time_, t1 = scan.t;
     const double dt = ns_to_seconds(t1 - t0);
+    const bool imu_velocity = config_.imu_velocity && model_->name() != "imu-integration";
+    const double a_density =
+        imu_velocity || model_->name() == "imu-integration" ? nc.imu_velocity_density : nc.acceleration_density;
     StateVec q;
     q << Eigen::Vector3d::Constant(nc.position_density * nc.position_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_noise_density * nc.gyro_noise_density * dt),
-        Eigen::Vector3d::Constant(nc.acceleration_density * nc.acceleration_density * dt),
+        Eigen::Vector3d::Constant(a_density * a_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_bias_random_walk * nc.gyro_bias_random_walk * dt);
     const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
     model_->begin_step(ukf_.state(), imu_, t0, t1);
-    ukf_.predict([&](const NavState& x) { return model_->propagate(x, imu_, t0, t1); }, StateCov(q.asDiagonal()));
+    ukf_.predict(
+        [&](const NavState& x) {
+          NavState y = model_->propagate(x, imu_, t0, t1);
+          if (imu_velocity) y.v_world = integrate_velocity(x, imu_, t0, t1, config_.gravity_mps2);
+          return y;
+        },
+        StateCov(q.asDiagonal()));
 
     if (config_.use_gravity) {
       // Mean specific force over the interval, modelled as gravity seen in the body plus the centripetal
@@ -190,9 +199,12 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         f /= n;
         w /= n;
         const double g = config_.gravity_mps2;
+        // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
+        // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.
+        const Eigen::Vector3d w_true = w - ukf_.state().b_g;
         const auto h = [&](const NavState& x) -> Eigen::VectorXd {
           const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
-          return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + (w - x.b_g).cross(v_body));
+          return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + w_true.cross(v_body));
         };
         const double s2 = config_.gravity_sigma_mps2 * config_.gravity_sigma_mps2;
         ukf_.update_vector(h, Eigen::VectorXd(f), Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()),

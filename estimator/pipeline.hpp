@@ -26,7 +26,8 @@ namespace mrio {
 struct FilterNoiseConfig {
   double gyro_noise_density = 5e-4;           ///< [rad/s/sqrt(Hz)]
   double gyro_bias_random_walk = 4e-5;        ///< [rad/s^2/sqrt(Hz)]
-  double acceleration_density = 0.6;          ///< constant-velocity model: unmodelled acceleration [m/s^2/sqrt(Hz)]
+  double acceleration_density = 0.6;          ///< velocity held constant: unmodelled acceleration [m/s^2/sqrt(Hz)]
+  double imu_velocity_density = 0.15;         ///< velocity from the accelerometer: its bias and tilt [m/s^2/sqrt(Hz)]
   double position_density = 0.005;            ///< motion-model position error [m/sqrt(s)]
   double initial_position_sigma = 1e-3;       ///< [m]
   double initial_rotation_sigma = 0.01;       ///< [rad]
@@ -46,6 +47,9 @@ struct PipelineConfig {
   bool use_gravity = true;            ///< add the accelerometer's gravity direction as a UKF measurement
   double gravity_sigma_mps2 = 0.3;    ///< unmodelled acceleration in that measurement [m/s^2]
   double gravity_gate_chi2 = 16.27;   ///< chi^2, 3 dof, 99.9%
+  /// Velocity from the accelerometer (v += (R f + g) dt) instead of held constant between scans, whatever
+  /// model predicts the position: a tilt error then shows as a velocity error that radar corrects.
+  bool imu_velocity = true;
   DopplerConfig doppler;
   bool map_all_points = true;           ///< map every valid point (true) or only the associated ones
   double doppler_gate_chi2 = 13.82;     ///< chi^2, 2 dof, 99.9%

@@ -148,12 +148,13 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
   if (YAML::Node n = y.child(root, "pipeline", "", false)) {
     const std::string p = "pipeline";
     y.check_keys(n, p,
-                 {"use_association", "use_matcher", "use_doppler", "use_gravity", "gravity_sigma_mps2",
+                 {"use_association", "use_matcher", "use_doppler", "use_gravity", "imu_velocity", "gravity_sigma_mps2",
                   "gravity_gate_chi2", "map_all_points", "motion_model", "motion_model_file"});
     c.use_association = y.get_bool(n, "use_association", p, c.use_association);
     c.use_matcher = y.get_bool(n, "use_matcher", p, c.use_matcher);
     c.use_doppler = y.get_bool(n, "use_doppler", p, c.use_doppler);
     c.use_gravity = y.get_bool(n, "use_gravity", p, c.use_gravity);
+    c.imu_velocity = y.get_bool(n, "imu_velocity", p, c.imu_velocity);
     c.gravity_sigma_mps2 = y.get_double(n, "gravity_sigma_mps2", p, c.gravity_sigma_mps2);
     c.gravity_gate_chi2 = y.get_double(n, "gravity_gate_chi2", p, c.gravity_gate_chi2);
     c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
@@ -202,14 +203,33 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     } else {
       y.error(n["type"], p + ".type", "'" + type + "' is not ndt or icp");
     }
-    y.check_keys(
-        n, p,
-        {"type", "ndt_resolution_m", "ndt_step_size_m", "transformation_epsilon", "max_iterations",
-         "icp_max_correspondence_m", "min_points", "keyframe_distance_m", "keyframe_angle_deg", "keyframe_interval_s",
-         "max_keyframes", "map_voxel_m", "min_point_sigma_m", "covariance", "covariance_neighbours",
-         "covariance_radius_m", "point_range_sigma_m", "point_azimuth_sigma_deg", "point_elevation_sigma_deg"});
+    y.check_keys(n, p,
+                 {"type",
+                  "ndt_resolution_m",
+                  "ndt_step_size_m",
+                  "ndt_min_points_per_cell",
+                  "transformation_epsilon",
+                  "max_iterations",
+                  "icp_max_correspondence_m",
+                  "min_points",
+                  "keyframe_distance_m",
+                  "keyframe_angle_deg",
+                  "keyframe_interval_s",
+                  "max_keyframes",
+                  "map_voxel_m",
+                  "min_point_sigma_m",
+                  "covariance",
+                  "covariance_neighbours",
+                  "covariance_radius_m",
+                  "point_range_sigma_m",
+                  "point_azimuth_sigma_deg",
+                  "point_elevation_sigma_deg"});
     m.ndt_resolution_m = y.get_double(n, "ndt_resolution_m", p, m.ndt_resolution_m);
     m.ndt_step_size_m = y.get_double(n, "ndt_step_size_m", p, m.ndt_step_size_m);
+    m.ndt_min_points_per_cell = static_cast<int>(y.get_int(n, "ndt_min_points_per_cell", p, m.ndt_min_points_per_cell));
+    if (m.ndt_min_points_per_cell < 3)
+      y.error(n["ndt_min_points_per_cell"], p + ".ndt_min_points_per_cell",
+              "must be >= 3 (a covariance needs 3 points)");
     m.transformation_epsilon = y.get_double(n, "transformation_epsilon", p, m.transformation_epsilon);
     m.max_iterations = static_cast<int>(y.get_int(n, "max_iterations", p, m.max_iterations));
     m.icp_max_correspondence_m = y.get_double(n, "icp_max_correspondence_m", p, m.icp_max_correspondence_m);
@@ -239,14 +259,15 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
   if (YAML::Node n = y.child(root, "noise", "", false)) {
     FilterNoiseConfig& f = c.noise;
     const std::string p = "noise";
-    y.check_keys(
-        n, p,
-        {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "position_density",
-         "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma", "initial_gyro_bias_sigma",
-         "measurement_position_floor", "measurement_vertical_floor", "measurement_rotation_floor"});
+    y.check_keys(n, p,
+                 {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "imu_velocity_density",
+                  "position_density", "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma",
+                  "initial_gyro_bias_sigma", "measurement_position_floor", "measurement_vertical_floor",
+                  "measurement_rotation_floor"});
     f.gyro_noise_density = y.get_double(n, "gyro_noise_density", p, f.gyro_noise_density);
     f.gyro_bias_random_walk = y.get_double(n, "gyro_bias_random_walk", p, f.gyro_bias_random_walk);
     f.acceleration_density = y.get_double(n, "acceleration_density", p, f.acceleration_density);
+    f.imu_velocity_density = y.get_double(n, "imu_velocity_density", p, f.imu_velocity_density);
     f.position_density = y.get_double(n, "position_density", p, f.position_density);
     f.initial_position_sigma = y.get_double(n, "initial_position_sigma", p, f.initial_position_sigma);
     f.initial_rotation_sigma = y.get_double(n, "initial_rotation_sigma", p, f.initial_rotation_sigma);
@@ -255,6 +276,11 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     f.measurement_position_floor = y.get_double(n, "measurement_position_floor", p, f.measurement_position_floor);
     f.measurement_vertical_floor = y.get_double(n, "measurement_vertical_floor", p, f.measurement_vertical_floor);
     f.measurement_rotation_floor = y.get_double(n, "measurement_rotation_floor", p, f.measurement_rotation_floor);
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (y.get_double(n, k, p, 0.0) < 0.0)
+        y.error(kv.second, p + "." + k, "must be >= 0 (a standard deviation or density)");
+    }
   }
   if (YAML::Node n = y.child(root, "ukf", "", false)) {
     const std::string p = "ukf";
@@ -279,6 +305,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kb("use_matcher", c.use_matcher);
   kb("use_doppler", c.use_doppler);
   kb("use_gravity", c.use_gravity);
+  kb("imu_velocity", c.imu_velocity);
   kv("gravity_sigma_mps2", c.gravity_sigma_mps2);
   kv("gravity_gate_chi2", c.gravity_gate_chi2);
   kb("map_all_points", c.map_all_points);
@@ -310,6 +337,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   e << YAML::Key << "type" << YAML::Value << (c.matcher.type == MatcherType::kNdt ? "ndt" : "icp");
   kv("ndt_resolution_m", c.matcher.ndt_resolution_m);
   kv("ndt_step_size_m", c.matcher.ndt_step_size_m);
+  e << YAML::Key << "ndt_min_points_per_cell" << YAML::Value << c.matcher.ndt_min_points_per_cell;
   kv("transformation_epsilon", c.matcher.transformation_epsilon);
   e << YAML::Key << "max_iterations" << YAML::Value << c.matcher.max_iterations;
   kv("icp_max_correspondence_m", c.matcher.icp_max_correspondence_m);
@@ -332,6 +360,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kv("gyro_noise_density", c.noise.gyro_noise_density);
   kv("gyro_bias_random_walk", c.noise.gyro_bias_random_walk);
   kv("acceleration_density", c.noise.acceleration_density);
+  kv("imu_velocity_density", c.noise.imu_velocity_density);
   kv("position_density", c.noise.position_density);
   kv("initial_position_sigma", c.noise.initial_position_sigma);
   kv("initial_rotation_sigma", c.noise.initial_rotation_sigma);

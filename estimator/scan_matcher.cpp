@@ -55,6 +55,7 @@ ScanMatcher::ScanMatcher(const MatcherConfig& config) : impl_(std::make_unique<I
   impl_->config = config;
   impl_->ndt.setResolution(static_cast<float>(config.ndt_resolution_m));
   impl_->ndt.setStepSize(config.ndt_step_size_m);
+  impl_->ndt.setMinPointPerVoxel(static_cast<unsigned>(config.ndt_min_points_per_cell));
   impl_->ndt.setTransformationEpsilon(config.transformation_epsilon);
   impl_->ndt.setMaximumIterations(config.max_iterations);
   impl_->icp.setMaxCorrespondenceDistance(config.icp_max_correspondence_m);

@@ -36,6 +36,9 @@ struct MatcherConfig {
   MatcherType type = MatcherType::kNdt;
   double ndt_resolution_m = 1.0;  ///< NDT voxel size [m]
   double ndt_step_size_m = 0.1;   ///< More-Thuente line search step [m]
+  /// NDT cells with fewer map points carry no Gaussian. PCL's 6 leaves most cells of a sparse radar map
+  /// empty; 3 is the least a covariance needs.
+  int ndt_min_points_per_cell = 3;
   double transformation_epsilon = 1e-3;
   int max_iterations = 30;
   double icp_max_correspondence_m = 0.5;  ///< ICP correspondence gate [m]

@@ -89,6 +89,9 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   c.use_doppler = true;
   c.association.d_tau = 0.55;
   c.noise.acceleration_density = 0.35;
+  c.noise.imu_velocity_density = 0.22;
+  c.imu_velocity = false;
+  c.matcher.ndt_min_points_per_cell = 5;
   const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_pipeline_config";
   std::filesystem::create_directories(dir);
   {
@@ -99,7 +102,11 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   EXPECT_EQ(pipeline_config_yaml(back), pipeline_config_yaml(c));
   EXPECT_EQ(back.matcher.type, MatcherType::kIcp);
   EXPECT_TRUE(back.use_doppler);
-  std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd}\n";
+  EXPECT_FALSE(back.imu_velocity);
+  EXPECT_EQ(back.matcher.ndt_min_points_per_cell, 5);
+  EXPECT_DOUBLE_EQ(back.noise.imu_velocity_density, 0.22);
+  std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd, ndt_min_points_per_cell: 2}\n"
+                                      "noise:\n  imu_velocity_density: -0.1\n";
   try {
     read_pipeline_config(dir + "/bad.yaml");
     FAIL();
@@ -107,6 +114,8 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
     const std::string m = e.what();
     EXPECT_NE(m.find("bad.yaml:2: 'association.d_tua': unknown key"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:3: 'matcher.type': 'kd' is not ndt or icp"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:3: 'matcher.ndt_min_points_per_cell': must be >= 3"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:5: 'noise.imu_velocity_density': must be >= 0"), std::string::npos) << m;
   }
 }
 

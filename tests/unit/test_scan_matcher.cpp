@@ -86,6 +86,57 @@ TEST(ScanMatcherCovariance, WideNeighbourhoodSeesTheUnconstrainedCorridorAxis) {
   EXPECT_GT(d.z() / d.y(), 2.0 * p.z() / p.y()) << d.transpose() << " vs " << p.transpose();
 }
 
+// A sparse room as a radar maps it: three walls and a cabinet, about 4 points per square metre.
+std::vector<Eigen::Vector3d> sparse_room(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = u(rng), z = -0.5 + 1.5 * u(rng);
+    switch (i % 4) {
+      case 0: pts.emplace_back(6.0 + noise(rng), -3.0 + 6.0 * a, z); break;  // wall ahead
+      case 1: pts.emplace_back(8.0 * a - 1.0, 3.0 + noise(rng), z); break;   // left wall
+      case 2: pts.emplace_back(8.0 * a - 1.0, -3.0 + noise(rng), z); break;  // right wall
+      default: pts.emplace_back(3.0 + noise(rng), 1.0 + 0.6 * a, z); break;  // a cabinet's face
+    }
+  }
+  return pts;
+}
+
+TEST(ScanMatcherNdt, SparseMapNeedsCellsOfThreePoints) {
+  // Maps of 200-300 points over ~60 m^2 of surface: most 1 m cells hold 3-5 points. PCL's default of 6
+  // points per cell leaves much of such a map without Gaussians; 3 (the least a covariance needs) keeps it.
+  // Over 40 random maps, scans and offsets (up to 15 cm, 3 deg), the mean error with 3 is the smaller.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> off(-0.15, 0.15), yaw(-0.05, 0.05);
+  double sum3 = 0.0, sum6 = 0.0;
+  const int trials = 40;
+  for (int k = 0; k < trials; ++k) {
+    const std::vector<Eigen::Vector3d> map = sparse_room(rng, 200 + 100 * (k % 2));
+    const std::vector<Eigen::Vector3d> scan = sparse_room(rng, 30);
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(off(rng), off(rng), 0.0);
+    truth.linear() = so3_exp(Eigen::Vector3d(0.0, 0.0, yaw(rng)));
+    std::vector<Eigen::Vector3d> moved;
+    for (const auto& p : scan) moved.push_back(truth.inverse() * p);
+    auto error_with = [&](int min_points) {
+      MatcherConfig c;
+      c.map_voxel_m = 0.05;
+      c.ndt_min_points_per_cell = min_points;
+      ScanMatcher m(c);
+      EXPECT_TRUE(m.maybe_add_keyframe(map, Eigen::Isometry3d::Identity(), 0.0));
+      const ScanMatchResult r = m.match(moved, Eigen::Isometry3d::Identity(), {});
+      // Not converged: the guess stands, as in the pipeline.
+      const Eigen::Isometry3d T = r.converged ? r.T_world_body : Eigen::Isometry3d::Identity();
+      return (T.translation() - truth.translation()).head<2>().norm();
+    };
+    sum3 += error_with(3);
+    sum6 += error_with(6);
+  }
+  std::printf("mean error: 3 points %.4f m, 6 points %.4f m\n", sum3 / trials, sum6 / trials);
+  EXPECT_LT(sum3, 0.8 * sum6);
+}
+
 double tilt_after_static_run(bool use_gravity, Eigen::Vector3d* bias_estimate) {
   // A platform at rest for 20 s whose gyro has an unknown 0.01 rad/s bias about x; radar sees nothing.
   PipelineConfig c;

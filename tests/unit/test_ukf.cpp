@@ -99,6 +99,36 @@ std::vector<double> run_filter(const Truth& T, unsigned seed, int steps, const s
   return nees;
 }
 
+TEST(MotionModel, VelocityFromTheAccelerometerFollowsTheWorldAcceleration) {
+  // A body yawing at 0.5 rad/s (its gyro biased by 0.01 rad/s about x, known to the state) under a constant world
+  // acceleration: the accelerometer reads R^T (a - g); integrated, v0 + a T comes back.
+  const Eigen::Vector3d a_world(0.3, -0.2, 0.1), g(0.0, 0.0, -9.81), bias(0.01, 0.0, 0.0);
+  const double w = 0.5;
+  NavState x;
+  x.v_world = Eigen::Vector3d(0.4, 0.1, 0.0);
+  x.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  x.b_g = bias;
+  std::vector<BodyImu> imu;
+  const TimeNs dt = 5'000'000;
+  for (TimeNs t = 0; t <= 1'000'000'000; t += dt) {
+    BodyImu s;
+    s.t = t;
+    // Each sample holds for its 5 ms: take the rotation at the middle of that interval.
+    const double tm = (static_cast<double>(t) + 0.5 * static_cast<double>(dt)) * 1e-9;
+    const Eigen::Quaterniond q =
+        x.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(w * tm, Eigen::Vector3d::UnitZ()));
+    s.accel = q.conjugate() * (a_world - g);
+    s.gyro = Eigen::Vector3d(0.0, 0.0, w) + bias;
+    imu.push_back(s);
+  }
+  const Eigen::Vector3d v = integrate_velocity(x, imu, 0, 1'000'000'000, 9.81);
+  EXPECT_LT((v - (x.v_world + a_world * 1.0)).norm(), 2e-3) << v.transpose();
+  // The gyro bias matters: ignoring it tilts the body, and gravity leaks in (9.81 x 0.005 rad on average).
+  NavState unbiased = x;
+  unbiased.b_g.setZero();
+  EXPECT_GT((integrate_velocity(unbiased, imu, 0, 1'000'000'000, 9.81) - v).norm(), 0.02);
+}
+
 TEST(Ukf, RecoversVelocityAndGyroBiasOfAClosedFormMotion) {
   // GIVEN constant velocity and turn rate, a biased gyro and noisy pose fixes
   Truth T;
