@@ -129,5 +129,20 @@ if os.path.exists(dat):
     rc, out, err = run("import-tlv", junk, "--out", os.path.join(WORK, "junk"))
     check(rc == 1 and "no TLV frame found" in err, "a file without frames is a clear error")
 
+# mrio phase-calibrate: the compensated .cfg of a simulated radar, and a reflector it cannot find.
+tilt = os.path.join(SRC, "scenarios", "calibration", "cal_lab_figure_eight_tilt.yaml")
+cal_cfg = os.path.join(WORK, "device.cfg")
+rc, out, err = run("phase-calibrate", tilt, "--out", cal_cfg)
+check(rc == 0 and out.startswith("compRangeBiasAndRxChanPhase ") and "deg rms after compensation" in out,
+      "phase-calibrate prints the compensation line (%s)" % err.strip())
+written = open(cal_cfg).read() if rc == 0 else ""
+comp = [l for l in written.splitlines() if l.startswith("compRangeBiasAndRxChanPhase")]
+check(len(comp) == 1 and comp[0] == out.splitlines()[0] and len(comp[0].split()) == 26,
+      "the written .cfg carries exactly that line")
+check("sensorStart" in written and written.index("compRangeBiasAndRxChanPhase") < written.index("sensorStart"),
+      "the line precedes sensorStart")
+rc, out, err = run("phase-calibrate", tilt, "--out", cal_cfg, "--distance", "40")
+check(rc == 1 and "no reflector peak within" in err, "a reflector out of range is a clear error (%s)" % err.strip())
+
 print("%d passed, %d failed" % (checks - len(failures), len(failures)))
 sys.exit(1 if failures else 0)
