@@ -5,6 +5,7 @@
 #include <complex>
 
 #include "estimator/error.hpp"
+#include "estimator/text_io.hpp"
 #include "sim/raycaster.hpp"
 #include "sim/rng.hpp"
 #include "sim/scene.hpp"
@@ -115,8 +116,9 @@ PhaseCalibrationResult measure_range_bias_and_phase(const RadarConfig& cfg, cons
     peak_power += best_p / kAnt;
   }
   if (power_den <= 0.0 || peak_power / setup.frames < 100.0)  // 20 dB per antenna at least
-    throw Error("phase calibration: no reflector peak within " + std::to_string(setup.search_window_m) + " m of " +
-                std::to_string(setup.target_distance_m) + " m");
+    throw Error("phase calibration: no reflector peak within " + format_double(setup.search_window_m) + " m of " +
+                format_double(setup.target_distance_m) + " m (the configuration reaches " +
+                format_double(std::round(d.max_range_usable_m * 100.0) / 100.0) + " m)");
   out.peak_range_m = power_num / power_den;
   out.peak_snr_db = 10.0 * std::log10(peak_power / setup.frames);
   out.comp.range_bias_m = out.peak_range_m - setup.target_distance_m;
