@@ -46,7 +46,7 @@ struct MatcherConfig {
   double keyframe_distance_m = 0.3;       ///< new keyframe after this much travel [m]
   double keyframe_angle_deg = 10.0;       ///< or this much rotation [deg]
   double keyframe_interval_s = 0.5;       ///< or this much time (densifies the map while standing still) [s]
-  int max_keyframes = 30;                 ///< local window of the map
+  int max_keyframes = 50;                 ///< local window of the map (30 was 24.2 against 18.8 cm on long runs)
   double map_voxel_m = 0.1;               ///< map downsampling [m]
   double min_point_sigma_m = 0.05;        ///< floor of the per-point residual std in the covariance [m]
   MatcherCovariance covariance = MatcherCovariance::kDistribution;
