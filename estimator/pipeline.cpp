@@ -49,6 +49,7 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config) : config_(confi
     model_ = std::make_unique<ConstantVelocityModel>();
   } else if (config_.motion_model == "imu-integration") {
     model_ = std::make_unique<ImuIntegrationModel>(config_.gravity_mps2);
+    model_integrates_imu_ = true;
   } else if (config_.motion_model == "lstm") {
     model_ = std::make_unique<LstmMotionModel>(
         read_lstm_model(config_.motion_model_file.empty() ? default_motion_model_file() : config_.motion_model_file));
@@ -165,9 +166,8 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   } else {
     const TimeNs t0 = last_time_, t1 = scan.t;
     const double dt = ns_to_seconds(t1 - t0);
-    const bool imu_velocity = config_.imu_velocity && model_->name() != "imu-integration";
-    const double a_density =
-        imu_velocity || model_->name() == "imu-integration" ? nc.imu_velocity_density : nc.acceleration_density;
+    const bool imu_velocity = config_.imu_velocity && !model_integrates_imu_;
+    const double a_density = imu_velocity || model_integrates_imu_ ? nc.imu_velocity_density : nc.acceleration_density;
     StateVec q;
     q << Eigen::Vector3d::Constant(nc.position_density * nc.position_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_noise_density * nc.gyro_noise_density * dt),

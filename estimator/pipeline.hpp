@@ -112,6 +112,7 @@ class OdometryPipeline {
   PipelineConfig config_;
   Ukf ukf_;
   std::unique_ptr<MotionModel> model_;
+  bool model_integrates_imu_ = false;  // the model itself takes v from the accelerometer (imu-integration)
   std::unique_ptr<ScanMatcher> matcher_;
   std::vector<BodyImu> imu_;       // body-frame samples, sorted
   std::deque<RadarScan> pending_;  // scans waiting for IMU coverage, sorted

@@ -27,8 +27,9 @@ double rms_phase_deg(const std::array<std::complex<double>, kAnt>& z) {
   return std::sqrt(ss / kAnt) * 180.0 / kPi;
 }
 
-/// An absorber-lined room: one backdrop far behind the reflector (-30 dB foam), nothing else.
-Scene calibration_room(const Eigen::Vector3f& reflector, float rcs_m2) {
+}  // namespace
+
+Scene reflector_room(const Eigen::Vector3f& reflector, float rcs_m2) {
   Scene s;
   s.name = "phase calibration room";
   s.file = "(built in)";
@@ -54,8 +55,6 @@ Scene calibration_room(const Eigen::Vector3f& reflector, float rcs_m2) {
   return s;
 }
 
-}  // namespace
-
 PhaseCalibrationResult measure_range_bias_and_phase(const RadarConfig& cfg, const RadarSimConfig& radar,
                                                     std::uint64_t run_seed, const PhaseCalibrationSetup& setup) {
   if (setup.target_distance_m <= 0.0 || setup.search_window_m <= 0.0)
@@ -65,8 +64,8 @@ PhaseCalibrationResult measure_range_bias_and_phase(const RadarConfig& cfg, cons
   Rng rng(derive_seed(setup.seed, 77));
   out.reflector_radar = Eigen::Vector3d(setup.target_distance_m + rng.normal(setup.placement_sigma_m),
                                         rng.normal(setup.placement_sigma_m), rng.normal(setup.placement_sigma_m));
-  const Scene room = calibration_room(out.reflector_radar.cast<float>(),
-                                      static_cast<float>(std::pow(10.0, setup.reflector_rcs_dbsm / 10.0)));
+  const Scene room = reflector_room(out.reflector_radar.cast<float>(),
+                                    static_cast<float>(std::pow(10.0, setup.reflector_rcs_dbsm / 10.0)));
   const RayCaster caster(room);
   RadarConfig unity = cfg;
   unity.range_phase_comp = RangePhaseCompCfg{};

@@ -10,6 +10,7 @@
 
 #include "estimator/radar_config.hpp"
 #include "sim/radar_sim.hpp"
+#include "sim/scene.hpp"
 
 namespace mrio::sim {
 
@@ -31,6 +32,10 @@ struct PhaseCalibrationResult {
   double mismatch_rms_deg = 0.0;                              ///< device phase mismatch, common phase removed [deg]
   double residual_rms_deg = 0.0;  ///< mismatch times coefficient, common phase removed [deg]
 };
+
+/// An absorber-lined room (one -30 dB backdrop 3 m behind the reflector) holding one point reflector at
+/// `reflector` (world frame = radar frame at the identity pose): the measurement's setup.
+Scene reflector_room(const Eigen::Vector3f& reflector, float rcs_m2);
 
 /// Measures the coefficients of the device that `radar` (with its device_seed, or `run_seed` when that is 0)
 /// simulates, with the configuration `cfg`. The measurement runs with unity compensation, as TI's procedure

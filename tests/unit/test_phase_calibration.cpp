@@ -25,25 +25,9 @@ RadarSimConfig mismatched_radar(double rms_deg, std::uint64_t device) {
   return r;
 }
 
-/// One point reflector in an empty (absorber) room, at p in the radar frame.
-Scene one_reflector(const Eigen::Vector3f& p) {
-  Scene s;
-  Material foam;
-  foam.reflectivity = 1e-3;
-  foam.specular = 0.0;
-  s.materials.push_back(foam);
-  s.objects.push_back({"backdrop", "wall", 0});
-  s.objects.push_back({"reflector", "mesh", 0});
-  const float x = 12.0f, h = 8.0f;
-  s.add_triangle({x, -h, -h}, {x, h, -h}, {x, h, h}, 0);
-  s.add_triangle({x, -h, -h}, {x, h, h}, {x, -h, h}, 0);
-  s.scatterers.push_back({p, -Eigen::Vector3f::UnitX(), 10.0f, 1});
-  return s;
-}
-
 /// Mean angle [deg] between the reflector's true direction and the strongest detection near its range.
 double mean_direction_error_deg(const RadarConfig& cfg, const RadarSimConfig& radar, const Eigen::Vector3f& p) {
-  const Scene scene = one_reflector(p);
+  const Scene scene = reflector_room(p, 10.0f);
   const RayCaster caster(scene);
   const RadarSimulator sim(scene, caster, cfg, radar, 5);
   double sum = 0.0;
@@ -65,7 +49,7 @@ double mean_direction_error_deg(const RadarConfig& cfg, const RadarSimConfig& ra
 
 TEST(PhaseCalibration, TheMismatchBelongsToTheDeviceNotToTheRun) {
   const RadarConfig cfg = read_radar_cfg(kCfg);
-  const Scene scene = one_reflector({3.0f, 0.0f, 0.0f});
+  const Scene scene = reflector_room({3.0f, 0.0f, 0.0f}, 10.0f);
   const RayCaster caster(scene);
   const RadarSimulator a(scene, caster, cfg, mismatched_radar(6.0, 42), 1),
       b(scene, caster, cfg, mismatched_radar(6.0, 42), 2);
