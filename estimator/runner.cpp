@@ -141,6 +141,23 @@ PipelineConfig read_pipeline_config_text(const std::string& text, const std::str
 }
 
 namespace {
+/// A key that names one of a few choices: the value for the name found (or `current` when the key is
+/// absent), or "'x' is not a, b or c" at the key's line.
+template <typename T>
+T get_choice(detail::YamlReader& y, const YAML::Node& n, const std::string& key, const std::string& path, T current,
+             const std::vector<std::pair<std::string, T>>& choices) {
+  std::string current_name, list;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (choices[i].second == current) current_name = choices[i].first;
+    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i].first;
+  }
+  const std::string name = y.get_string(n, key, path, current_name);
+  for (const auto& [k, v] : choices)
+    if (k == name) return v;
+  y.error(n[key], path + "." + key, "'" + name + "' is not " + list);
+  return current;
+}
+
 PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& base) {
   PipelineConfig c = base;
   const YAML::Node& root = y.root();
@@ -158,10 +175,9 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     c.gravity_sigma_mps2 = y.get_double(n, "gravity_sigma_mps2", p, c.gravity_sigma_mps2);
     c.gravity_gate_chi2 = y.get_double(n, "gravity_gate_chi2", p, c.gravity_gate_chi2);
     c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
-    c.motion_model = y.get_string(n, "motion_model", p, c.motion_model);
-    if (c.motion_model != "constant-velocity" && c.motion_model != "imu-integration" && c.motion_model != "lstm")
-      y.error(n["motion_model"], p + ".motion_model",
-              "'" + c.motion_model + "' is not constant-velocity, imu-integration or lstm");
+    c.motion_model = get_choice<std::string>(
+        y, n, "motion_model", p, c.motion_model,
+        {{"constant-velocity", "constant-velocity"}, {"imu-integration", "imu-integration"}, {"lstm", "lstm"}});
     c.motion_model_file = y.get_string(n, "motion_model_file", p, c.motion_model_file);
   }
   if (YAML::Node n = y.child(root, "doppler", "", false)) {
@@ -195,14 +211,7 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
   if (YAML::Node n = y.child(root, "matcher", "", false)) {
     MatcherConfig& m = c.matcher;
     const std::string p = "matcher";
-    const std::string type = y.get_string(n, "type", p, m.type == MatcherType::kNdt ? "ndt" : "icp");
-    if (type == "ndt") {
-      m.type = MatcherType::kNdt;
-    } else if (type == "icp") {
-      m.type = MatcherType::kIcp;
-    } else {
-      y.error(n["type"], p + ".type", "'" + type + "' is not ndt or icp");
-    }
+    m.type = get_choice(y, n, "type", p, m.type, {{"ndt", MatcherType::kNdt}, {"icp", MatcherType::kIcp}});
     y.check_keys(n, p,
                  {"type",
                   "ndt_resolution_m",
@@ -240,15 +249,9 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     m.max_keyframes = static_cast<int>(y.get_int(n, "max_keyframes", p, m.max_keyframes));
     m.map_voxel_m = y.get_double(n, "map_voxel_m", p, m.map_voxel_m);
     m.min_point_sigma_m = y.get_double(n, "min_point_sigma_m", p, m.min_point_sigma_m);
-    const std::string cov =
-        y.get_string(n, "covariance", p, m.covariance == MatcherCovariance::kDistribution ? "distribution" : "point");
-    if (cov == "distribution") {
-      m.covariance = MatcherCovariance::kDistribution;
-    } else if (cov == "point") {
-      m.covariance = MatcherCovariance::kPointToPoint;
-    } else {
-      y.error(n["covariance"], p + ".covariance", "'" + cov + "' is not distribution or point");
-    }
+    m.covariance =
+        get_choice(y, n, "covariance", p, m.covariance,
+                   {{"distribution", MatcherCovariance::kDistribution}, {"point", MatcherCovariance::kPointToPoint}});
     m.covariance_neighbours = static_cast<int>(y.get_int(n, "covariance_neighbours", p, m.covariance_neighbours));
     m.covariance_radius_m = y.get_double(n, "covariance_radius_m", p, m.covariance_radius_m);
     RadarPointNoise& pn = m.point_noise;

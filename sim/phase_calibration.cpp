@@ -70,7 +70,7 @@ PhaseCalibrationResult measure_range_bias_and_phase(const RadarConfig& cfg, cons
   RadarConfig unity = cfg;
   unity.range_phase_comp = RangePhaseCompCfg{};
   RadarSimConfig sim = radar;
-  if (!sim.device_seed) sim.device_seed = run_seed;  // the device the runs of that seed simulate
+  sim.device_seed = device_seed_of(radar, run_seed);  // the device the runs of that seed simulate
   // The simulator's noise streams follow the run seed; the device is pinned by device_seed above.
   const RadarSimulator simulator(room, caster, unity, sim, derive_seed(setup.seed, 78));
   const RadarDerived& d = simulator.derived();

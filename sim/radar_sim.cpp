@@ -103,7 +103,7 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
     for (int n = 0; n < kAz; ++n) twiddle_[k][n] = std::polar(1.0f, static_cast<float>(-kPi * w * n));
   }
   // The device's phase mismatch belongs to the radar, not to the run: a device seed fixes it across runs.
-  Rng rng(derive_seed(config_.device_seed ? config_.device_seed : seed_, 201));
+  Rng rng(derive_seed(device_seed_of(config_, seed_), 201));
   for (int n = 0; n < kAnt; ++n) {
     mismatch_[n] = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
     // The chip multiplies each antenna's samples by its coefficient; applied here to the signal, which

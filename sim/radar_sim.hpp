@@ -52,6 +52,11 @@ struct RadarSimConfig {
   RadarPhenomena phenomena;
 };
 
+/// The seed that draws the radar's own phase mismatch: its device_seed, or the run's seed when that is 0.
+inline std::uint64_t device_seed_of(const RadarSimConfig& config, std::uint64_t run_seed) {
+  return config.device_seed ? config.device_seed : run_seed;
+}
+
 /// One simulated frame with the truth needed to check it.
 struct RadarFrame {
   RadarScan scan;

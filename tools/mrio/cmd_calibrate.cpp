@@ -175,10 +175,9 @@ Runner register_phase_calibrate(CLI::App& app) {
                   "%% compRangeBiasAndRxChanPhase measured by mrio phase-calibrate on simulated device %llu: corner "
                   "reflector %.1f dBsm at %.3f m (placed at [%.3f %.3f %.3f] m), %d frames, seed %llu\n"
                   "%% from: mrio phase-calibrate %s\n",
-                  static_cast<unsigned long long>(s.radar.device_seed ? s.radar.device_seed : s.seed),
-                  setup.reflector_rcs_dbsm, setup.target_distance_m, r.reflector_radar.x(), r.reflector_radar.y(),
-                  r.reflector_radar.z(), setup.frames, static_cast<unsigned long long>(setup.seed),
-                  opt->scenario.c_str());
+                  static_cast<unsigned long long>(sim::device_seed_of(s.radar, s.seed)), setup.reflector_rcs_dbsm,
+                  setup.target_distance_m, r.reflector_radar.x(), r.reflector_radar.y(), r.reflector_radar.z(),
+                  setup.frames, static_cast<unsigned long long>(setup.seed), opt->scenario.c_str());
     const std::string out = buf + replace_range_phase_comp(text.str(), line);
     {
       std::ofstream f(opt->out);
