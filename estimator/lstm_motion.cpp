@@ -250,6 +250,22 @@ LstmMotionModel::LstmMotionModel(LstmMotionNet net) : net_(std::move(net)) {
   if (net_.input_dim != 6 || net_.extra_dim != 3)
     throw Error("motion model: expects 6 IMU inputs and 3 velocity inputs, the file has " +
                 std::to_string(net_.input_dim) + " and " + std::to_string(net_.extra_dim));
+  // The velocity input enters the linear head only: y = W (v - mean) / std + ..., de-normalised by out_std.
+  sensitivity_ = net_.out_std.head<3>().asDiagonal() * net_.head_w.block(0, 2 * net_.hidden, 3, 3) *
+                 net_.extra_std.cwiseInverse().asDiagonal() / net_.interval_s;
+}
+
+std::optional<BodyVelocityObservation> LstmMotionModel::velocity_observation() const {
+  if (!ready_ || dt_ <= 0.0) return std::nullopt;
+  BodyVelocityObservation o;
+  o.v_body = dp_body_ / dt_;
+  bool any = false;
+  for (int i = 0; i < 3; ++i) {
+    o.axes[static_cast<std::size_t>(i)] = sensitivity_.row(i).norm() < kIndependentSensitivity;
+    any = any || o.axes[static_cast<std::size_t>(i)];
+  }
+  if (!any) return std::nullopt;
+  return o;
 }
 
 void LstmMotionModel::begin_step(const NavState& mean, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) {
@@ -262,7 +278,8 @@ void LstmMotionModel::begin_step(const NavState& mean, const std::vector<BodyImu
   const Eigen::VectorXd v_in = v_mean_body_.cwiseMax(lo).cwiseMin(hi);
   const Eigen::VectorXd y = net_.predict(imu_window(imu, t1, net_.window), v_in);
   // The network predicts over its training interval; scale to this one (frames can be missing).
-  dp_body_ = y.head<3>() * (ns_to_seconds(t1 - t0) / net_.interval_s);
+  dt_ = ns_to_seconds(t1 - t0);
+  dp_body_ = y.head<3>() * (dt_ / net_.interval_s);
   ready_ = dp_body_.allFinite();
 }
 

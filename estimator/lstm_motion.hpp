@@ -59,12 +59,22 @@ class LstmMotionModel : public MotionModel {
   std::string name() const override { return "lstm"; }
   void begin_step(const NavState& mean, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) override;
   NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
+  /// The predicted displacement over the interval, as a velocity, on the axes whose output the network
+  /// draws from the IMU window rather than from its velocity input (input_sensitivity's row below
+  /// kIndependentSensitivity): trained on ground vehicles, the network predicts their lateral and vertical
+  /// motion from the IMU alone, which no other measurement of the pipeline observes.
+  std::optional<BodyVelocityObservation> velocity_observation() const override;
   const LstmMotionNet& net() const { return net_; }
+  /// d(predicted body translation / interval) / d(velocity input): exact, the head is linear in the input.
+  const Eigen::Matrix3d& input_sensitivity() const { return sensitivity_; }
+  static constexpr double kIndependentSensitivity = 0.1;
 
  private:
   LstmMotionNet net_;
   bool ready_ = false;  // a prediction for the current step exists
   Eigen::Vector3d dp_body_ = Eigen::Vector3d::Zero(), v_mean_body_ = Eigen::Vector3d::Zero();
+  double dt_ = 0.0;  // this step's interval [s]
+  Eigen::Matrix3d sensitivity_ = Eigen::Matrix3d::Zero();
 };
 
 /// The network's input window for an interval ending at t1: the last `window` samples at or before t1

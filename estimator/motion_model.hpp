@@ -2,7 +2,9 @@
 /// Motion models: the transition f of the UKF between two radar frames. The rotation always integrates the
 /// bias-compensated gyro; the models differ in how position (and velocity) move.
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,13 @@ namespace mrio {
 /// An IMU reading already rotated into the body frame.
 using BodyImu = ImuSample;
 
+/// Body-frame velocity a motion model predicts from the IMU alone (not echoed from the filter's velocity),
+/// on the axes where it does so: a measurement for the filter.
+struct BodyVelocityObservation {
+  Eigen::Vector3d v_body = Eigen::Vector3d::Zero();  ///< mean over the interval [m/s]
+  std::array<bool, 3> axes{{false, false, false}};   ///< which components are observed
+};
+
 /// One transition of a sigma point from t0 to t1, given body-frame IMU samples around that interval.
 class MotionModel {
  public:
@@ -23,6 +32,9 @@ class MotionModel {
   virtual void begin_step(const NavState& /*mean*/, const std::vector<BodyImu>& /*imu*/, TimeNs /*t0*/, TimeNs /*t1*/) {
   }
   virtual NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const = 0;
+  /// After begin_step: the velocity this step's prediction implies on the axes where it does not depend on
+  /// the filter's own velocity (none for the physical models).
+  virtual std::optional<BodyVelocityObservation> velocity_observation() const { return std::nullopt; }
 };
 
 /// q <- q * prod exp((omega_k - b_g) dt_k) over [t0, t1] (piecewise-constant gyro, samples held forward).

@@ -3,12 +3,40 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
 #include "estimator/lstm_motion.hpp"
 
 namespace mrio {
+
+// Mean body-frame specific force and rate of the samples stamped in [t0, t1].
+struct ImuMean {
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero(), gyro = Eigen::Vector3d::Zero();
+  int n = 0;
+  double duration_s = 0.0;  ///< t1 - t0
+};
+
+namespace {
+
+ImuMean mean_imu(const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) {
+  ImuMean m;
+  m.duration_s = ns_to_seconds(t1 - t0);
+  for (auto it = std::lower_bound(imu.begin(), imu.end(), t0, [](const BodyImu&s, TimeNs t) { return s.t < t; });
+       it != imu.end() && it->t <= t1; ++it) {
+    m.accel += it->accel;
+    m.gyro += it->gyro;
+    ++m.n;
+  }
+  if (m.n > 0) {
+    m.accel /= m.n;
+    m.gyro /= m.n;
+  }
+  return m;
+}
+
+}  // namespace
 
 std::string default_motion_model_file() {
   return MRIO_DEFAULT_MOTION_MODEL;
@@ -31,6 +59,7 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
     c.matcher.type = MatcherType::kIcp;
   } else if (name == "imu-only") {
     c.use_matcher = false;
+    c.standstill.enabled = false;  // standstill is read from the radar's Doppler
     c.motion_model = "imu-integration";
   } else if (name == "no-association") {
     c.use_association = false;
@@ -147,8 +176,46 @@ void OdometryPipeline::initialise(TimeNs t) {
   StateVec sig;
   sig << Eigen::Vector3d::Constant(nc.initial_position_sigma), Eigen::Vector3d::Constant(nc.initial_rotation_sigma),
       Eigen::Vector3d::Constant(nc.initial_velocity_sigma), Eigen::Vector3d::Constant(nc.initial_gyro_bias_sigma);
-  ukf_.reset(x, sig.cwiseAbs2().asDiagonal());
+  StateCov P = sig.cwiseAbs2().asDiagonal();
+  // The first pose defines the world's heading, so yaw starts (nearly) certain; roll and pitch carry the
+  // accelerometer's uncertainty. Both are set about world axes and carried into the body tangent space.
+  const Eigen::Matrix3d R = x.q_world_body.toRotationMatrix();
+  const Eigen::Vector3d rot_var(nc.initial_rotation_sigma * nc.initial_rotation_sigma,
+                                nc.initial_rotation_sigma * nc.initial_rotation_sigma,
+                                nc.initial_yaw_sigma * nc.initial_yaw_sigma);
+  P.block<3, 3>(3, 3) = R.transpose() * rot_var.asDiagonal() * R;
+  ukf_.reset(x, P);
   initialised_ = true;
+}
+
+bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
+  int n = 0, still = 0;
+  for (const auto& d : scan.detections) {
+    if (d.snr_db < c.min_snr_db) continue;
+    ++n;
+    if (std::abs(d.doppler_mps) <= c.max_doppler_mps) ++still;
+  }
+  return n >= c.min_points && still >= c.min_fraction * n;
+}
+
+bool OdometryPipeline::standstill_update(const ImuMean& m) {
+  const StandstillConfig& c = config_.standstill;
+  const auto hv = [](const NavState& x) -> Eigen::VectorXd { return x.v_world; };
+  const double sv2 = c.velocity_sigma_mps * c.velocity_sigma_mps;
+  if (!ukf_.update_vector(hv, Eigen::VectorXd(Eigen::Vector3d::Zero()),
+                          Eigen::MatrixXd(sv2 * Eigen::Matrix3d::Identity()), c.gate_chi2)
+           .accepted)
+    return false;
+  if (m.n > 0 && m.duration_s > 0.0) {
+    // At standstill the mean rate about world-vertical is the bias seen through the attitude.
+    const auto hw = [&](const NavState& x) -> Eigen::VectorXd {
+      return Eigen::VectorXd::Constant(1, (x.q_world_body * (m.gyro - x.b_g)).z());
+    };
+    const double sg = config_.noise.gyro_noise_density;
+    const double sw2 = sg * sg / m.duration_s + c.yaw_rate_sigma_radps * c.yaw_rate_sigma_radps;
+    ukf_.update_vector(hw, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, sw2), c.gate_chi2);
+  }
+  return true;
 }
 
 PoseEstimate OdometryPipeline::process(RadarScan scan) {
@@ -174,42 +241,72 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         Eigen::Vector3d::Constant(a_density * a_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_bias_random_walk * nc.gyro_bias_random_walk * dt);
     const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
+    // At standstill the position moves by the filter's velocity (which the zero-velocity update below
+    // holds at zero), not by the motion model: the learned one was trained on motion and drifts at rest.
+    // A start from rest shows no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped
+    // .cfg, 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree: no horizontal acceleration.
+    const ImuMean imu_mean = mean_imu(imu_, t0, t1);
+    const Eigen::Vector3d a_world =
+        ukf_.state().q_world_body * imu_mean.accel - Eigen::Vector3d(0.0, 0.0, config_.gravity_mps2);
+    // Turning in place shows no Doppler either (the radar's lever arm is short): the gyro must agree too.
+    const double yaw_rate = (ukf_.state().q_world_body * (imu_mean.gyro - ukf_.state().b_g)).z();
+    const bool still = config_.standstill.enabled && imu_mean.n > 0 &&
+                       a_world.head<2>().norm() <= config_.standstill.max_horizontal_accel_mps2 &&
+                       std::abs(yaw_rate) <= config_.standstill.max_yaw_rate_radps &&
+                       shows_standstill(scan, config_.standstill);
     model_->begin_step(ukf_.state(), imu_, t0, t1);
     ukf_.predict(
         [&](const NavState& x) {
           NavState y = model_->propagate(x, imu_, t0, t1);
+          if (still) y.p_world = x.p_world;
           if (imu_velocity) y.v_world = integrate_velocity(x, imu_, t0, t1, config_.gravity_mps2);
           return y;
         },
         StateCov(q.asDiagonal()));
 
-    if (config_.use_gravity) {
+    if (config_.learned_velocity) {
+      if (const auto o = model_->velocity_observation()) {
+        std::vector<int> axes;
+        for (int i = 0; i < 3; ++i)
+          if (o->axes[static_cast<std::size_t>(i)]) axes.push_back(i);
+        const int k = static_cast<int>(axes.size());
+        Eigen::VectorXd z(k);
+        for (int i = 0; i < k; ++i) z[i] = o->v_body[axes[static_cast<std::size_t>(i)]];
+        const auto h = [&](const NavState& x) -> Eigen::VectorXd {
+          const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
+          Eigen::VectorXd out(k);
+          for (int i = 0; i < k; ++i) out[i] = v_body[axes[static_cast<std::size_t>(i)]];
+          return out;
+        };
+        const double s2 = config_.learned_velocity_sigma_mps * config_.learned_velocity_sigma_mps;
+        // No gate: the model's prediction is never an outlier the way a radar return can be, and a gate
+        // would lock out the correction once the filter's velocity had wandered.
+        if (ukf_.update_vector(h, z, s2 * Eigen::MatrixXd::Identity(k, k), std::numeric_limits<double>::infinity())
+                .accepted)
+          ++stats_.learned_velocity_updates;
+      }
+    }
+
+    if (config_.use_gravity && imu_mean.n > 0) {
       // Mean specific force over the interval, modelled as gravity seen in the body plus the centripetal
       // term omega x v: roll and pitch stay tied to gravity (radar alone observes them weakly, and every
       // degree of tilt lifts points 9 cm at 5 m). Longitudinal acceleration is left as noise.
-      Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (auto it = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu&s, TimeNs t) { return s.t < t; });
-           it != imu_.end() && it->t <= t1; ++it) {
-        f += it->accel;
-        w += it->gyro;
-        ++n;
-      }
-      if (n > 0) {
-        f /= n;
-        w /= n;
-        const double g = config_.gravity_mps2;
-        // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
-        // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.
-        const Eigen::Vector3d w_true = w - ukf_.state().b_g;
-        const auto h = [&](const NavState& x) -> Eigen::VectorXd {
-          const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
-          return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + w_true.cross(v_body));
-        };
-        const double s2 = config_.gravity_sigma_mps2 * config_.gravity_sigma_mps2;
-        ukf_.update_vector(h, Eigen::VectorXd(f), Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()),
-                           config_.gravity_gate_chi2);
-      }
+      const double g = config_.gravity_mps2;
+      // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
+      // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.
+      const Eigen::Vector3d w_true = imu_mean.gyro - ukf_.state().b_g;
+      const auto h = [&](const NavState& x) -> Eigen::VectorXd {
+        const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
+        return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + w_true.cross(v_body));
+      };
+      const double s2 = config_.gravity_sigma_mps2 * config_.gravity_sigma_mps2;
+      ukf_.update_vector(h, Eigen::VectorXd(imu_mean.accel), Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()),
+                         config_.gravity_gate_chi2);
+    }
+
+    if (still && standstill_update(imu_mean)) {
+      est.standstill = true;
+      ++stats_.standstill_updates;
     }
 
     if (config_.use_doppler) {

@@ -22,6 +22,8 @@
 
 namespace mrio {
 
+struct ImuMean;
+
 /// Process and initial noise of the filter, with units.
 struct FilterNoiseConfig {
   double gyro_noise_density = 5e-4;           ///< [rad/s/sqrt(Hz)]
@@ -30,13 +32,35 @@ struct FilterNoiseConfig {
   double imu_velocity_density = 0.15;         ///< velocity from the accelerometer: its bias and tilt [m/s^2/sqrt(Hz)]
   double position_density = 0.005;            ///< motion-model position error [m/sqrt(s)]
   double initial_position_sigma = 1e-3;       ///< [m]
-  double initial_rotation_sigma = 0.01;       ///< [rad]
+  double initial_rotation_sigma = 0.01;       ///< roll and pitch [rad]
+  double initial_yaw_sigma = 1e-4;            ///< the first pose defines the heading [rad]
   double initial_velocity_sigma = 0.05;       ///< [m/s]
   double initial_gyro_bias_sigma = 0.005;     ///< [rad/s]
   double measurement_position_floor = 0.01;   ///< floor of the matcher's position sigma [m]
   double measurement_vertical_floor = 0.01;   ///< floor of the matcher's vertical position sigma [m]
   double measurement_rotation_floor = 0.005;  ///< floor of the matcher's rotation sigma [rad]
 };
+
+/// Standstill from the radar: when (nearly) every point of a scan has zero Doppler, the radar is not
+/// moving, and the filter takes a zero-velocity update (body velocity 0) and a zero-yaw-rate update (the
+/// gyro's mean rate about world-vertical is its bias). Both hold the pose while registration against a
+/// young map would wander, and the second observes the yaw-rate bias, which nothing else does.
+struct StandstillConfig {
+  bool enabled = true;
+  double max_doppler_mps = 0.05;  ///< |Doppler| of a point at standstill (TI reports whole bins: 0 exactly) [m/s]
+  double min_fraction = 0.9;      ///< of the points with SNR >= min_snr_db (CFAR false alarms are the rest)
+  int min_points = 8;             ///< fewer points: no decision
+  double min_snr_db = 10.0;       ///< [dB]
+  /// the accelerometer's mean horizontal acceleration (gravity removed) stays under this [m/s^2]
+  double max_horizontal_accel_mps2 = 0.2;
+  double max_yaw_rate_radps = 0.02;     ///< and its yaw rate (bias removed) this [rad/s]
+  double velocity_sigma_mps = 0.03;     ///< standing still to within this (vibration; speeds under a bin) [m/s]
+  double yaw_rate_sigma_radps = 0.002;  ///< true yaw rate at standstill, on top of the gyro's white noise [rad/s]
+  double gate_chi2 = 11.34;             ///< chi^2, 3 dof, 99%: a scan whose Doppler hides slow motion is refused
+};
+
+/// True when at least min_points points of the scan pass min_snr_db and min_fraction of them show no Doppler.
+bool shows_standstill(const RadarScan& scan, const StandstillConfig& config);
 
 /// Everything the pipeline does, in one place.
 struct PipelineConfig {
@@ -50,7 +74,14 @@ struct PipelineConfig {
   /// Velocity from the accelerometer (v += (R f + g) dt) instead of held constant between scans, whatever
   /// model predicts the position: a tilt error then shows as a velocity error that radar corrects.
   bool imu_velocity = true;
+  /// Take the learned model's velocity on the axes it predicts from the IMU alone (lateral and vertical for
+  /// the shipped model) as a measurement. Without it nothing observes those components, the filter's
+  /// velocity wanders by the accelerometer's bias (1 m/s vertical after 25 s), and through the gravity
+  /// update's centripetal term it tilts the attitude.
+  bool learned_velocity = true;
+  double learned_velocity_sigma_mps = 0.03;  ///< [m/s]
   DopplerConfig doppler;
+  StandstillConfig standstill;
   bool map_all_points = true;           ///< map every valid point (true) or only the associated ones
   double doppler_gate_chi2 = 13.82;     ///< chi^2, 2 dof, 99.9%
   double doppler_vertical_scale = 8.0;  ///< > 0: also use the vertical component, its variance times this (0: drop it)
@@ -74,6 +105,7 @@ struct PoseEstimate {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   Matrix6d covariance = Matrix6d::Identity();  ///< of [position, body rotation]
   bool matched = false;                        ///< the matcher converged and the update passed its gate
+  bool standstill = false;                     ///< the scan showed standstill and the update passed its gate
   double mahalanobis2 = 0.0;
   int points = 0;                         ///< valid points of the scan
   std::vector<AssociationMatch> matches;  ///< previous/current index pairs (into the scans as fed)
@@ -83,7 +115,8 @@ struct PoseEstimate {
 /// What the pipeline survived, counted.
 struct PipelineStats {
   int scans = 0, empty_scans = 0, non_finite_points = 0, out_of_order_scans = 0, out_of_order_imu = 0,
-      non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0, doppler_updates = 0;
+      non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0, doppler_updates = 0,
+      standstill_updates = 0, learned_velocity_updates = 0;
 };
 
 class OdometryPipeline {
@@ -108,6 +141,7 @@ class OdometryPipeline {
   std::vector<PoseEstimate> drain(bool force);
   PoseEstimate process(RadarScan scan);
   void initialise(TimeNs t);
+  bool standstill_update(const ImuMean& imu);
 
   PipelineConfig config_;
   Ukf ukf_;

@@ -161,17 +161,22 @@ T get_choice(detail::YamlReader& y, const YAML::Node& n, const std::string& key,
 PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& base) {
   PipelineConfig c = base;
   const YAML::Node& root = y.root();
-  y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler"});
+  y.check_keys(root, "", {"pipeline", "association", "matcher", "noise", "ukf", "doppler", "standstill"});
   if (YAML::Node n = y.child(root, "pipeline", "", false)) {
     const std::string p = "pipeline";
     y.check_keys(n, p,
-                 {"use_association", "use_matcher", "use_doppler", "use_gravity", "imu_velocity", "gravity_sigma_mps2",
-                  "gravity_gate_chi2", "map_all_points", "motion_model", "motion_model_file"});
+                 {"use_association", "use_matcher", "use_doppler", "use_gravity", "imu_velocity", "learned_velocity",
+                  "learned_velocity_sigma_mps", "gravity_sigma_mps2", "gravity_gate_chi2", "map_all_points",
+                  "motion_model", "motion_model_file"});
     c.use_association = y.get_bool(n, "use_association", p, c.use_association);
     c.use_matcher = y.get_bool(n, "use_matcher", p, c.use_matcher);
     c.use_doppler = y.get_bool(n, "use_doppler", p, c.use_doppler);
     c.use_gravity = y.get_bool(n, "use_gravity", p, c.use_gravity);
     c.imu_velocity = y.get_bool(n, "imu_velocity", p, c.imu_velocity);
+    c.learned_velocity = y.get_bool(n, "learned_velocity", p, c.learned_velocity);
+    c.learned_velocity_sigma_mps = y.get_double(n, "learned_velocity_sigma_mps", p, c.learned_velocity_sigma_mps);
+    if (!(c.learned_velocity_sigma_mps > 0.0))
+      y.error(n["learned_velocity_sigma_mps"], p + ".learned_velocity_sigma_mps", "must be > 0");
     c.gravity_sigma_mps2 = y.get_double(n, "gravity_sigma_mps2", p, c.gravity_sigma_mps2);
     c.gravity_gate_chi2 = y.get_double(n, "gravity_gate_chi2", p, c.gravity_gate_chi2);
     c.map_all_points = y.get_bool(n, "map_all_points", p, c.map_all_points);
@@ -193,6 +198,34 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     c.doppler_covariance_scale = y.get_double(n, "covariance_scale", p, c.doppler_covariance_scale);
     c.doppler_vertical_scale = y.get_double(n, "vertical_scale", p, c.doppler_vertical_scale);
     c.doppler_gate_chi2 = y.get_double(n, "gate_chi2", p, c.doppler_gate_chi2);
+  }
+  if (YAML::Node n = y.child(root, "standstill", "", false)) {
+    StandstillConfig& z = c.standstill;
+    const std::string p = "standstill";
+    y.check_keys(n, p,
+                 {"enabled", "max_doppler_mps", "min_fraction", "min_points", "min_snr_db", "max_horizontal_accel_mps2",
+                  "max_yaw_rate_radps", "velocity_sigma_mps", "yaw_rate_sigma_radps", "gate_chi2"});
+    z.enabled = y.get_bool(n, "enabled", p, z.enabled);
+    z.max_doppler_mps = y.get_double(n, "max_doppler_mps", p, z.max_doppler_mps);
+    z.min_fraction = y.get_double(n, "min_fraction", p, z.min_fraction);
+    z.min_points = static_cast<int>(y.get_int(n, "min_points", p, z.min_points));
+    z.min_snr_db = y.get_double(n, "min_snr_db", p, z.min_snr_db);
+    z.max_horizontal_accel_mps2 = y.get_double(n, "max_horizontal_accel_mps2", p, z.max_horizontal_accel_mps2);
+    z.max_yaw_rate_radps = y.get_double(n, "max_yaw_rate_radps", p, z.max_yaw_rate_radps);
+    z.velocity_sigma_mps = y.get_double(n, "velocity_sigma_mps", p, z.velocity_sigma_mps);
+    z.yaw_rate_sigma_radps = y.get_double(n, "yaw_rate_sigma_radps", p, z.yaw_rate_sigma_radps);
+    z.gate_chi2 = y.get_double(n, "gate_chi2", p, z.gate_chi2);
+    const auto require = [&](bool ok, const char* key, const char* what) {
+      if (!ok) y.error(n[key], p + "." + key, what);
+    };
+    require(z.max_doppler_mps >= 0.0, "max_doppler_mps", "must be >= 0");
+    require(z.min_fraction > 0.0 && z.min_fraction <= 1.0, "min_fraction", "must be in (0, 1]");
+    require(z.min_points >= 1, "min_points", "must be >= 1");
+    require(z.max_horizontal_accel_mps2 >= 0.0, "max_horizontal_accel_mps2", "must be >= 0");
+    require(z.max_yaw_rate_radps >= 0.0, "max_yaw_rate_radps", "must be >= 0");
+    require(z.velocity_sigma_mps > 0.0, "velocity_sigma_mps", "must be > 0");
+    require(z.yaw_rate_sigma_radps >= 0.0, "yaw_rate_sigma_radps", "must be >= 0");
+    require(z.gate_chi2 > 0.0, "gate_chi2", "must be > 0");
   }
   if (YAML::Node n = y.child(root, "association", "", false)) {
     AssociationConfig& a = c.association;
@@ -264,9 +297,9 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     const std::string p = "noise";
     y.check_keys(n, p,
                  {"gyro_noise_density", "gyro_bias_random_walk", "acceleration_density", "imu_velocity_density",
-                  "position_density", "initial_position_sigma", "initial_rotation_sigma", "initial_velocity_sigma",
-                  "initial_gyro_bias_sigma", "measurement_position_floor", "measurement_vertical_floor",
-                  "measurement_rotation_floor"});
+                  "position_density", "initial_position_sigma", "initial_rotation_sigma", "initial_yaw_sigma",
+                  "initial_velocity_sigma", "initial_gyro_bias_sigma", "measurement_position_floor",
+                  "measurement_vertical_floor", "measurement_rotation_floor"});
     f.gyro_noise_density = y.get_double(n, "gyro_noise_density", p, f.gyro_noise_density);
     f.gyro_bias_random_walk = y.get_double(n, "gyro_bias_random_walk", p, f.gyro_bias_random_walk);
     f.acceleration_density = y.get_double(n, "acceleration_density", p, f.acceleration_density);
@@ -274,6 +307,7 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
     f.position_density = y.get_double(n, "position_density", p, f.position_density);
     f.initial_position_sigma = y.get_double(n, "initial_position_sigma", p, f.initial_position_sigma);
     f.initial_rotation_sigma = y.get_double(n, "initial_rotation_sigma", p, f.initial_rotation_sigma);
+    f.initial_yaw_sigma = y.get_double(n, "initial_yaw_sigma", p, f.initial_yaw_sigma);
     f.initial_velocity_sigma = y.get_double(n, "initial_velocity_sigma", p, f.initial_velocity_sigma);
     f.initial_gyro_bias_sigma = y.get_double(n, "initial_gyro_bias_sigma", p, f.initial_gyro_bias_sigma);
     f.measurement_position_floor = y.get_double(n, "measurement_position_floor", p, f.measurement_position_floor);
@@ -309,6 +343,8 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kb("use_doppler", c.use_doppler);
   kb("use_gravity", c.use_gravity);
   kb("imu_velocity", c.imu_velocity);
+  kb("learned_velocity", c.learned_velocity);
+  kv("learned_velocity_sigma_mps", c.learned_velocity_sigma_mps);
   kv("gravity_sigma_mps2", c.gravity_sigma_mps2);
   kv("gravity_gate_chi2", c.gravity_gate_chi2);
   kb("map_all_points", c.map_all_points);
@@ -326,6 +362,18 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kv("covariance_scale", c.doppler_covariance_scale);
   kv("vertical_scale", c.doppler_vertical_scale);
   kv("gate_chi2", c.doppler_gate_chi2);
+  e << YAML::EndMap;
+  e << YAML::Key << "standstill" << YAML::Value << YAML::BeginMap;
+  kb("enabled", c.standstill.enabled);
+  kv("max_doppler_mps", c.standstill.max_doppler_mps);
+  kv("min_fraction", c.standstill.min_fraction);
+  e << YAML::Key << "min_points" << YAML::Value << c.standstill.min_points;
+  kv("min_snr_db", c.standstill.min_snr_db);
+  kv("max_horizontal_accel_mps2", c.standstill.max_horizontal_accel_mps2);
+  kv("max_yaw_rate_radps", c.standstill.max_yaw_rate_radps);
+  kv("velocity_sigma_mps", c.standstill.velocity_sigma_mps);
+  kv("yaw_rate_sigma_radps", c.standstill.yaw_rate_sigma_radps);
+  kv("gate_chi2", c.standstill.gate_chi2);
   e << YAML::EndMap;
   e << YAML::Key << "association" << YAML::Value << YAML::BeginMap;
   kv("max_value_m2", c.association.max_value_m2);
@@ -367,6 +415,7 @@ std::string pipeline_config_yaml(const PipelineConfig& c) {
   kv("position_density", c.noise.position_density);
   kv("initial_position_sigma", c.noise.initial_position_sigma);
   kv("initial_rotation_sigma", c.noise.initial_rotation_sigma);
+  kv("initial_yaw_sigma", c.noise.initial_yaw_sigma);
   kv("initial_velocity_sigma", c.noise.initial_velocity_sigma);
   kv("initial_gyro_bias_sigma", c.noise.initial_gyro_bias_sigma);
   kv("measurement_position_floor", c.noise.measurement_position_floor);

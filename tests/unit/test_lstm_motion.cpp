@@ -7,6 +7,7 @@
 
 #include "estimator/error.hpp"
 #include "estimator/lstm_motion.hpp"
+#include "estimator/pipeline.hpp"
 
 namespace mrio {
 namespace {
@@ -134,6 +135,52 @@ TEST(LstmMotion, TransitionMovesEachSigmaPointByItsVelocity) {
   EXPECT_NEAR((b.p_world - a.p_world).x(), 0.2 * dt, 1e-12);
   const Eigen::VectorXd y = model.net().predict(imu_window(imu, t1, 20), Eigen::Vector3d(0.5, 0, 0));
   EXPECT_LT((a.p_world - y.head<3>() * (dt / model.net().interval_s)).norm(), 1e-12);
+}
+
+TEST(LstmMotion, InputSensitivityIsTheNetworksOwnAndPicksTheAxesItPredictsFromTheImu) {
+  LstmMotionNet net = random_net(8, 9);
+  // The translation's y output ignores the velocity input: that axis is predicted from the IMU alone.
+  net.head_w.block(0, 2 * net.hidden, 3, 3).setZero();
+  // x and z carry the input velocity (unit sensitivity), as the shipped model does forward.
+  for (int i : {0, 2}) net.head_w(i, 2 * net.hidden + i) = net.interval_s * net.extra_std[i] / net.out_std[i];
+  LstmMotionModel m(net);
+  std::vector<BodyImu> imu;
+  for (int k = 0; k < 40; ++k) {
+    BodyImu s;
+    s.t = 1'000'000'000 + k * 5'000'000;
+    s.gyro = Eigen::Vector3d(0.0, 0.0, 0.2);
+    s.accel = Eigen::Vector3d(0.1, 0, 9.81);
+    imu.push_back(s);
+  }
+  // Exact against finite differences of the forward pass (the head is linear in the velocity input).
+  const auto window = imu_window(imu, imu.back().t, net.window);
+  const Eigen::Vector3d v0(0.3, 0.0, 0.0);
+  EXPECT_NEAR(m.input_sensitivity()(0, 0), 1.0, 1e-9);
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d dv = 0.01 * Eigen::Vector3d::Unit(j);
+    const Eigen::VectorXd d = (net.predict(window, v0 + dv) - net.predict(window, v0)) / net.interval_s / 0.01;
+    EXPECT_LT((d.head<3>() - m.input_sensitivity().col(j)).norm(), 1e-9) << j;
+  }
+  EXPECT_FALSE(m.velocity_observation());  // nothing predicted yet
+  NavState mean;
+  mean.v_world = v0;
+  const TimeNs t0 = imu[30].t, t1 = imu[39].t + 5'000'000;
+  m.begin_step(mean, imu, t0, t1);
+  const auto o = m.velocity_observation();
+  ASSERT_TRUE(o);
+  EXPECT_FALSE(o->axes[0]);
+  EXPECT_TRUE(o->axes[1]);
+  EXPECT_FALSE(o->axes[2]);
+  const Eigen::VectorXd y = net.predict(imu_window(imu, t1, net.window), v0);
+  EXPECT_NEAR(o->v_body.y(), y[1] / net.interval_s, 1e-12);
+}
+
+TEST(LstmMotion, ShippedModelPredictsLateralAndVerticalVelocityFromTheImuAlone) {
+  const LstmMotionModel m(read_lstm_model(default_motion_model_file()));
+  const Eigen::Matrix3d& J = m.input_sensitivity();
+  EXPECT_GT(J(0, 0), 0.5);  // forward: carried from the filter's velocity
+  EXPECT_LT(J.row(1).norm(), LstmMotionModel::kIndependentSensitivity);
+  EXPECT_LT(J.row(2).norm(), LstmMotionModel::kIndependentSensitivity);
 }
 
 TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedNotExtrapolated) {

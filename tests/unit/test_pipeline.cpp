@@ -1,6 +1,7 @@
 // The pipeline under bad input: reported and survived, never a crash or a NaN pose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -92,6 +93,11 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   c.noise.imu_velocity_density = 0.22;
   c.imu_velocity = false;
   c.matcher.ndt_min_points_per_cell = 5;
+  c.standstill.enabled = false;
+  c.standstill.max_yaw_rate_radps = 0.03;
+  c.learned_velocity = false;
+  c.learned_velocity_sigma_mps = 0.07;
+  c.noise.initial_yaw_sigma = 0.002;
   const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_pipeline_config";
   std::filesystem::create_directories(dir);
   {
@@ -105,8 +111,15 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   EXPECT_FALSE(back.imu_velocity);
   EXPECT_EQ(back.matcher.ndt_min_points_per_cell, 5);
   EXPECT_DOUBLE_EQ(back.noise.imu_velocity_density, 0.22);
+  EXPECT_FALSE(back.standstill.enabled);
+  EXPECT_DOUBLE_EQ(back.standstill.max_yaw_rate_radps, 0.03);
+  EXPECT_FALSE(back.learned_velocity);
+  EXPECT_DOUBLE_EQ(back.learned_velocity_sigma_mps, 0.07);
+  EXPECT_DOUBLE_EQ(back.noise.initial_yaw_sigma, 0.002);
   std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd, ndt_min_points_per_cell: 2}\n"
-                                      "noise:\n  imu_velocity_density: -0.1\n";
+                                      "noise:\n  imu_velocity_density: -0.1\n"
+                                      "standstill: {min_fraction: 1.5, velocity_sigma_mps: 0}\n"
+                                      "pipeline: {learned_velocity_sigma_mps: -1}\n";
   try {
     read_pipeline_config(dir + "/bad.yaml");
     FAIL();
@@ -116,6 +129,9 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
     EXPECT_NE(m.find("bad.yaml:3: 'matcher.type': 'kd' is not ndt or icp"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:3: 'matcher.ndt_min_points_per_cell': must be >= 3"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:5: 'noise.imu_velocity_density': must be >= 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:6: 'standstill.min_fraction': must be in (0, 1]"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:6: 'standstill.velocity_sigma_mps': must be > 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:7: 'pipeline.learned_velocity_sigma_mps': must be > 0"), std::string::npos) << m;
   }
 }
 
@@ -139,11 +155,101 @@ TEST(Pipeline, AblationsDifferFromMilliRioInOneThing) {
   EXPECT_FALSE(variant_config("no-association").use_association);
   EXPECT_TRUE(variant_config("milli-rio-doppler").use_doppler);
   EXPECT_EQ(variant_config("milli-rio-doppler").motion_model, "lstm");
+  EXPECT_TRUE(main.standstill.enabled);
+  EXPECT_FALSE(variant_config("imu-only").standstill.enabled);  // standstill is read from the radar
   // A configured motion model carries through every radar variant but cv.
   PipelineConfig base;
   base.motion_model = "constant-velocity";
   EXPECT_EQ(variant_config("icp", base).motion_model, "constant-velocity");
   EXPECT_EQ(variant_config("milli-rio", base).motion_model, "constant-velocity");
+}
+
+RadarScan still_scan(TimeNs t, int n, int moving) {
+  // n points on a ring 3-6 m ahead, SNR 20 dB; the first `moving` of them show a Doppler of 0.3 m/s.
+  RadarScan s;
+  s.t = t;
+  for (int i = 0; i < n; ++i) {
+    RadarDetection d;
+    const double a = -0.8 + 1.6 * i / std::max(n - 1, 1);
+    const double r = 3.0 + (i % 4);
+    d.p_radar = Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.3 * ((i % 3) - 1));
+    d.snr_db = 20.0;
+    d.doppler_mps = i < moving ? 0.3 : 0.0;
+    s.detections.push_back(d);
+  }
+  return s;
+}
+
+TEST(Standstill, ZeroDopplerOnNearlyEveryPointIsStandstill) {
+  StandstillConfig c;
+  EXPECT_TRUE(shows_standstill(still_scan(0, 20, 0), c));
+  EXPECT_TRUE(shows_standstill(still_scan(0, 20, 2), c));   // 90%: CFAR false alarms are allowed
+  EXPECT_FALSE(shows_standstill(still_scan(0, 20, 3), c));  // 85%
+  EXPECT_FALSE(shows_standstill(still_scan(0, 7, 0), c));   // too few points to decide
+  RadarScan weak = still_scan(0, 20, 0);
+  for (auto& d : weak.detections) d.snr_db = 5.0;
+  EXPECT_FALSE(shows_standstill(weak, c));  // only points above min_snr_db count
+}
+
+struct StillRun {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), b_g = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  std::vector<bool> standstill;  // per scan
+};
+
+// A platform 10 s in front of a static scene (zero Doppler) with a 0.004 rad/s yaw-rate bias. From 2 s to
+// `until` the gyro also reads `turn` rad/s of yaw rate and the accelerometer `accel` m/s^2 forward.
+StillRun still_run(bool standstill, double turn = 0.0, double accel = 0.0, TimeNs until = 0) {
+  PipelineConfig c;
+  c.standstill.enabled = standstill;
+  OdometryPipeline pipe(c);
+  StillRun r;
+  const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
+  for (int k = 0; k <= 200; ++k) {
+    const TimeNs t = k * dt_radar;
+    for (TimeNs ti = t - dt_radar + dt_imu; ti <= t; ti += dt_imu) {
+      const bool on = ti > 2'000'000'000 && ti <= until;
+      ImuSample s;
+      s.t = std::max<TimeNs>(ti, 0);
+      s.gyro = Eigen::Vector3d(0.0, 0.0, 0.004 + (on ? turn : 0.0));
+      s.accel = Eigen::Vector3d(on ? accel : 0.0, 0.0, 9.81);
+      pipe.feed_imu(s);
+    }
+    for (const auto& e : pipe.feed_radar(still_scan(t + 1, 24, 0))) r.standstill.push_back(e.standstill);
+  }
+  for (const auto& e : pipe.flush()) r.standstill.push_back(e.standstill);
+  r.p = pipe.filter().state().p_world;
+  r.b_g = pipe.filter().state().b_g;
+  const Eigen::Vector3d x = pipe.filter().state().q_world_body * Eigen::Vector3d::UnitX();
+  r.yaw = std::atan2(x.y(), x.x());
+  return r;
+}
+
+int count(const std::vector<bool>& v, std::size_t from, std::size_t to) {
+  return static_cast<int>(std::count(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), true));
+}
+
+TEST(Standstill, HoldsThePoseAndFindsTheYawRateBias) {
+  const StillRun on = still_run(true), off = still_run(false);
+  ASSERT_EQ(on.standstill.size(), 201u);
+  EXPECT_GT(count(on.standstill, 0, 201), 190);
+  EXPECT_EQ(count(off.standstill, 0, 201), 0);
+  EXPECT_NEAR(on.b_g.z(), 0.004, 0.001);  // the yaw-rate bias is observed
+  EXPECT_LT(std::abs(on.yaw), 0.5 * std::abs(off.yaw));
+  EXPECT_LT(on.p.norm(), 0.02);  // the learned model's drift at rest is held off
+  EXPECT_GT(off.p.norm(), 5.0 * on.p.norm());
+}
+
+TEST(Standstill, TurningInPlaceOrAcceleratingIsNotStandstill) {
+  // Zero Doppler throughout, but the IMU disagrees: turning in place for 2 s (scans 41-80; the radar's
+  // lever arm is short), or starting off at 0.5 m/s^2 for 0.3 s (scans 41-46; under half a Doppler bin).
+  const StillRun turn = still_run(true, 0.3, 0.0, 4'000'000'000);
+  ASSERT_EQ(turn.standstill.size(), 201u);
+  EXPECT_GT(count(turn.standstill, 0, 40), 35);
+  EXPECT_EQ(count(turn.standstill, 41, 81), 0);
+  const StillRun start = still_run(true, 0.0, 0.5, 2'300'000'000);
+  ASSERT_EQ(start.standstill.size(), 201u);
+  EXPECT_EQ(count(start.standstill, 41, 47), 0);
 }
 
 }  // namespace
