@@ -19,5 +19,5 @@ trajectory:
     - {type: figure_eight, radius: 1.2}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (24.2 cm, 5.52 deg, precision 0.876 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.35, max_ate_rot_rmse_deg: 7.5, min_association_precision: 0.84}
+# (7.4 cm, 0.67 deg, precision 0.876 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.84}

@@ -18,5 +18,5 @@ trajectory:
     - {type: straight, length: 1.0}
   vibration: {roll_pitch_deg: 0.2, z: 0.002, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (15.2 cm, 0.85 deg, precision 0.900 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.87}
+# (6.9 cm, 0.83 deg, precision 0.901 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.87}

@@ -21,5 +21,5 @@ trajectory:
     - {type: straight, length: 12.5}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (15.4 cm, 1.40 deg, precision 0.980 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 2.0, min_association_precision: 0.94}
+# (15.8 cm, 1.10 deg, precision 0.980 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.25, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.94}

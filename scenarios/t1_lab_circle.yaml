@@ -19,5 +19,5 @@ trajectory:
     - {type: arc, radius: 1.3, angle_deg: 440}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (18.3 cm, 0.96 deg, precision 0.889 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.25, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.85}
+# (7.1 cm, 1.12 deg, precision 0.890 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.85}

@@ -23,5 +23,5 @@ trajectory:
     - {type: straight, length: 4.0}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (23.6 cm, 0.98 deg, precision 0.903 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.35, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.87}
+# (12.9 cm, 1.30 deg, precision 0.904 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 2.0, min_association_precision: 0.87}

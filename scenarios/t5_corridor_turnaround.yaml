@@ -21,5 +21,5 @@ trajectory:
     - {type: straight, length: 5.0}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (7.9 cm, 0.97 deg, precision 0.972 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.15, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.94}
+# (4.4 cm, 0.61 deg, precision 0.972 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.94}
