@@ -253,18 +253,15 @@ LstmMotionModel::LstmMotionModel(LstmMotionNet net) : net_(std::move(net)) {
   // The velocity input enters the linear head only: y = W (v - mean) / std + ..., de-normalised by out_std.
   sensitivity_ = net_.out_std.head<3>().asDiagonal() * net_.head_w.block(0, 2 * net_.hidden, 3, 3) *
                  net_.extra_std.cwiseInverse().asDiagonal() / net_.interval_s;
+  for (int i = 0; i < 3; ++i)
+    independent_[static_cast<std::size_t>(i)] = sensitivity_.row(i).norm() < kIndependentSensitivity;
 }
 
 std::optional<BodyVelocityObservation> LstmMotionModel::velocity_observation() const {
-  if (!ready_ || dt_ <= 0.0) return std::nullopt;
+  if (!ready_ || dt_ <= 0.0 || !(independent_[0] || independent_[1] || independent_[2])) return std::nullopt;
   BodyVelocityObservation o;
   o.v_body = dp_body_ / dt_;
-  bool any = false;
-  for (int i = 0; i < 3; ++i) {
-    o.axes[static_cast<std::size_t>(i)] = sensitivity_.row(i).norm() < kIndependentSensitivity;
-    any = any || o.axes[static_cast<std::size_t>(i)];
-  }
-  if (!any) return std::nullopt;
+  o.axes = independent_;
   return o;
 }
 

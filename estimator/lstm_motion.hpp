@@ -75,6 +75,7 @@ class LstmMotionModel : public MotionModel {
   Eigen::Vector3d dp_body_ = Eigen::Vector3d::Zero(), v_mean_body_ = Eigen::Vector3d::Zero();
   double dt_ = 0.0;  // this step's interval [s]
   Eigen::Matrix3d sensitivity_ = Eigen::Matrix3d::Zero();
+  std::array<bool, 3> independent_{{false, false, false}};  // axes predicted from the IMU alone
 };
 
 /// The network's input window for an interval ending at t1: the last `window` samples at or before t1

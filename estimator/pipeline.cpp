@@ -241,10 +241,10 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         Eigen::Vector3d::Constant(a_density * a_density * dt),
         Eigen::Vector3d::Constant(nc.gyro_bias_random_walk * nc.gyro_bias_random_walk * dt);
     const Eigen::Isometry3d T_wb_prev = ukf_.state().T_world_body();
-    // At standstill the position moves by the filter's velocity (which the zero-velocity update below
-    // holds at zero), not by the motion model: the learned one was trained on motion and drifts at rest.
-    // A start from rest shows no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped
-    // .cfg, 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree: no horizontal acceleration.
+    // At standstill the position holds instead of following the motion model: the learned one was trained
+    // on motion and drifts 4.5 cm/s at rest. A start from rest shows no Doppler until the speed passes half a Doppler
+    // bin (0.14 m/s on the shipped .cfg, 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree: no horizontal
+    // acceleration.
     const ImuMean imu_mean = mean_imu(imu_, t0, t1);
     const Eigen::Vector3d a_world =
         ukf_.state().q_world_body * imu_mean.accel - Eigen::Vector3d(0.0, 0.0, config_.gravity_mps2);
@@ -266,22 +266,22 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
 
     if (config_.learned_velocity) {
       if (const auto o = model_->velocity_observation()) {
-        std::vector<int> axes;
-        for (int i = 0; i < 3; ++i)
-          if (o->axes[static_cast<std::size_t>(i)]) axes.push_back(i);
-        const int k = static_cast<int>(axes.size());
-        Eigen::VectorXd z(k);
-        for (int i = 0; i < k; ++i) z[i] = o->v_body[axes[static_cast<std::size_t>(i)]];
+        // S picks the observed body axes.
+        Eigen::MatrixXd S(0, 3);
+        for (int i = 0; i < 3; ++i) {
+          if (!o->axes[static_cast<std::size_t>(i)]) continue;
+          S.conservativeResize(S.rows() + 1, 3);
+          S.row(S.rows() - 1) = Eigen::RowVector3d::Unit(i);
+        }
+        const Eigen::Index k = S.rows();
         const auto h = [&](const NavState& x) -> Eigen::VectorXd {
-          const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
-          Eigen::VectorXd out(k);
-          for (int i = 0; i < k; ++i) out[i] = v_body[axes[static_cast<std::size_t>(i)]];
-          return out;
+          return S * (x.q_world_body.conjugate() * x.v_world);
         };
         const double s2 = config_.learned_velocity_sigma_mps * config_.learned_velocity_sigma_mps;
         // No gate: the model's prediction is never an outlier the way a radar return can be, and a gate
         // would lock out the correction once the filter's velocity had wandered.
-        if (ukf_.update_vector(h, z, s2 * Eigen::MatrixXd::Identity(k, k), std::numeric_limits<double>::infinity())
+        if (ukf_.update_vector(h, S * o->v_body, s2 * Eigen::MatrixXd::Identity(k, k),
+                               std::numeric_limits<double>::infinity())
                 .accepted)
           ++stats_.learned_velocity_updates;
       }

@@ -41,7 +41,9 @@ nlohmann::json run_json(const RunResult& r) {
                 {"matcher_failures", s.matcher_failures},
                 {"gated_updates", s.gated_updates},
                 {"keyframes", s.keyframes},
-                {"doppler_updates", s.doppler_updates}};
+                {"doppler_updates", s.doppler_updates},
+                {"standstill_updates", s.standstill_updates},
+                {"learned_velocity_updates", s.learned_velocity_updates}};
   return j;
 }
 
