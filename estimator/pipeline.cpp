@@ -11,14 +11,14 @@
 
 namespace mrio {
 
+namespace {
+
 // Mean body-frame specific force and rate of the samples stamped in [t0, t1].
 struct ImuMean {
   Eigen::Vector3d accel = Eigen::Vector3d::Zero(), gyro = Eigen::Vector3d::Zero();
   int n = 0;
   double duration_s = 0.0;  ///< t1 - t0
 };
-
-namespace {
 
 ImuMean mean_imu(const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) {
   ImuMean m;
@@ -198,7 +198,7 @@ bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
   return n >= c.min_points && still >= c.min_fraction * n;
 }
 
-bool OdometryPipeline::standstill_update(const ImuMean& m) {
+bool OdometryPipeline::standstill_update(const Eigen::Vector3d& mean_gyro, double duration_s) {
   const StandstillConfig& c = config_.standstill;
   const auto hv = [](const NavState& x) -> Eigen::VectorXd { return x.v_world; };
   const double sv2 = c.velocity_sigma_mps * c.velocity_sigma_mps;
@@ -206,13 +206,13 @@ bool OdometryPipeline::standstill_update(const ImuMean& m) {
                           Eigen::MatrixXd(sv2 * Eigen::Matrix3d::Identity()), c.gate_chi2)
            .accepted)
     return false;
-  if (m.n > 0 && m.duration_s > 0.0) {
+  if (duration_s > 0.0) {
     // At standstill the mean rate about world-vertical is the bias seen through the attitude.
     const auto hw = [&](const NavState& x) -> Eigen::VectorXd {
-      return Eigen::VectorXd::Constant(1, (x.q_world_body * (m.gyro - x.b_g)).z());
+      return Eigen::VectorXd::Constant(1, (x.q_world_body * (mean_gyro - x.b_g)).z());
     };
     const double sg = config_.noise.gyro_noise_density;
-    const double sw2 = sg * sg / m.duration_s + c.yaw_rate_sigma_radps * c.yaw_rate_sigma_radps;
+    const double sw2 = sg * sg / duration_s + c.yaw_rate_sigma_radps * c.yaw_rate_sigma_radps;
     ukf_.update_vector(hw, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, sw2), c.gate_chi2);
   }
   return true;
@@ -304,7 +304,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
                          config_.gravity_gate_chi2);
     }
 
-    if (still && standstill_update(imu_mean)) {
+    if (still && standstill_update(imu_mean.gyro, imu_mean.duration_s)) {
       est.standstill = true;
       ++stats_.standstill_updates;
     }

@@ -22,8 +22,6 @@
 
 namespace mrio {
 
-struct ImuMean;
-
 /// Process and initial noise of the filter, with units.
 struct FilterNoiseConfig {
   double gyro_noise_density = 5e-4;           ///< [rad/s/sqrt(Hz)]
@@ -41,10 +39,11 @@ struct FilterNoiseConfig {
   double measurement_rotation_floor = 0.005;  ///< floor of the matcher's rotation sigma [rad]
 };
 
-/// Standstill from the radar: when (nearly) every point of a scan has zero Doppler, the radar is not
-/// moving, and the filter takes a zero-velocity update (body velocity 0) and a zero-yaw-rate update (the
-/// gyro's mean rate about world-vertical is its bias). Both hold the pose while registration against a
-/// young map would wander, and the second observes the yaw-rate bias, which nothing else does.
+/// Standstill: when (nearly) every point of a scan has zero Doppler and the IMU agrees (no horizontal
+/// acceleration, no yaw rate), the position holds through the prediction, and the filter takes a
+/// zero-velocity update (body velocity 0) and a zero-yaw-rate update (the gyro's mean rate about
+/// world-vertical is its bias). They hold the pose while registration against a young map would wander,
+/// and the last observes the yaw-rate bias, which nothing else does.
 struct StandstillConfig {
   bool enabled = true;
   double max_doppler_mps = 0.05;  ///< |Doppler| of a point at standstill (TI reports whole bins: 0 exactly) [m/s]
@@ -141,7 +140,7 @@ class OdometryPipeline {
   std::vector<PoseEstimate> drain(bool force);
   PoseEstimate process(RadarScan scan);
   void initialise(TimeNs t);
-  bool standstill_update(const ImuMean& imu);
+  bool standstill_update(const Eigen::Vector3d& mean_gyro, double duration_s);
 
   PipelineConfig config_;
   Ukf ukf_;
