@@ -12,7 +12,17 @@ add_library(estimator STATIC
   radar_config.cpp
   hungarian.cpp
   association.cpp
+  state.cpp
   ukf.cpp
+  propagator.cpp
+  health.cpp
+  updaters/updater.cpp
+  updaters/learned_velocity.cpp
+  updaters/gravity.cpp
+  updaters/standstill.cpp
+  updaters/doppler_velocity.cpp
+  updaters/registration.cpp
+  config_schema.cpp
   motion_model.cpp
   lstm_motion.cpp
   scan_matcher.cpp

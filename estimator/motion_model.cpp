@@ -40,7 +40,7 @@ Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>
   Eigen::Quaterniond q = x.q_world_body;
   const Eigen::Vector3d g(0.0, 0.0, -gravity_mps2);
   for_each_piece(imu, t0, t1, [&](const BodyImu& s, double dt) {
-    v += (q * s.accel + g) * dt;
+    v += (q * (s.accel - x.b_a) + g) * dt;
     q = (q * Eigen::Quaterniond(so3_exp((s.gyro - x.b_g) * dt))).normalized();
   });
   return v;
@@ -59,7 +59,7 @@ NavState ImuIntegrationModel::propagate(const NavState& x, const std::vector<Bod
   NavState y = x;
   const Eigen::Vector3d g(0.0, 0.0, -g_);
   for_each_piece(imu, t0, t1, [&](const BodyImu& s, double dt) {
-    const Eigen::Vector3d a = y.q_world_body * s.accel + g;
+    const Eigen::Vector3d a = y.q_world_body * (s.accel - x.b_a) + g;
     y.p_world += y.v_world * dt + 0.5 * a * dt * dt;
     y.v_world += a * dt;
     y.q_world_body = (y.q_world_body * Eigen::Quaterniond(so3_exp((s.gyro - x.b_g) * dt))).normalized();

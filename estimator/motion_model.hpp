@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "estimator/types.hpp"
-#include "estimator/ukf.hpp"
+#include "estimator/state.hpp"
 
 namespace mrio {
 
@@ -41,7 +41,7 @@ class MotionModel {
 Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vector3d& b_g,
                                   const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1);
 
-/// v <- v + sum (R(t) f + g) dt over [t0, t1], R from the bias-compensated gyro: the accelerometer's
+/// v <- v + sum (R(t) (f - b_a) + g) dt over [t0, t1], R from the bias-compensated gyro: the accelerometer's
 /// velocity, for the motion models that leave v to the filter.
 Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1,
                                    double gravity_mps2);

@@ -29,6 +29,9 @@ struct RunResult {
   Trajectory estimate;  ///< T_world_body at each processed scan
   std::vector<PoseEstimate> poses;
   PipelineStats stats;
+  HealthReport health;  ///< per-updater counts and NIS, flags
+  NavState final_state;  ///< the filter's state after the last scan (biases, time offset, extrinsic)
+  StateLayout layout;    ///< which of its blocks were estimated
   AssociationQuality association;
   double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
   bool evaluated = false;
@@ -39,11 +42,24 @@ struct RunResult {
 /// Feeds every IMU sample and scan of the dataset, in time order, to a fresh pipeline.
 RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, const EvalConfig& eval = {});
 
-/// The pipeline configuration a dataset implies (rig and IMU noise from dataset.yaml) for a variant.
-PipelineConfig config_for(const Dataset& dataset, const std::string& variant, const PipelineConfig& base = {});
+/// The defaults a dataset implies: its rig and its IMU noise (dataset.yaml) on top of `defaults`. A user's
+/// --config goes on top of this, and the variant last: variant_config(v, read_pipeline_config(f, dataset_config(ds))).
+PipelineConfig dataset_config(const Dataset& dataset, const PipelineConfig& defaults = {});
+/// The configuration of a variant on a dataset with no user config: variant_config(variant, dataset_config(ds)).
+PipelineConfig config_for(const Dataset& dataset, const std::string& variant);
 
-/// Reads pipeline parameters from YAML (sections association, matcher, noise, ukf; every key optional,
-/// unknown keys rejected with file:line) on top of `base`.
+/// What `mrio calibrate` writes (calibration.yaml): the radar's mounting and its time offset.
+struct Calibration {
+  Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();
+  double radar_time_offset_s = 0.0;  ///< radar stamp minus IMU time [s]
+};
+/// Reads calibration.yaml (keys T_body_radar and radar_time_offset_s, both required); errors name file:line.
+Calibration read_calibration(const std::string& path);
+/// The rig's T_body_radar and the initial time offset replaced by the calibration's.
+PipelineConfig apply_calibration(const Calibration& calibration, const PipelineConfig& base);
+
+/// Reads pipeline parameters from YAML (the sections and keys of estimator/config_schema.hpp, every key
+/// optional, unknown keys rejected with file:line) on top of `base`.
 PipelineConfig read_pipeline_config(const std::string& path, const PipelineConfig& base = {});
 /// The same from YAML text held in memory; `name` stands for the file in messages.
 PipelineConfig read_pipeline_config_text(const std::string& text, const std::string& name,

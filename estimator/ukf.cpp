@@ -3,49 +3,34 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 
 #include "estimator/geometry.hpp"
 
 namespace mrio {
 
-Eigen::Isometry3d NavState::T_world_body() const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = q_world_body.toRotationMatrix();
-  T.translation() = p_world;
-  return T;
-}
+namespace {
 
-NavState boxplus(const NavState& x, const StateVec& d) {
-  NavState y;
-  y.p_world = x.p_world + d.segment<3>(0);
-  y.q_world_body = (x.q_world_body * Eigen::Quaterniond(so3_exp(d.segment<3>(3)))).normalized();
-  y.v_world = x.v_world + d.segment<3>(6);
-  y.b_g = x.b_g + d.segment<3>(9);
-  return y;
-}
-
-StateVec boxminus(const NavState& a, const NavState& b) {
-  StateVec d;
-  d.segment<3>(0) = a.p_world - b.p_world;
-  d.segment<3>(3) = so3_log((b.q_world_body.conjugate() * a.q_world_body).toRotationMatrix());
-  d.segment<3>(6) = a.v_world - b.v_world;
-  d.segment<3>(9) = a.b_g - b.b_g;
+// Pose tangent a [-] b: world position difference, body-frame rotation (the state's attitude convention).
+Vector6d pose_minus(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  Vector6d d;
+  d.head<3>() = a.translation() - b.translation();
+  d.tail<3>() = so3_log(b.linear().transpose() * a.linear());
   return d;
 }
 
-NavState weighted_mean(const std::vector<NavState>& xs, const std::vector<double>& w, const NavState& start) {
-  NavState m = start;
-  for (int iter = 0; iter < 10; ++iter) {
-    StateVec mean = StateVec::Zero();
-    for (std::size_t i = 0; i < xs.size(); ++i) mean += w[i] * boxminus(xs[i], m);
-    m = boxplus(m, mean);
-    if (mean.segment<3>(3).norm() < 1e-12) break;
-  }
-  return m;
+Eigen::Isometry3d pose_plus(const Eigen::Isometry3d& a, const Vector6d& d) {
+  Eigen::Isometry3d y = a;
+  y.translation() += d.head<3>();
+  y.linear() = project_to_so3(a.linear() * so3_exp(d.tail<3>()));
+  return y;
 }
 
-Ukf::Ukf(const UkfConfig& config) : config_(config) {
-  const double n = kStateDim;
+}  // namespace
+
+Ukf::Ukf(const UkfConfig& config, const StateLayout& layout)
+    : config_(config), layout_(layout), P_(StateCov::Identity(layout.dim(), layout.dim())) {
+  const double n = layout_.dim();
   lambda_ = config_.alpha * config_.alpha * (n + config_.kappa) - n;
   wm0_ = lambda_ / (n + lambda_);
   wc0_ = wm0_ + (1.0 - config_.alpha * config_.alpha + config_.beta);
@@ -58,7 +43,8 @@ void Ukf::reset(const NavState& x, const StateCov& P) {
 }
 
 std::vector<NavState> Ukf::sigma_points() const {
-  const StateCov S = (kStateDim + lambda_) * (0.5 * (P_ + P_.transpose()));
+  const int n = layout_.dim();
+  const StateCov S = (n + lambda_) * (0.5 * (P_ + P_.transpose()));
   Eigen::LLT<StateCov> llt(S);
   StateCov L;
   if (llt.info() == Eigen::Success) {
@@ -69,10 +55,10 @@ std::vector<NavState> Ukf::sigma_points() const {
     L = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   std::vector<NavState> pts;
-  pts.reserve(2 * kStateDim + 1);
+  pts.reserve(static_cast<std::size_t>(2 * n + 1));
   pts.push_back(x_);
-  for (int i = 0; i < kStateDim; ++i) pts.push_back(boxplus(x_, L.col(i)));
-  for (int i = 0; i < kStateDim; ++i) pts.push_back(boxplus(x_, -L.col(i)));
+  for (int i = 0; i < n; ++i) pts.push_back(boxplus(x_, L.col(i), layout_));
+  for (int i = 0; i < n; ++i) pts.push_back(boxplus(x_, -L.col(i), layout_));
   return pts;
 }
 
@@ -81,10 +67,10 @@ void Ukf::predict(const std::function<NavState(const NavState&)>& f, const State
   for (auto& s : pts) s = f(s);
   std::vector<double> wm(pts.size(), wi_);
   wm[0] = wm0_;
-  const NavState mean = weighted_mean(pts, wm, pts[0]);
-  StateCov P = StateCov::Zero();
+  const NavState mean = weighted_mean(pts, wm, pts[0], layout_);
+  StateCov P = StateCov::Zero(layout_.dim(), layout_.dim());
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const StateVec d = boxminus(pts[i], mean);
+    const StateVec d = boxminus(pts[i], mean, layout_);
     P += (i == 0 ? wc0_ : wi_) * d * d.transpose();
   }
   x_ = mean;
@@ -92,33 +78,45 @@ void Ukf::predict(const std::function<NavState(const NavState&)>& f, const State
 }
 
 UpdateResult Ukf::update_pose(const Eigen::Isometry3d& z, const Matrix6d& R) {
+  return update_pose([](const NavState& x) { return x.T_world_body(); }, z, R, config_.gate_chi2);
+}
+
+UpdateResult Ukf::update_pose(const std::function<Eigen::Isometry3d(const NavState&)>& h, const Eigen::Isometry3d& z,
+                              const Matrix6d& R, double gate) {
   UpdateResult r;
+  r.dof = 6;
+  r.mahalanobis2 = std::numeric_limits<double>::quiet_NaN();
   if (!z.matrix().allFinite() || !R.allFinite()) return r;
   const std::vector<NavState> pts = sigma_points();
-  // Measurement of each sigma point: its pose; innovations in the same tangent convention as boxminus.
-  NavState z_state;
-  z_state.p_world = z.translation();
-  z_state.q_world_body = Eigen::Quaterniond(z.linear()).normalized();
-  std::vector<double> wm(pts.size(), wi_);
-  wm[0] = wm0_;
-  NavState z_mean = weighted_mean(pts, wm, pts[0]);  // the pose part of the predicted measurement
+  std::vector<Eigen::Isometry3d> zs;
+  zs.reserve(pts.size());
+  for (const auto& p : pts) zs.push_back(h(p));
+  // Manifold mean of the predicted poses (rotation iterated in its tangent space).
+  Eigen::Isometry3d z_mean = zs[0];
+  for (int iter = 0; iter < 10; ++iter) {
+    Vector6d m = Vector6d::Zero();
+    for (std::size_t i = 0; i < zs.size(); ++i) m += (i == 0 ? wm0_ : wi_) * pose_minus(zs[i], z_mean);
+    z_mean = pose_plus(z_mean, m);
+    if (m.tail<3>().norm() < 1e-12) break;
+  }
   Matrix6d S = Matrix6d::Zero();
-  Eigen::Matrix<double, kStateDim, 6> Pxz = Eigen::Matrix<double, kStateDim, 6>::Zero();
+  Eigen::MatrixXd Pxz = Eigen::MatrixXd::Zero(layout_.dim(), 6);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const StateVec dz_full = boxminus(pts[i], z_mean);
-    const Vector6d dz = dz_full.head<6>();
-    const StateVec dx = boxminus(pts[i], x_);
+    const Vector6d dz = pose_minus(zs[i], z_mean);
+    const StateVec dx = boxminus(pts[i], x_, layout_);
     const double w = i == 0 ? wc0_ : wi_;
     S += w * dz * dz.transpose();
     Pxz += w * dx * dz.transpose();
   }
   S += R;
-  return apply_gain(Pxz, S, boxminus(z_state, z_mean).head<6>(), config_.gate_chi2);
+  return apply_gain(Pxz, S, pose_minus(z, z_mean), gate);
 }
 
 UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
                                 const Eigen::MatrixXd& R, double gate) {
   UpdateResult r;
+  r.dof = static_cast<int>(z.size());
+  r.mahalanobis2 = std::numeric_limits<double>::quiet_NaN();
   if (!z.allFinite() || !R.allFinite()) return r;
   const std::vector<NavState> pts = sigma_points();
   const int m = static_cast<int>(z.size());
@@ -130,10 +128,10 @@ UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavSta
     z_mean += (i == 0 ? wm0_ : wi_) * zs.back();
   }
   Eigen::MatrixXd S = R;
-  Eigen::MatrixXd Pxz = Eigen::MatrixXd::Zero(kStateDim, m);
+  Eigen::MatrixXd Pxz = Eigen::MatrixXd::Zero(layout_.dim(), m);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::VectorXd dz = zs[i] - z_mean;
-    const StateVec dx = boxminus(pts[i], x_);
+    const StateVec dx = boxminus(pts[i], x_, layout_);
     const double w = i == 0 ? wc0_ : wi_;
     S += w * dz * dz.transpose();
     Pxz += w * dx * dz.transpose();
@@ -146,18 +144,25 @@ UpdateResult Ukf::apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& 
   // Shared tail of every update: gate on the innovation's Mahalanobis distance, then the Kalman gain
   // applied on the manifold (boxplus) and the covariance downdate, kept only if everything is finite.
   UpdateResult r;
+  r.dof = static_cast<int>(y.size());
+  r.mahalanobis2 = std::numeric_limits<double>::quiet_NaN();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   if (ldlt.info() != Eigen::Success) return r;
   r.mahalanobis2 = y.dot(ldlt.solve(y));
-  if (!std::isfinite(r.mahalanobis2) || r.mahalanobis2 > gate) return r;
+  if (!std::isfinite(r.mahalanobis2)) return r;
+  if (r.mahalanobis2 > gate) {
+    r.status = UpdateStatus::kGated;
+    return r;
+  }
   const Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
-  const NavState updated = boxplus(x_, StateVec(K * y));
+  const NavState updated = boxplus(x_, StateVec(K * y), layout_);
   StateCov P = P_ - K * S * K.transpose();
   P = 0.5 * (P + P.transpose());
   if (!P.allFinite() || !updated.p_world.allFinite()) return r;
   x_ = updated;
   P_ = P;
   r.accepted = true;
+  r.status = UpdateStatus::kAccepted;
   return r;
 }
 

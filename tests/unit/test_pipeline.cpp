@@ -87,7 +87,7 @@ TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
 
 TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   PipelineConfig c = variant_config("icp");
-  c.use_doppler = true;
+  c.doppler.enabled = true;
   c.association.d_tau = 0.55;
   c.noise.acceleration_density = 0.35;
   c.noise.imu_velocity_density = 0.22;
@@ -95,8 +95,8 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   c.matcher.ndt_min_points_per_cell = 5;
   c.standstill.enabled = false;
   c.standstill.max_yaw_rate_radps = 0.03;
-  c.learned_velocity = false;
-  c.learned_velocity_sigma_mps = 0.07;
+  c.learned_velocity.enabled = false;
+  c.learned_velocity.sigma_mps = 0.07;
   c.noise.initial_yaw_sigma = 0.002;
   const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_pipeline_config";
   std::filesystem::create_directories(dir);
@@ -107,14 +107,14 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   const PipelineConfig back = read_pipeline_config(dir + "/c.yaml");
   EXPECT_EQ(pipeline_config_yaml(back), pipeline_config_yaml(c));
   EXPECT_EQ(back.matcher.type, MatcherType::kIcp);
-  EXPECT_TRUE(back.use_doppler);
+  EXPECT_TRUE(back.doppler.enabled);
   EXPECT_FALSE(back.imu_velocity);
   EXPECT_EQ(back.matcher.ndt_min_points_per_cell, 5);
   EXPECT_DOUBLE_EQ(back.noise.imu_velocity_density, 0.22);
   EXPECT_FALSE(back.standstill.enabled);
   EXPECT_DOUBLE_EQ(back.standstill.max_yaw_rate_radps, 0.03);
-  EXPECT_FALSE(back.learned_velocity);
-  EXPECT_DOUBLE_EQ(back.learned_velocity_sigma_mps, 0.07);
+  EXPECT_FALSE(back.learned_velocity.enabled);
+  EXPECT_DOUBLE_EQ(back.learned_velocity.sigma_mps, 0.07);
   EXPECT_DOUBLE_EQ(back.noise.initial_yaw_sigma, 0.002);
   std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd, ndt_min_points_per_cell: 2}\n"
                                       "noise:\n  imu_velocity_density: -0.1\n"
@@ -148,12 +148,12 @@ TEST(Pipeline, UnknownVariantIsAClearError) {
 TEST(Pipeline, AblationsDifferFromMilliRioInOneThing) {
   const PipelineConfig main = variant_config("milli-rio");
   EXPECT_EQ(main.motion_model, "lstm");  // the paper's learned model
-  EXPECT_TRUE(main.use_gravity);
+  EXPECT_TRUE(main.gravity.enabled);
   EXPECT_EQ(variant_config("cv").motion_model, "constant-velocity");
   EXPECT_EQ(variant_config("icp").motion_model, "lstm");
   EXPECT_EQ(variant_config("icp").matcher.type, MatcherType::kIcp);
-  EXPECT_FALSE(variant_config("no-association").use_association);
-  EXPECT_TRUE(variant_config("milli-rio-doppler").use_doppler);
+  EXPECT_FALSE(variant_config("no-association").registration.use_association);
+  EXPECT_TRUE(variant_config("milli-rio-doppler").doppler.enabled);
   EXPECT_EQ(variant_config("milli-rio-doppler").motion_model, "lstm");
   EXPECT_TRUE(main.standstill.enabled);
   EXPECT_FALSE(variant_config("imu-only").standstill.enabled);  // standstill is read from the radar

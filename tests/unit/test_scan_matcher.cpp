@@ -140,8 +140,8 @@ TEST(ScanMatcherNdt, SparseMapNeedsCellsOfThreePoints) {
 double tilt_after_static_run(bool use_gravity, Eigen::Vector3d* bias_estimate) {
   // A platform at rest for 20 s whose gyro has an unknown 0.01 rad/s bias about x; radar sees nothing.
   PipelineConfig c;
-  c.use_gravity = use_gravity;
-  c.learned_velocity = false;  // it too observes tilt (through the accelerometer's velocity); gravity alone here
+  c.gravity.enabled = use_gravity;
+  c.learned_velocity.enabled = false;  // it too observes tilt (through the accelerometer's velocity); gravity alone here
   OdometryPipeline pipe(c);
   const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
   TimeNs t = 0;

@@ -17,8 +17,8 @@ TEST(Manifold, BoxplusBoxminusAreInverse) {
   x.p_world = {1, 2, 3};
   x.q_world_body = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0.3, -0.2, 1.0)));
   for (int i = 0; i < 100; ++i) {
-    StateVec d;
-    for (int k = 0; k < kStateDim; ++k) d[k] = n(rng);
+    StateVec d(12);
+    for (int k = 0; k < 12; ++k) d[k] = n(rng);
     EXPECT_LT((boxminus(boxplus(x, d), x) - d).norm(), 1e-9);
   }
 }
@@ -41,7 +41,7 @@ struct Truth {
 };
 
 StateCov process_noise(const Truth& t) {
-  StateVec q;
+  StateVec q(12);
   q << Eigen::Vector3d::Constant(1e-10), Eigen::Vector3d::Constant(t.sigma_g * t.sigma_g * t.dt),
       Eigen::Vector3d::Constant(t.q_a * t.q_a * t.dt), Eigen::Vector3d::Constant(t.q_bg * t.q_bg * t.dt);
   return q.asDiagonal();
@@ -63,11 +63,11 @@ std::vector<double> run_filter(const Truth& T, unsigned seed, int steps, const s
   NavState truth;
   truth.v_world = {0.5, 0.1, 0.0};
   truth.b_g = T.bias;
-  StateVec sig;
+  StateVec sig(12);
   sig << Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.1),
       Eigen::Vector3d::Constant(0.02);
-  StateVec d0;
-  for (int k = 0; k < kStateDim; ++k) d0[k] = sig[k] * n(rng);
+  StateVec d0(12);
+  for (int k = 0; k < 12; ++k) d0[k] = sig[k] * n(rng);
   Ukf ukf;
   ukf.reset(boxplus(truth, d0), sig.cwiseAbs2().asDiagonal());  // the initial error matches P0
   const ConstantVelocityModel cv;
@@ -164,7 +164,7 @@ TEST(Ukf, NeesStaysWithinItsChiSquareBoundsOverMonteCarloRuns) {
 
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
   Ukf ukf;
-  StateCov P = StateCov::Identity() * 1e-4;
+  StateCov P = StateCov::Identity(12, 12) * 1e-4;
   ukf.reset(NavState{}, P);
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(5, 0, 0);

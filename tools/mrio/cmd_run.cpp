@@ -20,15 +20,65 @@ namespace mrio::cli {
 
 namespace fs = std::filesystem;
 
+bool associates(const RunResult& r) {
+  return r.config.registration.enabled && r.config.registration.use_association;
+}
+
+nlohmann::json health_json(const HealthReport& h) {
+  nlohmann::json updaters = nlohmann::json::object();
+  for (const auto& u : h.updaters) {
+    nlohmann::json refused = nlohmann::json::object();
+    for (const auto& [reason, n] : u.refused) refused[reason] = n;
+    nlohmann::json nis = nullptr;
+    if (u.nis_count > 0)
+      nis = {{"count", u.nis_count},
+             {"mean", u.nis_mean()},
+             {"dof_mean", u.dof_mean()},
+             {"mean_interval_99", {u.nis_mean_low_99(), u.nis_mean_high_99()}},
+             {"fraction_inside_95", u.fraction_inside_95()},
+             {"inconsistent", u.nis_inconsistent()}};
+    updaters[u.name] = {{"attempted", u.attempted},
+                        {"accepted", u.accepted},
+                        {"refused", refused},
+                        {"max_refused_in_a_row", u.max_refused_in_a_row},
+                        {"nis", nis}};
+  }
+  return {{"updaters", updaters},
+          {"nis_flag", h.nis_flag},
+          {"diverged", h.diverged},
+          {"diverged_at_s", h.diverged ? nlohmann::json(ns_to_seconds(h.diverged_at)) : nlohmann::json(nullptr)},
+          {"divergence", h.divergence},
+          {"warnings", h.warnings}};
+}
+
 nlohmann::json run_json(const RunResult& r) {
   nlohmann::json j = r.evaluated ? eval_json(r.eval) : nlohmann::json::object();
   j["drift_pct"] = r.drift_pct;
   j["frames"] = r.poses.size();
-  j["association"] = {{"has_truth", r.association.has_truth},
-                      {"precision", r.association.precision},
-                      {"recall", r.association.recall},
-                      {"ghost_fraction", r.association.ghost_fraction},
-                      {"matches_per_frame", r.association.matches_per_frame}};
+  // Only the variants that associate scans report on it (null for imu-only).
+  if (associates(r))
+    j["association"] = {{"has_truth", r.association.has_truth},
+                        {"precision", r.association.precision},
+                        {"recall", r.association.recall},
+                        {"ghost_fraction", r.association.ghost_fraction},
+                        {"matches_per_frame", r.association.matches_per_frame}};
+  else
+    j["association"] = nullptr;
+  j["health"] = health_json(r.health);
+  {
+    // The filter's final estimate of its slow blocks: an online calibration where those blocks are on.
+    const NavState& x = r.final_state;
+    const Eigen::Quaterniond& q = x.q_body_radar;
+    nlohmann::json blocks = nlohmann::json::array();
+    for (StateBlock b : r.layout.blocks()) blocks.push_back(std::string(block_name(b)));
+    j["final_state"] = {{"estimated_blocks", blocks},
+                        {"gyro_bias_radps", {x.b_g.x(), x.b_g.y(), x.b_g.z()}},
+                        {"accel_bias_mps2", {x.b_a.x(), x.b_a.y(), x.b_a.z()}},
+                        {"radar_time_offset_s", x.time_offset_s},
+                        {"T_body_radar",
+                         {{"translation", {x.p_body_radar.x(), x.p_body_radar.y(), x.p_body_radar.z()}},
+                          {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}};
+  }
   j["latency_ms"] = {{"p50", r.latency_p50_ms}, {"p99", r.latency_p99_ms}, {"max", r.latency_max_ms}};
   const PipelineStats& s = r.stats;
   j["stats"] = {{"scans", s.scans},
@@ -54,14 +104,16 @@ std::string run_table(const std::vector<RunResult>& runs) {
                 "std cm", "RMSE cm", "rot RMSE", "drift %", "assoc P", "p50 ms", "p99 ms");
   out += buf;
   for (const auto& r : runs) {
+    char precision[32] = "-";  // no association ran (imu-only)
+    if (associates(r)) std::snprintf(precision, sizeof precision, "%.3f", r.association.precision);
     if (r.evaluated) {
-      std::snprintf(buf, sizeof buf, "%-16s %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9.3f %8.2f %8.2f\n",
+      std::snprintf(buf, sizeof buf, "%-16s %10.2f %10.2f %10.2f %10.2f %10.2f %9.2f %9s %8.2f %8.2f\n",
                     r.variant.c_str(), 100 * r.eval.ate_trans_m.mean, 100 * r.eval.ate_trans_m.median,
                     100 * r.eval.ate_trans_m.std, 100 * r.eval.ate_trans_m.rmse, r.eval.ate_rot_deg.rmse, r.drift_pct,
-                    r.association.precision, r.latency_p50_ms, r.latency_p99_ms);
+                    precision, r.latency_p50_ms, r.latency_p99_ms);
     } else {
-      std::snprintf(buf, sizeof buf, "%-16s %10s %10s %10s %10s %10s %9s %9.3f %8.2f %8.2f\n", r.variant.c_str(), "-",
-                    "-", "-", "-", "-", "-", r.association.precision, r.latency_p50_ms, r.latency_p99_ms);
+      std::snprintf(buf, sizeof buf, "%-16s %10s %10s %10s %10s %10s %9s %9s %8.2f %8.2f\n", r.variant.c_str(), "-",
+                    "-", "-", "-", "-", "-", precision, r.latency_p50_ms, r.latency_p99_ms);
     }
     out += buf;
   }
@@ -93,6 +145,34 @@ void write_run_report(const std::string& out, const std::string& input, const st
                   v.association.recall, v.association.ghost_fraction);
     r << buf;
   }
+  r << "\nFilter health: per updater, updates accepted of attempted, refusals by reason, and the mean NIS "
+       "(normalised innovation squared) against its 99% interval for a consistent filter, with the share of "
+       "innovations inside their 95% interval.\n\n"
+    << "| variant | updater | accepted / attempted | refused | NIS mean | 99% interval | inside 95% |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const auto& v : runs) {
+    for (const auto& u : v.health.updaters) {
+      std::string refused;
+      for (const auto& [reason, n] : u.refused) refused += (refused.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+      char buf[320];
+      if (u.nis_count > 0)
+        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | %.2f%s | %.2f-%.2f | %.0f%% |\n", v.variant.c_str(),
+                      u.name.c_str(), u.accepted, u.attempted, refused.empty() ? "-" : refused.c_str(), u.nis_mean(),
+                      u.nis_inconsistent() ? " (!)" : "", u.nis_mean_low_99(), u.nis_mean_high_99(),
+                      100 * u.fraction_inside_95());
+      else
+        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | - | - | - |\n", v.variant.c_str(), u.name.c_str(),
+                      u.accepted, u.attempted, refused.empty() ? "-" : refused.c_str());
+      r << buf;
+    }
+  }
+  bool warned = false;
+  for (const auto& v : runs)
+    for (const auto& w : v.health.warnings) {
+      if (!warned) r << "\nWarnings:\n\n";
+      warned = true;
+      r << "- **" << v.variant << "**: " << w << "\n";
+    }
   r << "\n";
   for (const auto& f : figures) {
     const std::string name = fs::path(f).filename().string();
@@ -105,7 +185,7 @@ void write_run_report(const std::string& out, const std::string& input, const st
 
 Runner register_run(CLI::App& app) {
   struct Options {
-    std::string input, out, config;
+    std::string input, out, config, calibration;
     std::vector<std::string> variants = known_variants();
     std::uint64_t seed = 0;
     bool no_figures = false;
@@ -117,9 +197,16 @@ Runner register_run(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_option("--out", opt->out, "Output folder")->required();
-  cmd->add_option("--variant", opt->variants, "Variants to run (milli-rio icp cv imu-only no-association)")
+  cmd->add_option("--variant", opt->variants,
+                  "Variants to run (milli-rio milli-rio-doppler icp cv imu-only no-association)")
       ->capture_default_str();
-  cmd->add_option("--config", opt->config, "Pipeline parameters YAML (association, matcher, noise, ukf)")
+  cmd->add_option("--config", opt->config,
+                  "Pipeline parameters YAML (sections pipeline, state, doppler, standstill, association, matcher, "
+                  "noise, ukf, health; docs/pipeline-config.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--calibration", opt->calibration,
+                  "mrio calibrate's calibration.yaml: its T_body_radar and radar_time_offset_s seed the rig and the "
+                  "time offset (estimated online with state.extrinsic / state.time_offset)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", opt->seed, "Seed replacing the scenario's (scenario input only)");
   cmd->add_option("--align", opt->align,
@@ -128,6 +215,7 @@ Runner register_run(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures (report.md keeps the tables)");
   return [opt]() {
+    for (const auto& v : opt->variants) variant_config(v);  // an unknown variant fails before any work
     Dataset ds;
     if (fs::is_directory(opt->input)) {
       ds = read_dataset(opt->input);
@@ -135,8 +223,11 @@ Runner register_run(CLI::App& app) {
       const sim::Scenario s = sim::load_scenario(opt->input);
       ds = sim::simulate(s, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), opt->seed).dataset;
     }
-    PipelineConfig base;
-    if (!opt->config.empty()) base = read_pipeline_config(opt->config);
+    // Defaults, then what the dataset says (rig, IMU noise), then the calibration, then the user's config;
+    // the variant last.
+    PipelineConfig base = dataset_config(ds);
+    if (!opt->calibration.empty()) base = apply_calibration(read_calibration(opt->calibration), base);
+    if (!opt->config.empty()) base = read_pipeline_config(opt->config, base);
     EvalConfig eval;
     eval.alignment = *parse_alignment(opt->align);
     fs::create_directories(opt->out);
@@ -145,8 +236,9 @@ Runner register_run(CLI::App& app) {
     nlohmann::json variants = nlohmann::json::object();
     std::string resolved;
     for (const auto& v : opt->variants) {
-      const PipelineConfig c = config_for(ds, v, base);
+      const PipelineConfig c = variant_config(v, base);
       RunResult r = run_dataset(ds, c, eval);
+      for (const auto& w : r.health.warnings) std::cerr << "warning: " << v << ": " << w << "\n";
       const fs::path dir = fs::path(opt->out) / v;
       fs::create_directories(dir);
       write_tum((dir / "estimate.tum").string(), r.estimate);

@@ -61,8 +61,10 @@ std::string scenario_name(const std::string& path) {
   return fs::path(path).stem().string();
 }
 
-PipelineConfig base_config(const Spec& spec) {
-  return spec.config.empty() ? PipelineConfig{} : read_pipeline_config(spec.config);
+/// The spec's base config on top of `defaults` (a dataset's, in a cell: its rig and IMU noise come first,
+/// so that the spec and the setting override them).
+PipelineConfig base_config(const Spec& spec, const PipelineConfig& defaults = {}) {
+  return spec.config.empty() ? defaults : read_pipeline_config(spec.config, defaults);
 }
 
 }  // namespace
@@ -448,7 +450,8 @@ std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const 
       try {
         const Cell& c = todo[k];
         const auto ds = dataset(c);
-        const PipelineConfig cfg = config_for(*ds, spec.variant, apply_setting(base, sets[c.setting]));
+        const PipelineConfig cfg =
+            variant_config(spec.variant, apply_setting(base_config(spec, dataset_config(*ds)), sets[c.setting]));
         EvalConfig eval;
         eval.alignment = Alignment::kOrigin;
         const auto t = std::chrono::steady_clock::now();

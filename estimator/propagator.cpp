@@ -1,0 +1,79 @@
+#include "estimator/propagator.hpp"
+
+#include <algorithm>
+
+namespace mrio {
+
+Propagator::Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
+                       bool imu_velocity, double gravity_mps2)
+    : model_(std::move(model)), noise_(noise), state_(state), g_(gravity_mps2) {
+  model_integrates_imu_ = dynamic_cast<const ImuIntegrationModel*>(model_.get()) != nullptr;
+  imu_velocity_ = imu_velocity && !model_integrates_imu_;
+}
+
+ImuInsert Propagator::insert(const BodyImu& b) {
+  auto it = std::upper_bound(imu_.begin(), imu_.end(), b.t, [](TimeNs t, const BodyImu& x) { return t < x.t; });
+  if (it != imu_.begin() && (it - 1)->t == b.t) return ImuInsert::kDuplicate;
+  const bool late = it != imu_.end();
+  imu_.insert(it, b);
+  return late ? ImuInsert::kLate : ImuInsert::kAppended;
+}
+
+void Propagator::trim_before(TimeNs t) {
+  auto first_kept = std::lower_bound(imu_.begin(), imu_.end(), t, [](const BodyImu& s, TimeNs x) { return s.t < x; });
+  if (first_kept != imu_.begin()) imu_.erase(imu_.begin(), first_kept - 1);
+}
+
+ImuMean Propagator::mean(TimeNs t0, TimeNs t1) const {
+  ImuMean m;
+  m.duration_s = ns_to_seconds(t1 - t0);
+  for (auto it = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu& s, TimeNs t) { return s.t < t; });
+       it != imu_.end() && it->t <= t1; ++it) {
+    m.accel += it->accel;
+    m.gyro += it->gyro;
+    ++m.n;
+  }
+  if (m.n > 0) {
+    m.accel /= m.n;
+    m.gyro /= m.n;
+  }
+  return m;
+}
+
+BodyImu Propagator::at(TimeNs t) const {
+  if (imu_.empty()) return BodyImu{};
+  auto it = std::upper_bound(imu_.begin(), imu_.end(), t, [](TimeNs x, const BodyImu& s) { return x < s.t; });
+  return it == imu_.begin() ? imu_.front() : *(it - 1);
+}
+
+StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
+  const FilterNoiseConfig& nc = noise_;
+  const double a_density = imu_velocity_ || model_integrates_imu_ ? nc.imu_velocity_density : nc.acceleration_density;
+  StateVec q = StateVec::Zero(L.dim());
+  const auto set = [&](StateBlock b, double density) {
+    if (L.has(b)) q.segment(L.offset(b), block_size(b)).setConstant(density * density * dt);
+  };
+  set(StateBlock::kPosition, nc.position_density);
+  set(StateBlock::kAttitude, nc.gyro_noise_density);
+  set(StateBlock::kVelocity, a_density);
+  set(StateBlock::kGyroBias, nc.gyro_bias_random_walk);
+  set(StateBlock::kAccelBias, state_.accel_bias_random_walk);
+  set(StateBlock::kTimeOffset, state_.time_offset_random_walk);
+  set(StateBlock::kExtrinsicRotation, state_.extrinsic_rotation_random_walk);
+  set(StateBlock::kExtrinsicTranslation, state_.extrinsic_translation_random_walk);
+  return q.asDiagonal();
+}
+
+void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
+  model_->begin_step(ukf.state(), imu_, t0, t1);
+  ukf.predict(
+      [&](const NavState& x) {
+        NavState y = model_->propagate(x, imu_, t0, t1);
+        if (hold_position) y.p_world = x.p_world;
+        if (imu_velocity_) y.v_world = integrate_velocity(x, imu_, t0, t1, g_);
+        return y;
+      },
+      process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));
+}
+
+}  // namespace mrio

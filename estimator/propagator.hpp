@@ -1,0 +1,97 @@
+#pragma once
+/// The propagator owns the IMU: the body-frame sample buffer, the motion model, and the process noise. It
+/// moves the filter from one radar time to the next (strapdown rotation from the bias-corrected gyro,
+/// velocity from the bias-corrected accelerometer where configured, position from the motion model), and
+/// answers what the IMU read over an interval or at an instant. One place decides what integrates what.
+
+#include <memory>
+#include <vector>
+
+#include "estimator/motion_model.hpp"
+#include "estimator/ukf.hpp"
+
+namespace mrio {
+
+/// Process and initial noise of the filter's always-present blocks, with units.
+struct FilterNoiseConfig {
+  double gyro_noise_density = 5e-4;           ///< [rad/s/sqrt(Hz)]
+  double gyro_bias_random_walk = 4e-5;        ///< [rad/s^2/sqrt(Hz)]
+  double acceleration_density = 0.6;          ///< velocity held constant: unmodelled acceleration [m/s^2/sqrt(Hz)]
+  double imu_velocity_density = 0.15;         ///< velocity from the accelerometer: its noise and tilt [m/s^2/sqrt(Hz)]
+  double position_density = 0.005;            ///< motion-model position error [m/sqrt(s)]
+  double initial_position_sigma = 1e-3;       ///< [m]
+  double initial_rotation_sigma = 0.01;       ///< roll and pitch [rad]
+  double initial_yaw_sigma = 1e-4;            ///< the first pose defines the heading [rad]
+  double initial_velocity_sigma = 0.05;       ///< [m/s]
+  double initial_gyro_bias_sigma = 0.005;     ///< [rad/s]
+};
+
+/// The optional state blocks: whether each is estimated, its initial value and sigma, and its random walk.
+struct StateConfig {
+  bool accel_bias = false;                      ///< estimate the accelerometer bias
+  double initial_accel_bias_sigma_mps2 = 0.05;  ///< [m/s^2]
+  double accel_bias_random_walk = 1e-3;         ///< [m/s^3/sqrt(Hz)]
+  bool time_offset = false;                     ///< estimate the radar-IMU time offset online
+  double initial_time_offset_s = 0.0;           ///< radar stamp minus IMU time, used fixed when not estimated [s]
+  double initial_time_offset_sigma_s = 0.01;    ///< [s]
+  double time_offset_random_walk = 1e-5;        ///< [s/sqrt(s)]
+  bool extrinsic = false;                       ///< estimate T_body_radar online (from the rig as the start)
+  double initial_extrinsic_rotation_sigma_rad = 0.05;  ///< [rad]
+  double initial_extrinsic_translation_sigma_m = 0.03;  ///< [m]
+  double extrinsic_rotation_random_walk = 1e-5;         ///< [rad/sqrt(s)]
+  double extrinsic_translation_random_walk = 1e-5;      ///< [m/sqrt(s)]
+
+  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic); }
+};
+
+/// Mean body-frame specific force and rate of the samples stamped in an interval.
+struct ImuMean {
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< [m/s^2]
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< [rad/s]
+  int n = 0;                                        ///< samples averaged
+  double duration_s = 0.0;                          ///< length of the interval [s]
+};
+
+/// What happened to a sample offered to the buffer.
+enum class ImuInsert { kAppended, kLate, kDuplicate };
+
+class Propagator {
+ public:
+  /// `imu_velocity`: velocity from the accelerometer between scans (for models that do not integrate it
+  /// themselves); otherwise held constant with `acceleration_density` as its noise.
+  Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
+             bool imu_velocity, double gravity_mps2);
+
+  /// Inserts a body-frame sample in time order (a late one inside the caller's window is still used).
+  ImuInsert insert(const BodyImu& sample);
+  const std::vector<BodyImu>& samples() const { return imu_; }
+  bool empty() const { return imu_.empty(); }
+  TimeNs newest() const { return imu_.empty() ? 0 : imu_.back().t; }
+  /// Drops samples older than t, keeping the one in force at t.
+  void trim_before(TimeNs t);
+
+  /// Mean of the samples stamped in [t0, t1].
+  ImuMean mean(TimeNs t0, TimeNs t1) const;
+  /// The sample in force at t (the last one at or before it, or the first); empty buffer: zeros.
+  BodyImu at(TimeNs t) const;
+
+  /// Moves the filter from t0 to t1. `hold_position`: the position stays (standstill).
+  void propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position);
+  /// Process noise of an interval of dt seconds over the layout's blocks.
+  StateCov process_noise(const StateLayout& layout, double dt_s) const;
+
+  const MotionModel& model() const { return *model_; }
+  MotionModel& model() { return *model_; }
+  double gravity_mps2() const { return g_; }
+
+ private:
+  std::unique_ptr<MotionModel> model_;
+  FilterNoiseConfig noise_;
+  StateConfig state_;
+  bool model_integrates_imu_ = false;  // the model itself takes v from the accelerometer (imu-integration)
+  bool imu_velocity_ = false;          // the propagator integrates v for a model that does not
+  double g_ = 9.81;
+  std::vector<BodyImu> imu_;  // sorted by time
+};
+
+}  // namespace mrio

@@ -1,0 +1,20 @@
+#include "estimator/updaters/gravity.hpp"
+
+namespace mrio {
+
+UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
+  if (ctx.imu_mean.n == 0) return UpdaterResult{name()};
+  const double g = ctx.gravity_mps2;
+  // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
+  // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.
+  const Eigen::Vector3d w_true = ctx.imu_mean.gyro - ukf.state().b_g;
+  const auto h = [&](const NavState& x) -> Eigen::VectorXd {
+    const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
+    return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + w_true.cross(v_body) + x.b_a);
+  };
+  const double s2 = config_.sigma_mps2 * config_.sigma_mps2;
+  return result_of(name(), ukf.update_vector(h, Eigen::VectorXd(ctx.imu_mean.accel),
+                                             Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()), config_.gate_chi2));
+}
+
+}  // namespace mrio

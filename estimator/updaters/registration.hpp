@@ -1,0 +1,55 @@
+#pragma once
+/// Registration: the scan's points (the associated ones, or all of them) matched against the local map by
+/// NDT or ICP from the predicted pose, taken as a pose measurement. The updater owns the association of
+/// consecutive scans (Hungarian, gated by the policy on the predicted motion), the matcher and the map's
+/// upkeep. With the extrinsic block on, the matcher measures T_world_radar through the extrinsic the points
+/// were moved with, so the measurement is h(x) = T_world_body T_body_radar T_body_radar_used^-1.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "estimator/association.hpp"
+#include "estimator/scan_matcher.hpp"
+#include "estimator/updaters/updater.hpp"
+
+namespace mrio {
+
+struct RegistrationConfig {
+  bool enabled = true;          ///< false: no radar registration (the IMU-only ablation)
+  bool use_association = true;  ///< false: match all points (the no-association ablation)
+  bool map_all_points = true;   ///< map every valid point (true) or only the associated ones
+  double position_floor_m = 0.01;    ///< floor of the matcher's position sigma [m]
+  double vertical_floor_m = 0.01;    ///< floor of its world-vertical position sigma [m]
+  double rotation_floor_rad = 0.005;  ///< floor of its rotation sigma [rad]
+  double gate_chi2 = 22.46;           ///< chi^2, 6 dof, 99.9%
+};
+
+class RegistrationUpdater : public Updater {
+ public:
+  RegistrationUpdater(const RegistrationConfig& config, const AssociationConfig& association,
+                      const MatcherConfig& matcher);
+  ~RegistrationUpdater() override;
+  std::string_view name() const override { return "registration"; }
+  UpdaterResult update(Ukf& ukf, const ScanContext& ctx) override;
+  /// After every scan's updates (the first scan's too): the map's keyframe upkeep at the final pose, and the
+  /// scan kept for the next association. `updated`: update() ran on this scan.
+  void finish_scan(const RadarScan& scan, const Eigen::Isometry3d& T_world_body, const Eigen::Isometry3d& T_body_radar,
+                   bool updated);
+  /// The previous/current index pairs of the last update.
+  const std::vector<AssociationMatch>& matches() const { return matches_; }
+  const ScanMatcher& matcher() const { return *matcher_; }
+  int keyframes() const { return keyframes_; }
+
+ private:
+  RegistrationConfig config_;
+  AssociationConfig association_;
+  MatcherConfig matcher_config_;
+  std::unique_ptr<ScanMatcher> matcher_;
+  std::optional<RadarScan> previous_;
+  std::vector<AssociationMatch> matches_;
+  std::vector<Eigen::Vector3d> used_body_;  // the points the last update matched, body frame
+  int keyframes_ = 0;
+};
+
+}  // namespace mrio

@@ -1,0 +1,50 @@
+#include "estimator/updaters/standstill.hpp"
+
+#include <cmath>
+
+namespace mrio {
+
+bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
+  int n = 0, still = 0;
+  for (const auto& d : scan.detections) {
+    if (d.snr_db < c.min_snr_db) continue;
+    ++n;
+    if (std::abs(d.doppler_mps) <= c.max_doppler_mps) ++still;
+  }
+  return n >= c.min_points && still >= c.min_fraction * n;
+}
+
+bool StandstillUpdater::detect(const RadarScan& scan, const ImuMean& imu, const NavState& x, double g) const {
+  if (!config_.enabled || imu.n == 0) return false;
+  const Eigen::Vector3d a_world = x.q_world_body * (imu.accel - x.b_a) - Eigen::Vector3d(0.0, 0.0, g);
+  const double yaw_rate = (x.q_world_body * (imu.gyro - x.b_g)).z();
+  return a_world.head<2>().norm() <= config_.max_horizontal_accel_mps2 &&
+         std::abs(yaw_rate) <= config_.max_yaw_rate_radps && shows_standstill(scan, config_);
+}
+
+UpdaterResult StandstillUpdater::update(Ukf& ukf, const ScanContext& ctx) {
+  if (!ctx.standstill) return UpdaterResult{name()};
+  const StandstillConfig& c = config_;
+  const auto hv = [](const NavState& x) -> Eigen::VectorXd { return x.v_world; };
+  const double sv2 = c.velocity_sigma_mps * c.velocity_sigma_mps;
+  UpdaterResult r = result_of(name(), ukf.update_vector(hv, Eigen::VectorXd(Eigen::Vector3d::Zero()),
+                                                        Eigen::MatrixXd(sv2 * Eigen::Matrix3d::Identity()),
+                                                        c.gate_chi2));
+  if (!r.accepted || ctx.imu_mean.duration_s <= 0.0) return r;
+  // At standstill the mean rate about world-vertical is the bias seen through the attitude.
+  const Eigen::Vector3d mean_gyro = ctx.imu_mean.gyro;
+  const auto hw = [&](const NavState& x) -> Eigen::VectorXd {
+    return Eigen::VectorXd::Constant(1, (x.q_world_body * (mean_gyro - x.b_g)).z());
+  };
+  const double sg = gyro_noise_density_;
+  const double sw2 = sg * sg / ctx.imu_mean.duration_s + c.yaw_rate_sigma_radps * c.yaw_rate_sigma_radps;
+  const UpdateResult w =
+      ukf.update_vector(hw, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, sw2), c.gate_chi2);
+  if (std::isfinite(w.mahalanobis2)) {
+    r.nis += w.mahalanobis2;
+    r.dof += w.dof;
+  }
+  return r;
+}
+
+}  // namespace mrio

@@ -1,0 +1,50 @@
+#pragma once
+/// Standstill: when (nearly) every point of a scan has zero Doppler and the IMU agrees (no horizontal
+/// acceleration, no yaw rate), the position holds through the prediction, and the filter takes a
+/// zero-velocity update (body velocity 0) and a zero-yaw-rate update (the gyro's mean rate about
+/// world-vertical is its bias). They hold the pose while registration against a young map would wander,
+/// and the last observes the yaw-rate bias, which nothing else does.
+
+#include "estimator/updaters/updater.hpp"
+
+namespace mrio {
+
+struct StandstillConfig {
+  bool enabled = true;
+  double max_doppler_mps = 0.05;  ///< |Doppler| of a point at standstill (TI reports whole bins: 0 exactly) [m/s]
+  double min_fraction = 0.9;      ///< of the points with SNR >= min_snr_db (CFAR false alarms are the rest)
+  int min_points = 8;             ///< fewer points: no decision
+  double min_snr_db = 10.0;       ///< [dB]
+  /// the accelerometer's mean horizontal acceleration (gravity removed) stays under this [m/s^2]
+  double max_horizontal_accel_mps2 = 0.2;
+  double max_yaw_rate_radps = 0.02;     ///< and its yaw rate (bias removed) this [rad/s]
+  double velocity_sigma_mps = 0.03;     ///< standing still to within this (vibration; speeds under a bin) [m/s]
+  double yaw_rate_sigma_radps = 0.002;  ///< true yaw rate at standstill, on top of the gyro's white noise [rad/s]
+  double gate_chi2 = 11.34;             ///< chi^2, 3 dof, 99%: a scan whose Doppler hides slow motion is refused
+};
+
+/// True when at least min_points points of the scan pass min_snr_db and min_fraction of them show no Doppler.
+bool shows_standstill(const RadarScan& scan, const StandstillConfig& config);
+
+class StandstillUpdater : public Updater {
+ public:
+  /// `gyro_noise_density` [rad/s/sqrt(Hz)]: the white noise of the interval's mean rate.
+  StandstillUpdater(const StandstillConfig& config, double gyro_noise_density)
+      : config_(config), gyro_noise_density_(gyro_noise_density) {}
+  std::string_view name() const override { return "standstill"; }
+  /// Whether the scan and the IMU over its interval (with the filter's mean state) show standstill. A start
+  /// from rest shows no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped .cfg,
+  /// 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree; turning in place shows no Doppler
+  /// either (the radar's lever arm is short), so the gyro must agree too.
+  bool detect(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const;
+  /// On a standstill scan (ctx.standstill): zero velocity, then the yaw rate as the gyro's bias. The result
+  /// is the zero-velocity update's acceptance, with the two innovations' NIS summed (3 + 1 dof: the joint
+  /// NIS of independent measurements taken in sequence).
+  UpdaterResult update(Ukf& ukf, const ScanContext& ctx) override;
+
+ private:
+  StandstillConfig config_;
+  double gyro_noise_density_;
+};
+
+}  // namespace mrio

@@ -1,0 +1,412 @@
+// Each updater alone: a known state and a measurement built from a known truth. The update moves the
+// estimate to the truth, the gate refuses an outlier, and over seeded Monte Carlo (truth drawn from the
+// filter's own covariance, measurement noise from the updater's own model) the NIS mean lies inside its
+// chi-square interval.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "estimator/geometry.hpp"
+#include "estimator/health.hpp"
+#include "estimator/updaters/doppler_velocity.hpp"
+#include "estimator/updaters/gravity.hpp"
+#include "estimator/updaters/learned_velocity.hpp"
+#include "estimator/updaters/registration.hpp"
+#include "estimator/updaters/standstill.hpp"
+
+namespace mrio {
+namespace {
+
+const StateLayout kFull(true, true, true);  // every block, so that each model's dependence on it is exercised
+
+NavState nominal() {
+  NavState x;
+  x.p_world = {1.0, -2.0, 0.3};
+  x.q_world_body = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0.02, -0.03, 0.8)));
+  x.v_world = {0.5, 0.2, 0.0};
+  x.b_g = {0.002, -0.001, 0.003};
+  x.b_a = {0.02, -0.01, 0.03};
+  x.time_offset_s = 0.0;
+  x.q_body_radar = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0.0, 0.1, -0.5)));
+  x.p_body_radar = {0.1, -0.05, 0.08};
+  return x;
+}
+
+StateCov prior(const StateLayout& L) {
+  StateVec s = StateVec::Zero(L.dim());
+  const auto set = [&](StateBlock b, double v) {
+    if (L.has(b)) s.segment(L.offset(b), block_size(b)).setConstant(v);
+  };
+  set(StateBlock::kPosition, 0.05);
+  set(StateBlock::kAttitude, 0.01);
+  set(StateBlock::kVelocity, 0.05);
+  set(StateBlock::kGyroBias, 0.002);
+  set(StateBlock::kAccelBias, 0.02);
+  set(StateBlock::kTimeOffset, 0.005);
+  set(StateBlock::kExtrinsicRotation, 0.01);
+  set(StateBlock::kExtrinsicTranslation, 0.01);
+  return s.cwiseAbs2().asDiagonal();
+}
+
+// A truth drawn from N(estimate, P) on the manifold.
+NavState draw(const NavState& est, const StateCov& P, const StateLayout& L, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  StateVec z(L.dim());
+  for (int i = 0; i < L.dim(); ++i) z[i] = n(rng);
+  const StateCov C = P.llt().matrixL();
+  return boxplus(est, StateVec(C * z), L);
+}
+
+Eigen::Vector3d noise3(std::mt19937& rng, double sigma) {
+  std::normal_distribution<double> n(0.0, sigma);
+  return {n(rng), n(rng), n(rng)};
+}
+
+ScanContext context(const RadarScan* scan = nullptr) {
+  ScanContext c;
+  c.scan = scan;
+  c.t0 = 0;
+  c.t1 = 50'000'000;
+  c.imu_mean.n = 10;
+  c.imu_mean.duration_s = 0.05;
+  return c;
+}
+
+// Mean NIS of `trials` updates is inside the 99% interval of a consistent filter.
+void expect_consistent(const std::vector<UpdaterResult>& results) {
+  double nis = 0.0, dof = 0.0;
+  int n = 0;
+  for (const auto& r : results) {
+    ASSERT_TRUE(std::isfinite(r.nis));
+    nis += r.nis;
+    dof += r.dof;
+    ++n;
+  }
+  const double lo = chi2_quantile(0.005, dof) / n, hi = chi2_quantile(0.995, dof) / n;
+  EXPECT_GT(nis / n, lo) << "mean NIS " << nis / n << " dof " << dof / n;
+  EXPECT_LT(nis / n, hi) << "mean NIS " << nis / n << " dof " << dof / n;
+}
+
+TEST(Chi2, QuantilesMatchTables) {
+  // Standard table values.
+  EXPECT_NEAR(chi2_quantile(0.95, 1), 3.841, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.99, 3), 11.345, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.999, 6), 22.458, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.025, 2), 0.0506, 1e-4);
+  EXPECT_NEAR(chi2_quantile(0.5, 100), 99.334, 1e-3);
+  EXPECT_NEAR(chi2_cdf(chi2_quantile(0.3, 7.5), 7.5), 0.3, 1e-10);
+}
+
+// Gravity: specific force R^T g + omega x v_body + b_a.
+UpdaterResult gravity_trial(const NavState& truth, const NavState& est, const StateCov& P, std::mt19937& rng,
+                            GravityUpdateConfig cfg, Ukf* out = nullptr) {
+  Ukf ukf(UkfConfig{}, kFull);
+  ukf.reset(est, P);
+  ScanContext c = context();
+  c.imu_mean.gyro = truth.b_g;  // not turning
+  c.imu_mean.accel = truth.q_world_body.conjugate() * Eigen::Vector3d(0, 0, 9.81) + truth.b_a + noise3(rng, cfg.sigma_mps2);
+  GravityUpdater g(cfg);
+  const UpdaterResult r = g.update(ukf, c);
+  if (out) *out = ukf;
+  return r;
+}
+
+TEST(GravityUpdater, LevelsTheAttitudeAndRefusesAnOutlier) {
+  std::mt19937 rng(3);
+  NavState truth = nominal(), est = truth;
+  est.q_world_body = truth.q_world_body * Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0.03, -0.02, 0.0)));
+  StateCov P = prior(kFull);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 0.03 * 0.03;
+  GravityUpdateConfig cfg;
+  cfg.sigma_mps2 = 0.01;
+  Ukf ukf(UkfConfig{}, kFull);
+  const UpdaterResult r = gravity_trial(truth, est, P, rng, cfg, &ukf);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.dof, 3);
+  const Eigen::Vector3d up_t = truth.q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_b = est.q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_a = ukf.state().q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, up_a.dot(up_t))), 0.2 * std::acos(std::min(1.0, up_b.dot(up_t))));
+  // A 2 g jolt is no gravity reading.
+  NavState jolt = truth;
+  jolt.b_a += Eigen::Vector3d(19.6, 0.0, 0.0);
+  const UpdaterResult o = gravity_trial(jolt, est, P, rng, cfg);
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(o.reason, "gated");
+}
+
+TEST(GravityUpdater, NisIsChiSquareOverMonteCarlo) {
+  std::mt19937 rng(11);
+  const NavState est = nominal();
+  const StateCov P = prior(kFull);
+  std::vector<UpdaterResult> rs;
+  for (int i = 0; i < 400; ++i) rs.push_back(gravity_trial(draw(est, P, kFull, rng), est, P, rng, {}));
+  expect_consistent(rs);
+}
+
+// A motion model that only reports a velocity observation.
+class FixedObservation : public MotionModel {
+ public:
+  std::string name() const override { return "fixed"; }
+  NavState propagate(const NavState& x, const std::vector<BodyImu>&, TimeNs, TimeNs) const override { return x; }
+  std::optional<BodyVelocityObservation> velocity_observation() const override { return obs; }
+  BodyVelocityObservation obs;
+};
+
+TEST(LearnedVelocityUpdater, PullsTheObservedAxesOnlyAndIsConsistent) {
+  std::mt19937 rng(5);
+  const NavState est = nominal();
+  const StateCov P = prior(kFull);
+  LearnedVelocityConfig cfg;
+  FixedObservation model;
+  model.obs.axes = {false, true, true};
+  LearnedVelocityUpdater u(cfg, model);
+  std::vector<UpdaterResult> rs;
+  for (int i = 0; i < 400; ++i) {
+    const NavState truth = draw(est, P, kFull, rng);
+    model.obs.v_body = truth.q_world_body.conjugate() * truth.v_world + noise3(rng, cfg.sigma_mps);
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(est, P);
+    rs.push_back(u.update(ukf, context()));
+    EXPECT_EQ(rs.back().dof, 2);
+    if (i == 0) {
+      // The observed body axes move to the truth; the forward one barely does.
+      const Eigen::Vector3d vb_t = truth.q_world_body.conjugate() * truth.v_world;
+      const Eigen::Vector3d vb_0 = est.q_world_body.conjugate() * est.v_world;
+      const Eigen::Vector3d vb_1 = ukf.state().q_world_body.conjugate() * ukf.state().v_world;
+      EXPECT_LT(std::abs(vb_1.y() - vb_t.y()), std::abs(vb_0.y() - vb_t.y()) * 0.6 + 0.02);
+      EXPECT_LT(std::abs(vb_1.x() - vb_0.x()), 0.01);
+    }
+  }
+  expect_consistent(rs);
+}
+
+TEST(StandstillUpdater, StopsTheVelocityAndIsConsistent) {
+  std::mt19937 rng(7);
+  StandstillConfig cfg;
+  StandstillUpdater u(cfg, 1e-4);
+  StateCov P = prior(kFull);
+  std::vector<UpdaterResult> rs;
+  for (int i = 0; i < 400; ++i) {
+    // The truth stands (up to the updater's velocity and yaw-rate sigmas); the estimate is off by P.
+    NavState truth = nominal();
+    truth.v_world = noise3(rng, cfg.velocity_sigma_mps);
+    const NavState est = draw(truth, P, kFull, rng);
+    ScanContext c = context();
+    c.standstill = true;
+    c.imu_mean.duration_s = 10.0;  // the gyro's white noise averages out; the yaw-rate sigma dominates
+    std::normal_distribution<double> yaw(0.0, cfg.yaw_rate_sigma_radps);
+    c.imu_mean.gyro = truth.q_world_body.conjugate() * Eigen::Vector3d(0, 0, yaw(rng)) + truth.b_g;
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(est, P);
+    const UpdaterResult r = u.update(ukf, c);
+    ASSERT_TRUE(r.attempted);
+    if (!r.accepted) continue;  // the 99% gate refuses about 1 in 100; their NIS has no yaw-rate part
+    rs.push_back(r);
+    EXPECT_EQ(r.dof, 4);
+    EXPECT_LT(ukf.state().v_world.norm(), est.v_world.norm() + 1e-12);
+  }
+  EXPECT_GT(rs.size(), 380u);
+  expect_consistent(rs);
+  // Not a standstill scan: nothing attempted.
+  Ukf ukf(UkfConfig{}, kFull);
+  ukf.reset(nominal(), P);
+  EXPECT_FALSE(u.update(ukf, context()).attempted);
+  // Walking at 0.5 m/s with a tight prior is refused.
+  NavState moving = nominal();
+  moving.v_world = {0.5, 0.0, 0.0};
+  StateCov tight = P;
+  tight.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * 1e-4;
+  ukf.reset(moving, tight);
+  ScanContext c = context();
+  c.standstill = true;
+  EXPECT_EQ(u.update(ukf, c).reason, "gated");
+}
+
+// Static points all around the radar whose radial velocities follow its velocity (radar frame).
+RadarScan doppler_scan(const Eigen::Vector3d& v_radar, double sigma, std::mt19937& rng) {
+  RadarScan s;
+  s.frame = 9;
+  std::uniform_real_distribution<double> az(-1.0, 1.0), el(-0.4, 0.4);
+  std::normal_distribution<double> n(0.0, sigma);
+  for (int i = 0; i < 60; ++i) {
+    const double a = az(rng), e = el(rng);
+    const Eigen::Vector3d u(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    RadarDetection d;
+    d.p_radar = 4.0 * u;
+    d.doppler_mps = -u.dot(v_radar) + n(rng);
+    d.snr_db = 20.0;
+    s.detections.push_back(d);
+  }
+  return s;
+}
+
+Eigen::Vector3d radar_velocity(const NavState& x, const Eigen::Vector3d& gyro) {
+  const Eigen::Vector3d w = gyro - x.b_g;
+  return x.q_body_radar.conjugate() * (x.q_world_body.conjugate() * x.v_world + w.cross(x.p_body_radar));
+}
+
+TEST(DopplerVelocityUpdater, MeasuresTheRadarVelocityThroughTheExtrinsicAndIsConsistent) {
+  std::mt19937 rng(13);
+  DopplerUpdateConfig cfg;
+  cfg.enabled = true;
+  cfg.covariance_scale = 1.0;  // the scan's noise is white and its geometry known: the LS covariance is honest
+  cfg.vertical_scale = 1.0;
+  cfg.ego.sigma_floor_mps = 0.01;
+  cfg.ego.inlier_threshold_mps = 0.1;
+  DopplerVelocityUpdater u(cfg);
+  const NavState est = nominal();
+  StateCov P = prior(kFull);
+  std::vector<UpdaterResult> rs;
+  const Eigen::Vector3d gyro(0.05, -0.02, 0.4);
+  for (int i = 0; i < 300; ++i) {
+    const NavState truth = draw(est, P, kFull, rng);
+    // The time offset block: the scan was taken at truth's offset, the propagation used est's (0).
+    ScanContext c = context();
+    c.imu_now.gyro = gyro;
+    c.imu_now.accel = truth.q_world_body.conjugate() * Eigen::Vector3d(0, 0, 9.81) + truth.b_a;  // no acceleration
+    const NavState at_scan = at_scan_time(truth, c);
+    const RadarScan scan = doppler_scan(radar_velocity(at_scan, gyro), 0.03, rng);
+    c.scan = &scan;
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(est, P);
+    rs.push_back(u.update(ukf, c));
+    ASSERT_TRUE(rs.back().attempted);
+    EXPECT_EQ(rs.back().dof, 3);
+  }
+  expect_consistent(rs);
+  // A scan of a radar moving 1 m/s sideways against a filter sure of 0.5 m/s forward is refused.
+  StateCov tight = P * 1e-4;
+  Ukf ukf(UkfConfig{}, kFull);
+  ukf.reset(est, tight);
+  const RadarScan wrong = doppler_scan(Eigen::Vector3d(0.0, 1.0, 0.0), 0.03, rng);
+  ScanContext c = context(&wrong);
+  c.imu_now.gyro = gyro;
+  EXPECT_EQ(u.update(ukf, c).reason, "gated");
+  // Too few points: no estimate.
+  RadarScan few = wrong;
+  few.detections.resize(3);
+  c.scan = &few;
+  EXPECT_EQ(u.update(ukf, c).reason, "no estimate");
+}
+
+// Points on the walls, floor and posts of a 10 x 8 m room, body frame at the origin.
+std::vector<Eigen::Vector3d> room(std::mt19937& rng) {
+  std::uniform_real_distribution<double> x(-5.0, 5.0), y(-4.0, 4.0), z(-0.5, 2.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 150; ++i) {
+    pts.push_back({x(rng), -4.0, z(rng)});
+    pts.push_back({x(rng), 4.0, z(rng)});
+    pts.push_back({5.0, y(rng), z(rng)});
+    pts.push_back({-5.0, y(rng), z(rng)});
+  }
+  for (double px : {-2.0, 1.5, 3.0})
+    for (double py : {-2.0, 2.5})
+      for (int i = 0; i < 15; ++i) pts.push_back({px, py, z(rng)});
+  return pts;
+}
+
+RadarScan scan_of(const std::vector<Eigen::Vector3d>& world, const Eigen::Isometry3d& T_world_radar) {
+  RadarScan s;
+  const Eigen::Isometry3d T_rw = T_world_radar.inverse();
+  for (const auto& p : world) {
+    RadarDetection d;
+    d.p_radar = T_rw * p;
+    d.snr_db = 20.0;
+    s.detections.push_back(d);
+  }
+  return s;
+}
+
+TEST(RegistrationUpdater, RecoversThePoseAgainstTheMapAndRefusesAnOutlier) {
+  std::mt19937 rng(17);
+  const std::vector<Eigen::Vector3d> world = room(rng);
+  RegistrationConfig rc;
+  rc.use_association = false;
+  MatcherConfig mc;
+  mc.keyframe_interval_s = 0.0;
+  RegistrationUpdater u(rc, AssociationConfig{}, mc);
+  const StateLayout L;  // the paper's state
+  NavState truth;
+  const Eigen::Isometry3d T_br = truth.T_body_radar();
+  // The first scan seeds the map at the true pose.
+  u.finish_scan(scan_of(world, truth.T_world_body() * T_br), truth.T_world_body(), T_br, false);
+  // The platform moves; the prediction is 12 cm and 2 deg off, with a prior that covers it.
+  truth.p_world = {0.4, 0.1, 0.0};
+  truth.q_world_body = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0, 0, 0.1)));
+  NavState est = truth;
+  est.p_world += Eigen::Vector3d(0.1, -0.06, 0.02);
+  est.q_world_body = truth.q_world_body * Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0, 0, deg_to_rad(2.0))));
+  StateCov P = prior(L);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 0.04 * 0.04;
+  const RadarScan scan = scan_of(world, truth.T_world_body() * T_br);
+  ScanContext c = context(&scan);
+  c.T_world_body_prev = Eigen::Isometry3d::Identity();
+  c.T_body_radar = T_br;
+  Ukf ukf(UkfConfig{}, L);
+  ukf.reset(est, P);
+  const UpdaterResult r = u.update(ukf, c);
+  ASSERT_TRUE(r.accepted) << r.reason << " NIS " << r.nis;
+  EXPECT_EQ(r.dof, 6);
+  EXPECT_LT((ukf.state().p_world - truth.p_world).norm(), 0.03);
+  EXPECT_LT(rotation_angle(ukf.state().q_world_body.toRotationMatrix().transpose() *
+                           truth.q_world_body.toRotationMatrix()),
+            deg_to_rad(0.5));
+  // The same scan against a filter that is sure of a pose 40 cm away: the match is refused by the gate.
+  NavState sure = truth;
+  sure.p_world += Eigen::Vector3d(0.4, 0.0, 0.0);
+  ukf.reset(sure, prior(L) * 1e-4);
+  const UpdaterResult o = u.update(ukf, c);
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(o.reason, "gated");
+  // Too few points.
+  RadarScan few = scan;
+  few.detections.resize(2);
+  c.scan = &few;
+  EXPECT_EQ(u.update(ukf, c).reason, "too few points");
+}
+
+TEST(HealthMonitor, FlagsAnInconsistentNoiseModelAndABlowUp) {
+  // GIVEN gravity readings whose noise is 3x what the updater assumes
+  std::mt19937 rng(19);
+  const NavState est = nominal();
+  const StateCov P = prior(kFull);
+  HealthMonitor honest, optimistic;
+  GravityUpdateConfig cfg;
+  GravityUpdateConfig wrong = cfg;
+  wrong.sigma_mps2 = cfg.sigma_mps2 / 3.0;
+  for (int i = 0; i < 300; ++i) {
+    const NavState truth = draw(est, P, kFull, rng);
+    std::mt19937 r1(static_cast<unsigned>(100 + i)), r2(static_cast<unsigned>(100 + i));
+    honest.add(gravity_trial(truth, est, P, r1, cfg));
+    // the data's noise is cfg's, the model's is wrong's
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(est, P);
+    ScanContext c = context();
+    c.imu_mean.gyro = truth.b_g;
+    c.imu_mean.accel =
+        truth.q_world_body.conjugate() * Eigen::Vector3d(0, 0, 9.81) + truth.b_a + noise3(r2, cfg.sigma_mps2);
+    optimistic.add(GravityUpdater(wrong).update(ukf, c));
+  }
+  // THEN only the mis-modelled one is flagged, and it says which updater
+  EXPECT_FALSE(honest.report().nis_flag);
+  const HealthReport bad = optimistic.report();
+  EXPECT_TRUE(bad.nis_flag);
+  ASSERT_EQ(bad.warnings.size(), 1u);
+  EXPECT_NE(bad.warnings[0].find("gravity"), std::string::npos);
+  // A filter whose position sigma passes the limit is diverged, at that scan.
+  HealthMonitor m(HealthConfig{});
+  Ukf ukf(UkfConfig{}, kFull);
+  ukf.reset(est, P);
+  m.check(ukf, 1'000'000'000);
+  EXPECT_FALSE(m.report().diverged);
+  StateCov big = P;
+  big(0, 0) = 400.0;
+  ukf.reset(est, big);
+  m.check(ukf, 2'000'000'000);
+  EXPECT_TRUE(m.report().diverged);
+  EXPECT_EQ(m.report().diverged_at, 2'000'000'000);
+}
+
+}  // namespace
+}  // namespace mrio
