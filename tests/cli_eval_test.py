@@ -113,9 +113,28 @@ for v in ("milli-rio", "icp", "cv", "imu-only", "no-association"):
     check(os.path.exists(os.path.join(run_dir, v, "estimate.tum")), "run writes %s/estimate.tum" % v)
     r = m["variants"].get(v, {})
     check(all(k in r for k in ("ate_trans_m", "ate_rot_deg", "drift_pct", "association", "latency_ms")), "metrics of " + v)
+    h = r.get("health", {}).get("updaters", {})
+    want = {"gravity", "learned_velocity"} | ({"registration", "standstill"} if v != "imu-only" else set())
+    check(want <= set(h), "health of %s names its updaters (%s)" % (v, sorted(h)))
+    check(all(u["accepted"] <= u["attempted"] for u in h.values()), "health counts of " + v)
+check(m["variants"].get("imu-only", {}).get("association", 0) is None, "imu-only reports no association")
+check("registration" not in m["variants"].get("imu-only", {}).get("health", {}).get("updaters", {}),
+      "imu-only runs no registration")
 check(os.path.exists(os.path.join(run_dir, "groundtruth.tum")), "run writes groundtruth.tum")
-rc, out, err = run("run", out_dir, "--out", run_dir, "--variant", "lstm-magic")
-check(rc == 1 and "unknown variant 'lstm-magic'" in err, "an unknown variant is a clear error")
+check("Filter health" in open(os.path.join(run_dir, "report.md")).read(), "report.md has the health table")
+# An inconsistent measurement noise (the gravity update told its readings are 100x better than they are)
+# is flagged in metrics.json and warned about on stderr.
+tight = write("tight.yaml", "pipeline: {gravity_sigma_mps2: 0.003, gravity_gate_chi2: 1.0e9}\n")
+rc, out, err = run("run", out_dir, "--out", os.path.join(WORK, "tight"), "--variant", "milli-rio", "--config", tight,
+                   "--no-figures")
+mt = json.load(open(os.path.join(WORK, "tight", "metrics.json"))) if rc == 0 else {"variants": {}}
+ht = mt["variants"].get("milli-rio", {}).get("health", {})
+check(rc == 0 and ht.get("nis_flag") and ht["updaters"]["gravity"]["nis"]["inconsistent"],
+      "an inconsistent gravity noise raises the NIS flag (%s)" % ht.get("warnings"))
+check("warning: milli-rio: gravity: NIS mean" in err, "and a warning on stderr (%s)" % err.strip()[:300])
+rc, out, err = run("run", out_dir, "--out", os.path.join(WORK, "bogus"), "--variant", "cv", "--variant", "lstm-magic")
+check(rc == 1 and "unknown variant 'lstm-magic'" in err and not os.path.exists(os.path.join(WORK, "bogus", "cv")),
+      "an unknown variant is a clear error, before any variant runs")
 
 # mrio import-tlv on the real TI recording (beside the repository, in shared/).
 dat = os.path.join(SRC, "..", "shared", "data", "real", "xwr68xx_oob_sdk3.3.dat")

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
+#include "estimator/config_schema.hpp"
 #include "estimator/error.hpp"
 #include "estimator/pipeline.hpp"
 #include "estimator/runner.hpp"
+#include "estimator/text_io.hpp"
 #include "sim/scenario.hpp"
 
 namespace mrio {
@@ -133,6 +136,51 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
     EXPECT_NE(m.find("bad.yaml:6: 'standstill.velocity_sigma_mps': must be > 0"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:7: 'pipeline.learned_velocity_sigma_mps': must be > 0"), std::string::npos) << m;
   }
+}
+
+TEST(ConfigSchema, EveryKeyIsWrittenReadBackAndDocumented) {
+  // Every key of the schema appears once in the written YAML, and reading a changed value back changes
+  // exactly that key: the table, not a hand-written list, drives the reader and the writer.
+  const PipelineConfig d;
+  const std::string yaml = pipeline_config_yaml(d);
+  std::set<std::string> paths;
+  for (const ConfigKey& k : pipeline_config_schema()) {
+    EXPECT_TRUE(paths.insert(k.path()).second) << "spelled twice: " << k.path();
+    EXPECT_FALSE(k.doc.empty() && k.unit.empty() && k.type == ConfigType::kDouble && k.key.find("initial") == std::string::npos)
+        << k.path() << " has neither a unit nor a doc";
+    std::string value;
+    switch (k.type) {
+      case ConfigType::kBool: value = k.get(d) == "true" ? "false" : "true"; break;
+      case ConfigType::kInt: value = std::to_string(std::stoi(k.get(d)) + 1); break;
+      case ConfigType::kDouble: value = std::isfinite(k.max) ? "0.5" : "3.25"; break;
+      case ConfigType::kString: value = "other.mrio"; break;
+      case ConfigType::kChoice: value = k.choices.back() == k.get(d) ? k.choices.front() : k.choices.back(); break;
+    }
+    if (k.type == ConfigType::kDouble && k.min > 3.25) value = "1e6";
+    const PipelineConfig c = read_pipeline_config_text(k.section + ":\n  " + k.key + ": " + value + "\n", "t.yaml", d);
+    EXPECT_EQ(k.get(c), k.type == ConfigType::kDouble ? format_double(std::stod(value)) : value) << k.path();
+    int changed = 0;
+    for (const ConfigKey& o : pipeline_config_schema()) changed += o.get(c) != o.get(d) ? 1 : 0;
+    EXPECT_EQ(changed, 1) << k.path();
+  }
+  // The reference page is the schema's: regenerate it with `mrio config --markdown > docs/pipeline-config.md`.
+  std::ifstream f(std::string(MRIO_SOURCE_DIR) + "/docs/pipeline-config.md");
+  const std::string doc{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(doc, pipeline_config_markdown()) << "docs/pipeline-config.md is stale";
+}
+
+TEST(Pipeline, DatasetNoiseIsADefaultThatTheUsersConfigOverrides) {
+  // The dataset's IMU noise comes first, the user's config on top (a sweep over noise keys must change them).
+  Dataset ds;
+  ds.info.imu.gyroscope_noise_density = 2e-4;
+  ds.info.imu.accelerometer_random_walk = 3e-3;
+  const PipelineConfig from_dataset = dataset_config(ds);
+  EXPECT_DOUBLE_EQ(from_dataset.noise.gyro_noise_density, 2e-4);
+  EXPECT_DOUBLE_EQ(from_dataset.state.accel_bias_random_walk, 3e-3);
+  const PipelineConfig user =
+      variant_config("milli-rio", read_pipeline_config_text("noise: {gyro_noise_density: 0.001}\n", "u.yaml", from_dataset));
+  EXPECT_DOUBLE_EQ(user.noise.gyro_noise_density, 0.001);
+  EXPECT_DOUBLE_EQ(user.state.accel_bias_random_walk, 3e-3);
 }
 
 TEST(Pipeline, UnknownVariantIsAClearError) {

@@ -4,7 +4,9 @@
 #include <random>
 
 #include "estimator/geometry.hpp"
+#include "estimator/health.hpp"
 #include "estimator/motion_model.hpp"
+#include "estimator/propagator.hpp"
 #include "estimator/ukf.hpp"
 
 namespace mrio {
@@ -160,6 +162,104 @@ TEST(Ukf, NeesStaysWithinItsChiSquareBoundsOverMonteCarloRuns) {
     EXPECT_GT(mean, 10.0) << "step " << checkpoints[i];
     EXPECT_LT(mean, 14.1) << "step " << checkpoints[i];
   }
+}
+
+// The full filter with the accelerometer bias: the propagator's strapdown (IMU integration, bias-corrected
+// gyro and accelerometer) between 20 Hz pose fixes, on a truth integrated from the same noise model the
+// filter assumes (white gyro and accelerometer noise at the densities, constant biases). Returns the NEES
+// of position and of attitude at the checkpoints.
+std::vector<std::pair<double, double>> run_strapdown(unsigned seed, const std::vector<int>& checkpoints,
+                                                     NavState* final_truth = nullptr, NavState* final_est = nullptr) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto vec3 = [&](double s) -> Eigen::Vector3d { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  const double g = 9.81, sg = 2e-3, sa = 0.02, sp = 0.02, sr = 0.01;
+  const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
+  FilterNoiseConfig nc;
+  nc.gyro_noise_density = sg;
+  nc.imu_velocity_density = sa;
+  nc.gyro_bias_random_walk = 1e-6;
+  nc.position_density = 1e-4;
+  StateConfig sc;
+  sc.accel_bias = true;
+  sc.accel_bias_random_walk = 1e-6;
+  const StateLayout L = sc.layout();
+  Propagator prop(std::make_unique<ImuIntegrationModel>(g), nc, sc, true, g);
+  Ukf ukf(UkfConfig{}, L);
+  NavState truth;
+  truth.b_g = Eigen::Vector3d(0.004, -0.003, 0.002);
+  truth.b_a = Eigen::Vector3d(0.05, -0.04, 0.03);
+  StateVec sig(L.dim());
+  sig << Eigen::Vector3d::Constant(0.02), Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.05),
+      Eigen::Vector3d::Constant(0.005), Eigen::Vector3d::Constant(0.08);
+  StateVec d0(L.dim());
+  for (int k = 0; k < L.dim(); ++k) d0[k] = sig[k] * n(rng);
+  ukf.reset(boxplus(truth, d0, L), sig.cwiseAbs2().asDiagonal());
+  std::vector<std::pair<double, double>> nees;
+  TimeNs t = 0;
+  for (int k = 1; k <= checkpoints.back(); ++k) {
+    for (; t < k * dt_radar; t += dt_imu) {
+      // A smooth, turning, accelerating motion; each sample holds for its interval, as the filter assumes.
+      const double ts = static_cast<double>(t) * 1e-9, dt = static_cast<double>(dt_imu) * 1e-9;
+      const Eigen::Vector3d w(0.3 * std::sin(0.7 * ts), 0.2 * std::cos(0.5 * ts), 0.4 * std::sin(0.3 * ts));
+      const Eigen::Vector3d a(0.5 * std::cos(0.6 * ts), 0.4 * std::sin(0.9 * ts), 0.2 * std::sin(1.1 * ts));
+      BodyImu s;
+      s.t = t;
+      s.gyro = w + truth.b_g + vec3(sg / std::sqrt(dt));
+      s.accel = truth.q_world_body.conjugate() * (a - Eigen::Vector3d(0, 0, -g)) + truth.b_a + vec3(sa / std::sqrt(dt));
+      prop.insert(s);
+      truth.p_world += truth.v_world * dt + 0.5 * a * dt * dt;
+      truth.v_world += a * dt;
+      truth.q_world_body = (truth.q_world_body * Eigen::Quaterniond(so3_exp(w * dt))).normalized();
+    }
+    prop.propagate(ukf, (k - 1) * dt_radar, k * dt_radar, false);
+    Eigen::Isometry3d z = truth.T_world_body();
+    z.translation() += vec3(sp);
+    z.linear() = z.linear() * so3_exp(vec3(sr));
+    Matrix6d R = Matrix6d::Zero();
+    R.diagonal() << Eigen::Vector3d::Constant(sp * sp), Eigen::Vector3d::Constant(sr * sr);
+    ukf.update_pose([](const NavState& x) { return x.T_world_body(); }, z, R, 1e9);
+    prop.trim_before(k * dt_radar - kNsPerSecond);
+    if (std::find(checkpoints.begin(), checkpoints.end(), k) != checkpoints.end()) {
+      const StateVec e = boxminus(truth, ukf.state(), L);
+      const Eigen::Vector3d ep = e.segment<3>(0), er = e.segment<3>(3);
+      const Eigen::Matrix3d Pp = ukf.covariance().block<3, 3>(0, 0), Pr = ukf.covariance().block<3, 3>(3, 3);
+      nees.emplace_back(ep.dot(Pp.ldlt().solve(ep)), er.dot(Pr.ldlt().solve(er)));
+    }
+  }
+  if (final_truth) *final_truth = truth;
+  if (final_est) *final_est = ukf.state();
+  return nees;
+}
+
+TEST(Ukf, StrapdownWithAccelBiasIsConsistentAndFindsTheBiases) {
+  // GIVEN 40 seeded runs of 15 s
+  const int runs = 40;
+  const std::vector<int> checkpoints = {40, 120, 300};
+  std::vector<double> sp(checkpoints.size(), 0.0), sr(checkpoints.size(), 0.0);
+  double bias_error = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    NavState truth, est;
+    const auto nees = run_strapdown(500 + static_cast<unsigned>(r), checkpoints, &truth, &est);
+    for (std::size_t i = 0; i < nees.size(); ++i) {
+      sp[i] += nees[i].first;
+      sr[i] += nees[i].second;
+    }
+    bias_error += (est.b_a - truth.b_a).norm() / runs;
+  }
+  // THEN the position and attitude NEES means lie inside their 99% chi-square intervals (3 dof each)
+  const double lo = chi2_quantile(0.005, 3.0 * runs) / runs, hi = chi2_quantile(0.995, 3.0 * runs) / runs;
+  for (std::size_t i = 0; i < checkpoints.size(); ++i) {
+    std::printf("step %d: NEES position %.2f, attitude %.2f (interval %.2f-%.2f)\n", checkpoints[i], sp[i] / runs,
+                sr[i] / runs, lo, hi);
+    EXPECT_GT(sp[i] / runs, lo);
+    EXPECT_LT(sp[i] / runs, hi);
+    EXPECT_GT(sr[i] / runs, lo);
+    EXPECT_LT(sr[i] / runs, hi);
+  }
+  // AND the accelerometer bias (0.07 m/s^2, started 0.08 sigma off) is found
+  std::printf("mean accel-bias error %.4f m/s^2\n", bias_error);
+  EXPECT_LT(bias_error, 0.02);
 }
 
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {

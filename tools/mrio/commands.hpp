@@ -23,6 +23,7 @@ Runner register_sweep_plot(CLI::App& app);
 Runner register_plot(CLI::App& app);
 Runner register_calibrate(CLI::App& app);
 Runner register_phase_calibrate(CLI::App& app);
+Runner register_config(CLI::App& app);
 #ifdef MRIO_HAVE_TORCH
 Runner register_train_motion(CLI::App& app);
 #endif

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   runners["plot"] = mrio::cli::register_plot(app);
   runners["calibrate"] = mrio::cli::register_calibrate(app);
   runners["phase-calibrate"] = mrio::cli::register_phase_calibrate(app);
+  runners["config"] = mrio::cli::register_config(app);
 #ifdef MRIO_HAVE_TORCH
   runners["train-motion"] = mrio::cli::register_train_motion(app);
 #endif
