@@ -32,7 +32,11 @@ PlatformCalibration read_platform_calibration(const std::string& path) {
   }
   if (y.ok() && c.radar_rate_hz < 0.0) y.error(root["radar_rate"], "radar_rate", "must be positive [Hz]");
   y.finish();
-  c.T_body_radar.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+  // q_b_r rotates reve's radar axes (x right, y boresight, z up) into the body; our radar frame (x
+  // boresight, y left, z up) enters them as x_rio = -y, y_rio = x, z_rio = z.
+  Eigen::Matrix3d R_rio_radar;
+  R_rio_radar << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  c.T_body_radar.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix() * R_rio_radar;
   c.T_body_radar.translation() = Eigen::Vector3d(tx, ty, tz);
   return c;
 }

@@ -15,8 +15,11 @@ namespace mrio::hw {
 
 /// A platform calibration file in the style of the `reve` radar ego-velocity package: the radar's pose in
 /// the IMU body frame (l_b_r_{x,y,z} [m]; q_b_r_{x,y,z,w} the rotation radar -> body) and, optionally, the
-/// topic names and the nominal radar rate.
+/// topic names and the nominal radar rate. reve and ekf_rio give q_b_r for their own radar axes (x right,
+/// y forward along the boresight, z up), into which they first remap a ti_mmwave_rospkg point (x forward,
+/// y left, z up: our radar frame) as x_rio = -y, y_rio = x, z_rio = z.
 struct PlatformCalibration {
+  /// Our radar frame (x forward) into the body frame: q_b_r composed with that remap.
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();
   std::string imu_topic, radar_topic;  ///< empty when the file names none
   double radar_rate_hz = 0.0;          ///< 0 when not given

@@ -2,6 +2,8 @@
 // file, and the real ti_mmwave_rospkg recording from ../shared/data/real.
 #include <gtest/gtest.h>
 
+#include "estimator/geometry.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -166,9 +168,17 @@ TEST(RosbagImport, ReadsThePlatformCalibration) {
   EXPECT_EQ(c.radar_topic, "/ti_mmwave/radar_scan_pcl");
   EXPECT_EQ(c.radar_rate_hz, 10.0);
   EXPECT_EQ(c.T_body_radar.translation(), Eigen::Vector3d(0.03, 0.03, -0.06));
-  // q_b_r is written x, y, z, w: the rotation maps radar axes into the body frame.
+  // q_b_r is written x, y, z, w and maps reve's radar axes into the body. By the source's own definition
+  // (reve, ekf_rio) a ti_mmwave_rospkg point p enters those axes as (-p.y, p.x, p.z) first.
   const Eigen::Quaterniond q(-0.0746967504749, 0.923218461092, 0.375992995522, -0.0267831268675);
-  EXPECT_LT((c.T_body_radar.linear() - q.normalized().toRotationMatrix()).norm(), 1e-12);
+  const Eigen::Vector3d p(2.0, -0.5, 0.3);  // a point in our radar frame (= ti_mmwave_rospkg's)
+  const Eigen::Vector3d p_body = q.normalized() * Eigen::Vector3d(-p.y(), p.x(), p.z()) + Eigen::Vector3d(0.03, 0.03, -0.06);
+  EXPECT_LT((c.T_body_radar * p - p_body).norm(), 1e-12);
+  // What the recording's README says of the mounting: the boresight about 45 deg right of the IMU's x axis
+  // (the trigger topic is radar_right), the radar upside down.
+  const Eigen::Vector3d boresight = c.T_body_radar.linear() * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(rad_to_deg(std::atan2(boresight.y(), boresight.x())), -45.0, 2.0);
+  EXPECT_LT((c.T_body_radar.linear() * Eigen::Vector3d::UnitZ()).z(), -0.9);
 }
 
 TEST(RosbagImport, CalibrationErrorsNameFileAndKey) {
