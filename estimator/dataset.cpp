@@ -285,7 +285,9 @@ DatasetInfo read_dataset_info(const std::string& path) {
       y.error(prov, "provenance", "expected a mapping of names to text");
     } else {
       for (const auto& kv : prov) {
-        const std::string k = kv.first.as<std::string>();
+        const auto name = y.key_name(kv.first, "provenance");
+        if (!name) continue;
+        const std::string& k = *name;
         if (!kv.second.IsScalar()) {
           y.error(kv.second, "provenance." + k, "expected a scalar value");
         } else {

@@ -82,9 +82,15 @@ struct Reader {
   Eigen::MatrixXd block(const char* name, int rows, int cols) {
     const std::size_t start = at;
     const std::uint32_t n = u32();
-    if (n != static_cast<std::uint32_t>(rows * cols))
+    // In 64 bits: the header's sizes multiply past int's range on a crafted file.
+    const std::uint64_t want = static_cast<std::uint64_t>(rows) * static_cast<std::uint64_t>(cols);
+    if (n != want)
       throw Error(path + ": block '" + name + "' at byte " + std::to_string(start) + " holds " + std::to_string(n) +
                   " values, the header implies " + std::to_string(rows) + " x " + std::to_string(cols));
+    const std::size_t remain = bytes.size() >= at + 4 ? bytes.size() - 4 - at : 0;  // before the checksum
+    if (4 * want > remain)  // no allocation for values the file does not hold
+      throw Error(path + ": block '" + name + "' at byte " + std::to_string(start) + " needs " + std::to_string(4 * want) +
+                  " bytes, " + std::to_string(remain) + " remain (truncated)");
     Eigen::MatrixXd m(rows, cols);
     for (int j = 0; j < cols; ++j)
       for (int i = 0; i < rows; ++i) m(i, j) = f32();
@@ -199,7 +205,8 @@ LstmMotionNet read_lstm_model(const std::string& path) {
   n.window = static_cast<int>(r.u32());
   n.extra_dim = static_cast<int>(r.u32());
   n.output_dim = static_cast<int>(r.u32());
-  if (n.input_dim < 1 || n.hidden < 1 || n.hidden > 4096 || n.window < 1 || n.window > 4096 || n.extra_dim < 0 ||
+  if (n.input_dim < 1 || n.input_dim > 64 || n.hidden < 1 || n.hidden > 4096 || n.window < 1 || n.window > 4096 ||
+      n.extra_dim < 0 ||
       n.extra_dim > 64 || n.output_dim < 3 || n.output_dim > 64)
     throw Error(path + ": implausible sizes in the header");
   n.sample_period_s = r.f32();

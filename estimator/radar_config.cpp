@@ -13,6 +13,11 @@
 namespace mrio {
 
 namespace {
+// The mmWave front end holds 512 chirp configurations (chirpCfg startIdx/endIdx 0..511).
+constexpr int kMaxChirpIndex = 511;
+}  // namespace
+
+namespace {
 
 // Commands of the SDK 3.x out-of-box demo that carry nothing the simulator models; accepted by name.
 const std::set<std::string> kAcceptedCommands = {
@@ -51,6 +56,8 @@ class CfgParser {
     const double v = num(i, what);
     if (v != std::floor(v))
       r_.fail(std::string(args_[0]) + ": " + what + " must be an integer, got " + format_double(v));
+    // Converting a double outside int's range is undefined behaviour: refuse it first.
+    if (std::abs(v) > 2147483647.0) r_.fail(std::string(args_[0]) + ": " + what + " " + format_double(v) + " is out of range");
     return static_cast<int>(v);
   }
   void check_subframe(std::size_t i) {
@@ -114,6 +121,9 @@ class CfgParser {
       ch.profile = integer(3, "profileId");
       ch.tx_mask = static_cast<std::uint32_t>(integer(8, "txEnable"));
       if (ch.end < ch.start || ch.start < 0) r_.fail("chirpCfg: end index before start index");
+      if (ch.end > kMaxChirpIndex)
+        r_.fail("chirpCfg: endIdx " + std::to_string(ch.end) + " beyond the chip's " + std::to_string(kMaxChirpIndex + 1) +
+                " chirp configurations (0.." + std::to_string(kMaxChirpIndex) + ")");
       chirp_lines_.push_back(static_cast<int>(r_.line_number()));
       cfg_.chirps.push_back(ch);
       seen_.insert(c);
@@ -128,6 +138,8 @@ class CfgParser {
       f.trigger = integer(6, "triggerSelect");
       f.delay_ms = num(7, "frameTriggerDelay");
       if (f.chirp_end < f.chirp_start) r_.fail("frameCfg: chirpEndIdx before chirpStartIdx");
+      if (f.chirp_start < 0 || f.chirp_end > kMaxChirpIndex)
+        r_.fail("frameCfg: chirp indices must be in 0.." + std::to_string(kMaxChirpIndex));
       if (f.num_loops < 1 || f.num_loops > 255) r_.fail("frameCfg: numLoops must be in 1..255");
       if (f.periodicity_ms <= 0.0) r_.fail("frameCfg: framePeriodicity must be positive");
       frame_line_ = static_cast<int>(r_.line_number());

@@ -106,12 +106,14 @@ class SceneLoader {
  private:
   void load_materials(const YAML::Node& mats) {
     if (!mats) return;
-    if (!mats.IsMap()) {
-      y_.error(mats, "materials", "expected a mapping of material names to properties");
+    if (!mats.IsMap() || mats.size() == 0) {
+      y_.error(mats, "materials", "expected a non-empty mapping of material names to properties");
       return;
     }
     for (const auto& kv : mats) {
-      const std::string name = kv.first.as<std::string>();
+      const auto key = y_.key_name(kv.first, "materials");
+      if (!key) continue;
+      const std::string& name = *key;
       const std::string path = "materials." + name;
       Material m;
       m.name = name;
@@ -137,9 +139,13 @@ class SceneLoader {
     }
   }
 
+  // The index of the material `n` names; on any error (recorded) 0, which finish() never lets be used.
   int material_ref(const YAML::Node& n, const std::string& path) {
-    const std::string name = y_.get_string(n, "material", path, "", true);
-    if (name.empty()) return 0;
+    if (!n["material"]) {
+      y_.get_string(n, "material", path, "", true);  // records the missing key
+      return 0;
+    }
+    const std::string name = y_.get_string(n, "material", path, "");
     auto it = material_index_.find(name);
     if (it == material_index_.end()) {
       y_.error(n["material"], path + ".material", "unknown material '" + name + "'");
@@ -225,12 +231,20 @@ class SceneLoader {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const int obj = add_object(name, "mesh", mat);
     std::size_t count = 0;
+    const std::size_t n_vertices = attrib.vertices.size() / 3;
     for (const auto& shape : reader.GetShapes()) {
       const auto& idx = shape.mesh.indices;
       for (std::size_t f = 0; f + 2 < idx.size(); f += 3) {
         Eigen::Vector3f v[3];
         for (int k = 0; k < 3; ++k) {
           const int vi = idx[f + k].vertex_index;
+          // tinyobjloader passes an index outside the vertex list through (resolved negative indices too).
+          if (vi < 0 || static_cast<std::size_t>(vi) >= n_vertices) {
+            y_.error(n["file"], path + ".file",
+                     "OBJ '" + full.string() + "': face " + std::to_string(f / 3 + 1) + " of shape '" + shape.name +
+                         "' uses vertex " + std::to_string(vi + 1) + " of " + std::to_string(n_vertices));
+            return;
+          }
           const Eigen::Vector3d p(attrib.vertices[3 * vi], attrib.vertices[3 * vi + 1], attrib.vertices[3 * vi + 2]);
           v[k] = (pos + R * (scale * p)).cast<float>();
         }

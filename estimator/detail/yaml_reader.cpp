@@ -198,10 +198,18 @@ Eigen::Isometry3d YamlReader::matrix_pose(const YAML::Node& c, const std::string
   return T;
 }
 
+std::optional<std::string> YamlReader::key_name(const YAML::Node& key, const std::string& path) {
+  if (key.IsScalar()) return key.Scalar();
+  error(key, path.empty() ? "(key)" : path, "a key must be a plain name, not a list or a mapping");
+  return std::nullopt;
+}
+
 void YamlReader::check_keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& known) {
   if (!map.IsMap()) return;
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    const auto name = key_name(kv.first, path);
+    if (!name) continue;
+    const std::string& k = *name;
     if (!known.count(k)) {
       std::string list;
       for (const auto& name : known) list += (list.empty() ? "" : ", ") + name;

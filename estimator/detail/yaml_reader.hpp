@@ -52,6 +52,9 @@ class YamlReader {
   /// Parses a scalar node as a finite double, recording an error otherwise.
   std::optional<double> as_double(const YAML::Node& node, const std::string& path);
 
+  /// The name of a mapping key, or nullopt (and an error) when the key is not a plain scalar (`? [a, b]`).
+  std::optional<std::string> key_name(const YAML::Node& key, const std::string& path);
+
   /// Records an error for each key of `map` not in `known`.
   void check_keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& known);
 

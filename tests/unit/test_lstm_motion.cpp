@@ -98,6 +98,28 @@ TEST(LstmMotion, CorruptTruncatedOrForeignFilesAreRefusedAtLoad) {
   expect_error("GGUF" + good.substr(4), "no 'MRIOLSTM' magic");
   expect_error("", "no 'MRIOLSTM' magic");
   EXPECT_THROW(read_lstm_model(kDir + "does_not_exist.mrio"), Error);
+  // Crafted headers with a valid checksum (found by fuzzing): sizes whose product overflows an int, and a
+  // block that claims more values than the file holds. Both are refused before any allocation.
+  const auto with_checksum = [](std::string body) {
+    std::uint32_t h = 2166136261u;  // FNV-1a, as the format's trailer (docs/motion-model-format.md)
+    for (unsigned char c : body) h = (h ^ c) * 16777619u;
+    for (int k = 0; k < 4; ++k) body.push_back(static_cast<char>((h >> (8 * k)) & 0xff));
+    return body;
+  };
+  const auto put_u32 = [](std::string& b, std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  std::string body = good.substr(0, good.size() - 4);
+  std::string huge = body;
+  put_u32(huge, 12, 0x7fffffffu);  // input_dim
+  expect_error(with_checksum(huge), "implausible sizes");
+  std::string claims = body;
+  put_u32(claims, 12 + 4 * 5 + 4 * 3, 0x00ffffffu);  // the first block's value count, after the header
+  expect_error(with_checksum(claims), "holds 16777215 values");
+  std::string big = body;  // a consistent header and count for a 4096-unit network in a small file
+  put_u32(big, 16, 4096);
+  put_u32(big, 12 + 4 * 5 + 4 * 3, 4 * 4096 * 6);
+  expect_error(with_checksum(big), "remain (truncated)");
 }
 
 TEST(LstmMotion, ModelWithOtherInputsIsRefused) {

@@ -122,7 +122,8 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   std::ofstream(dir + "/bad.yaml") << "association:\n  d_tua: 0.5\nmatcher: {type: kd, ndt_min_points_per_cell: 2}\n"
                                       "noise:\n  imu_velocity_density: -0.1\n"
                                       "standstill: {min_fraction: 1.5, velocity_sigma_mps: 0}\n"
-                                      "pipeline: {learned_velocity_sigma_mps: -1}\n";
+                                      "pipeline: {learned_velocity_sigma_mps: -1}\n"
+                                      "? [ukf]\n: 1\n";
   try {
     read_pipeline_config(dir + "/bad.yaml");
     FAIL();
@@ -135,6 +136,8 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
     EXPECT_NE(m.find("bad.yaml:6: 'standstill.min_fraction': must be in (0, 1]"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:6: 'standstill.velocity_sigma_mps': must be > 0"), std::string::npos) << m;
     EXPECT_NE(m.find("bad.yaml:7: 'pipeline.learned_velocity_sigma_mps': must be > 0"), std::string::npos) << m;
+    // A key that is a list escaped as yaml-cpp's "bad conversion" without the file.
+    EXPECT_NE(m.find("bad.yaml:8: '(key)': a key must be a plain name"), std::string::npos) << m;
   }
 }
 

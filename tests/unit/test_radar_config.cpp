@@ -125,6 +125,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCfg{"cfar_dir", "cfarCfg -1 2 2 8 4 3 0 15 1\n", "bad.cfg:1: cfarCfg: procDirection must be"},
         BadCfg{"fov", "aoaFovCfg -1 60 -60 -20 20\n", "bad.cfg:1: aoaFovCfg: need"},
         BadCfg{"loops", "frameCfg 0 0 0 0 100 1 0\n", "bad.cfg:1: frameCfg: numLoops must be in 1..255"},
+        // Found by fuzzing: a double beyond int's range (undefined behaviour when converted), and a chirp range
+        // that would have built one map entry per chirp.
+        BadCfg{"int_range", "frameCfg 0 0 1.4e45 0 100 1 0\n", "bad.cfg:1: frameCfg: numLoops 1.4e+45 is out of range"},
+        BadCfg{"chirp_range", "channelCfg 15 7 0\n" GOOD_PROFILE "chirpCfg 0 100000000 0 0 0 0 0 1\n",
+               "bad.cfg:3: chirpCfg: endIdx 100000000 beyond the chip's 512 chirp configurations"},
+        BadCfg{"frame_chirp_range", "frameCfg 0 600 16 0 100 1 0\n", "bad.cfg:1: frameCfg: chirp indices must be in 0..511"},
         BadCfg{"nan", "frameCfg 0 0 16 0 nan 1 0\n", "bad.cfg:1: column 'framePeriodicity': non-finite value"},
         BadCfg{"comp_count", "compRangeBiasAndRxChanPhase 0.0 1 0 1 0\n",
                "bad.cfg:1: compRangeBiasAndRxChanPhase: expected 25 arguments"},

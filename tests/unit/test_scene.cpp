@@ -60,6 +60,8 @@ class SceneErrors : public ::testing::TestWithParam<BadScene> {};
 TEST_P(SceneErrors, NameFileLineAndKey) {
   const fs::path dir = fs::path(MRIO_BINARY_DIR) / "test_scene";
   fs::create_directories(dir);
+  // A face that names vertex 9 of 3 (an out-of-bounds read before the loader checked it).
+  std::ofstream(dir / "bad_face.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n";
   const fs::path f = dir / (std::string(GetParam().name) + ".yaml");
   std::ofstream(f) << GetParam().text;
   try {
@@ -94,7 +96,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unknown_key",
                  MATS "objects:\n  - {type: wall, from: [0,0], to: [1,0], height: 2, material: m, colour: red}\n",
                  ":5: 'objects[0].colour': unknown key"},
-        BadScene{"empty", MATS "objects: []\n", ": scene has no geometry"}),
+        BadScene{"empty", MATS "objects: []\n", ": scene has no geometry"},
+        BadScene{"no_materials", "name: t\nmaterials: {}\nobjects:\n  - {type: box, center: [0,0,0], size: [1,1,1], material: \"\"}\n",
+                 ":2: 'materials': expected a non-empty mapping"},
+        BadScene{"empty_material", MATS "objects:\n  - {type: box, center: [0,0,0], size: [1,1,1], material: \"\"}\n",
+                 ":5: 'objects[0].material': unknown material ''"},
+        BadScene{"complex_key", "name: t\nmaterials:\n  ? [m]\n  : {reflectivity: 0.1}\nobjects: []\n",
+                 ":3: 'materials': a key must be a plain name"},
+        BadScene{"obj_face", MATS "objects:\n  - {type: mesh, file: bad_face.obj, material: m}\n",
+                 ":5: 'objects[0].file': OBJ"}),
     [](const ::testing::TestParamInfo<BadScene>& p) { return std::string(p.param.name); });
 
 }  // namespace

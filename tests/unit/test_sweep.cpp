@@ -76,6 +76,32 @@ TEST(Sweep, BadSpecsAreNamedWithFileAndKey) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("max is below min"), std::string::npos) << e.what();
   }
+  // Found by fuzzing: a list where a scenario name or a parameter path belongs escaped as yaml-cpp's
+  // "bad conversion" without the file name.
+  try {
+    const std::string path = std::string(MRIO_BINARY_DIR) + "/bad4.yaml";
+    std::ofstream(path) << "scenarios: [{a: b}]\nparameters:\n  ? [association.d_tau]\n  : [1]\n";
+    read_spec(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad4.yaml:1: 'scenarios': expected a scenario file name"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad4.yaml:3: 'parameters': a key must be a plain name"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Sweep, ATornOrForeignCellsFileIsAnErrorNotACrash) {
+  // A header with fewer columns than a cells file has (a torn write of the first lines) once indexed a row
+  // out of bounds on resume.
+  const std::string path = std::string(MRIO_BINARY_DIR) + "/torn_cells.csv";
+  std::ofstream(path) << "# mrio sweep fingerprint=0123\ncell_id,setting\n0,0\n";
+  try {
+    read_cells(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("torn_cells.csv:2: header has 2 columns"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -83,7 +83,11 @@ Spec read_spec(const std::string& path) {
   if (YAML::Node sc = y.child(root, "scenarios", "", true)) {
     if (!sc.IsSequence() || sc.size() == 0) y.error(sc, "scenarios", "expected a non-empty list of scenario files");
     for (const auto& n : sc) {
-      const std::string p = resolve(n.as<std::string>());
+      if (!n.IsScalar()) {
+        y.error(n, "scenarios", "expected a scenario file name");
+        continue;
+      }
+      const std::string p = resolve(n.Scalar());
       if (!fs::exists(p)) y.error(n, "scenarios", "no such scenario file '" + p + "'");
       s.scenarios.push_back(p);
     }
@@ -94,7 +98,8 @@ Spec read_spec(const std::string& path) {
       try {
         s.seeds.push_back(n.as<std::uint64_t>());
       } catch (const YAML::Exception&) {
-        y.error(n, "seeds", "'" + n.Scalar() + "' is not a non-negative integer");
+        y.error(n, "seeds", (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a list or mapping")) +
+                                " is not a non-negative integer");
       }
     }
   }
@@ -119,7 +124,9 @@ Spec read_spec(const std::string& path) {
     if (!ps.IsMap() || ps.size() == 0) y.error(ps, "parameters", "expected a map of config paths to values or ranges");
     for (const auto& kv : ps) {
       Parameter p;
-      p.path = kv.first.as<std::string>();
+      const auto name = y.key_name(kv.first, "parameters");
+      if (!name) continue;
+      p.path = *name;
       const std::string where = "parameters." + p.path;
       const YAML::Node v = kv.second;
       if (v.IsSequence()) {
@@ -301,6 +308,10 @@ CellsFile read_cells(const std::string& path) {
   out.columns = std::string(lines[1]);
   const std::size_t ncols = split(out.columns, ',').size();
   const std::size_t n_metrics = kMetricColumns.size();
+  if (ncols < 2 + n_metrics)  // cell_id, setting, ..., the metrics
+    throw ParseError(path, 2,
+                     "header has " + std::to_string(ncols) + " columns, a cells file has at least " +
+                         std::to_string(2 + n_metrics) + " (cell_id, setting, ..., " + kMetricColumns.back() + ")");
   for (std::size_t i = 2; i < lines.size(); ++i) {
     if (trim(lines[i]).empty()) continue;
     if (torn && i + 1 == lines.size()) break;  // cut mid-write: that cell is simply run again
