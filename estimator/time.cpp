@@ -64,6 +64,8 @@ std::optional<TimeNs> parse_seconds(std::string_view text) {
   std::int64_t ns = 0;
   if (__builtin_mul_overflow(whole, kNsPerSecond, &ns) || __builtin_add_overflow(ns, frac + (round_up ? 1 : 0), &ns))
     return std::nullopt;
+  // Within half of int64's range (as the exponent form), so that the difference of any two stamps fits.
+  if (ns > std::numeric_limits<TimeNs>::max() / 2) return std::nullopt;
   return negative ? -ns : ns;
 }
 

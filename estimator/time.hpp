@@ -24,11 +24,13 @@ inline double ns_to_seconds(TimeNs t) {
 
 /// Parses a decimal number of seconds ("1403636580.838555527", "-0.5", "12", "1.5e3") into nanoseconds.
 /// Plain decimals are converted exactly (digits past the ninth decimal are rounded half away from zero);
-/// exponent forms go through long double. Returns nullopt on anything that is not a finite number.
+/// exponent forms go through long double. Returns nullopt on anything that is not a finite number, and on
+/// times beyond half of int64's range (|t| > 4.6e9 s, about 146 years from the epoch), so that the
+/// difference of any two parsed times fits in a TimeNs.
 std::optional<TimeNs> parse_seconds(std::string_view text);
 
 /// Formats nanoseconds as decimal seconds with all nine decimals ("1403636580.838555527").
-/// parse_seconds(format_seconds(t)) == t for every t.
+/// parse_seconds(format_seconds(t)) == t for every t parse_seconds accepts.
 std::string format_seconds(TimeNs t);
 
 /// For each time in `a`, the distance to the nearest time in the sorted `b` [s]; empty when b is empty.

@@ -9,6 +9,11 @@ namespace mrio::sim {
 
 namespace {
 
+// What a planned motion may last, and the finest knot interval: hostile or mistyped input (a 1e9 m straight,
+// a 1e-9 s knot interval, a 1e300 s pause) is refused instead of planned without bound.
+constexpr double kMaxMotionS = 4.0 * 3600.0;
+constexpr double kMinKnotIntervalS = 1e-3;
+
 // Kinematic sampler: walks the primitives at the knot interval with speed and yaw-rate limits, braking so
 // that every stop (turn, pause, end) is reached at rest.
 class Planner {
@@ -16,16 +21,35 @@ class Planner {
   explicit Planner(const MotionConfig& c) : c_(c) {}
 
   std::vector<Eigen::Vector3d> run() {
-    const int rest = std::max(3, static_cast<int>(std::ceil(c_.rest_s / c_.knot_interval_s)));
+    const int rest = std::max(3, knots_for(c_.rest_s, "the rest"));
     Eigen::Vector3d s(c_.start_xy.x(), c_.start_xy.y(), c_.start_yaw_rad);
-    for (int i = 0; i < rest; ++i) out_.push_back(s);
+    for (int i = 0; i < rest; ++i) push(s);
     x_ = s;
-    for (std::size_t k = 0; k < c_.segments.size(); ++k) run_segment(k);
-    for (int i = 0; i < rest; ++i) out_.push_back(x_);
+    for (std::size_t k = 0; k < c_.segments.size(); ++k) {
+      segment_ = k;
+      run_segment(k);
+    }
+    for (int i = 0; i < rest; ++i) push(x_);
     return out_;
   }
 
  private:
+  std::string where() const { return "motion segment " + std::to_string(segment_ + 1); }
+  [[noreturn]] void too_long(const std::string& what) const {
+    throw Error("motion: " + what + " makes the motion last more than " + std::to_string(static_cast<int>(kMaxMotionS)) +
+                " s, the most a scenario may");
+  }
+  // Knots for a stay of `seconds` (rounded up, or to the nearest), checked before the conversion: a double
+  // beyond int's range is undefined behaviour.
+  int knots_for(double seconds, const std::string& what, bool nearest = false) const {
+    if (!(seconds <= kMaxMotionS)) too_long(what);
+    const double n = seconds / c_.knot_interval_s;
+    return static_cast<int>(nearest ? std::round(n) : std::ceil(n));
+  }
+  void push(const Eigen::Vector3d& x) {
+    if (static_cast<double>(out_.size()) * c_.knot_interval_s > kMaxMotionS) too_long(where());
+    out_.push_back(x);
+  }
   static bool moving(const MotionSegment& s) {
     return s.type == MotionSegment::Type::kStraight || s.type == MotionSegment::Type::kArc;
   }
@@ -39,8 +63,8 @@ class Planner {
     const MotionSegment& seg = c_.segments[k];
     const double dt = c_.knot_interval_s;
     if (seg.type == MotionSegment::Type::kPause) {
-      const int n = static_cast<int>(std::round(seg.duration_s / dt));
-      for (int i = 0; i < n; ++i) out_.push_back(x_);
+      const int n = knots_for(seg.duration_s, where() + " (pause)", true);
+      for (int i = 0; i < n; ++i) push(x_);
       return;
     }
     if (seg.type == MotionSegment::Type::kTurn) {
@@ -54,7 +78,7 @@ class Planner {
         const double step = std::min(w * dt, rem);
         done += step;
         x_.z() += sign * step;
-        out_.push_back(x_);
+        push(x_);
       }
       return;
     }
@@ -85,12 +109,13 @@ class Planner {
       }
       x_.z() += dyaw;
       done += ds;
-      out_.push_back(x_);
+      push(x_);
     }
     if (!moving(k + 1 < c_.segments.size() ? c_.segments[k + 1] : MotionSegment{MotionSegment::Type::kPause})) v_ = 0.0;
   }
 
   const MotionConfig& c_;
+  std::size_t segment_ = 0;
   std::vector<Eigen::Vector3d> out_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   double v_ = 0.0;
@@ -105,7 +130,8 @@ Eigen::Matrix3d rotation_zyx(double yaw, double pitch, double roll) {
 }  // namespace
 
 MotionTrajectory::MotionTrajectory(const MotionConfig& config) : config_(config) {
-  if (config_.knot_interval_s <= 0.0) throw Error("motion: knot interval must be positive");
+  if (!(config_.knot_interval_s >= kMinKnotIntervalS))
+    throw Error("motion: knot interval must be at least " + std::to_string(kMinKnotIntervalS) + " s");
   if (config_.speed_mps <= 0.0 || config_.max_accel_mps2 <= 0.0)
     throw Error("motion: speed and acceleration must be positive");
   for (std::size_t i = 0; i < config_.segments.size(); ++i) {

@@ -116,7 +116,8 @@ Scenario load_scenario(const std::string& path) {
   s.duration_s = y.get_double(root, "duration", "", 0.0);
   if (s.duration_s < 0.0) y.error(root["duration"], "duration", "must be >= 0 (0: the whole motion)");
   s.groundtruth_rate_hz = y.get_double(root, "groundtruth_rate", "", s.groundtruth_rate_hz);
-  if (s.groundtruth_rate_hz <= 0.0) y.error(root["groundtruth_rate"], "groundtruth_rate", "must be > 0");
+  if (!(s.groundtruth_rate_hz > 0.0 && s.groundtruth_rate_hz <= 10000.0))
+    y.error(root["groundtruth_rate"], "groundtruth_rate", "must be in (0, 10000] Hz");
 
   if (YAML::Node rig = y.child(root, "rig", "", true)) {
     y.check_keys(rig, "rig", {"T_body_radar", "T_body_imu"});
@@ -169,7 +170,7 @@ Scenario load_scenario(const std::string& path) {
     imu.timestamp_jitter_s = y.get_double(n, "timestamp_jitter", p, imu.timestamp_jitter_s);
     imu.gravity_mps2 = y.get_double(n, "gravity", p, imu.gravity_mps2);
     imu.noise = y.get_bool(n, "noise", p, imu.noise);
-    if (imu.rate_hz <= 0.0) y.error(n["rate"], "imu.rate", "must be > 0");
+    if (!(imu.rate_hz > 0.0 && imu.rate_hz <= 10000.0)) y.error(n["rate"], "imu.rate", "must be in (0, 10000] Hz");
   }
 
   RadarSimConfig& r = s.radar;

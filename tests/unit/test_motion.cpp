@@ -96,5 +96,29 @@ TEST(Motion, RejectsImpossiblePrimitives) {
   EXPECT_THROW(MotionTrajectory{c}, Error);
 }
 
+TEST(Motion, RefusesMotionsWithoutBoundInsteadOfPlanningThem) {
+  // Found by hand: each of these once ran the planner without bound (killed at 60 s / 4 GB) or converted a
+  // double beyond int's range. Each must fail at once with a message.
+  const auto refused = [](const MotionConfig& c, const std::string& words) {
+    try {
+      MotionTrajectory t{c};
+      ADD_FAILURE() << "planned: " << words;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  MotionConfig c;
+  c.segments = {{MotionSegment::Type::kStraight, 1e9}};
+  refused(c, "motion segment 1 makes the motion last more than 14400 s");
+  c.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 1e300}};
+  refused(c, "motion segment 1 (pause) makes the motion last more than");
+  c.segments = {{MotionSegment::Type::kStraight, 1.0}};
+  c.rest_s = 1e300;
+  refused(c, "the rest makes the motion last more than");
+  c.rest_s = 1.0;
+  c.knot_interval_s = 1e-9;
+  refused(c, "knot interval must be at least");
+}
+
 }  // namespace
 }  // namespace mrio::sim

@@ -29,7 +29,9 @@ TEST(Time, ParsesExponentForms) {
 }
 
 TEST(Time, RejectsNonNumbers) {
-  for (const char* bad : {"", "abc", "1.2.3", "1,5", "nan", "inf", "-", ".", "1e", "1e999", "12345678901.0"}) {
+  for (const char* bad : {"", "abc", "1.2.3", "1,5", "nan", "inf", "-", ".", "1e", "1e999", "12345678901.0",
+                          // past half of int64's range: two such stamps 9e9 s apart overflowed the interpolation
+                          "9000000000.0", "-9000000000", "4611686019"}) {
     EXPECT_FALSE(parse_seconds(bad).has_value()) << bad;
   }
 }
