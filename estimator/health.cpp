@@ -72,7 +72,9 @@ bool UpdaterHealth::nis_inconsistent() const {
 UpdaterHealth& HealthMonitor::entry(std::string_view name) {
   for (auto& u : updaters_)
     if (u.name == name) return u;
-  updaters_.push_back(UpdaterHealth{std::string(name)});
+  UpdaterHealth u;
+  u.name = std::string(name);
+  updaters_.push_back(std::move(u));
   return updaters_.back();
 }
 

@@ -35,6 +35,9 @@ class MotionModel {
   /// After begin_step: the velocity this step's prediction implies on the axes where it does not depend on
   /// the filter's own velocity (none for the physical models).
   virtual std::optional<BodyVelocityObservation> velocity_observation() const { return std::nullopt; }
+  /// Whether propagate() itself integrates the accelerometer into the velocity (the strapdown model); the
+  /// propagator then leaves the velocity to it.
+  virtual bool integrates_accelerometer() const { return false; }
 };
 
 /// q <- q * prod exp((omega_k - b_g) dt_k) over [t0, t1] (piecewise-constant gyro, samples held forward).
@@ -59,6 +62,7 @@ class ImuIntegrationModel : public MotionModel {
   explicit ImuIntegrationModel(double gravity_mps2 = 9.81) : g_(gravity_mps2) {}
   std::string name() const override { return "imu-integration"; }
   NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
+  bool integrates_accelerometer() const override { return true; }
 
  private:
   double g_;

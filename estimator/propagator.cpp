@@ -7,7 +7,7 @@ namespace mrio {
 Propagator::Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
                        bool imu_velocity, double gravity_mps2)
     : model_(std::move(model)), noise_(noise), state_(state), g_(gravity_mps2) {
-  model_integrates_imu_ = dynamic_cast<const ImuIntegrationModel*>(model_.get()) != nullptr;
+  model_integrates_imu_ = model_->integrates_accelerometer();
   imu_velocity_ = imu_velocity && !model_integrates_imu_;
 }
 

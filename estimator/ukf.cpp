@@ -44,14 +44,16 @@ void Ukf::reset(const NavState& x, const StateCov& P) {
 
 std::vector<NavState> Ukf::sigma_points() const {
   const int n = layout_.dim();
-  const StateCov S = (n + lambda_) * (0.5 * (P_ + P_.transpose()));
-  Eigen::LLT<StateCov> llt(S);
+  // The decompositions run on plain dynamic matrices: instantiating them for the fixed-capacity StateCov
+  // costs far more compile time than the one allocation per call costs at run time.
+  const Eigen::MatrixXd S = (n + lambda_) * (0.5 * (P_ + P_.transpose()));
+  Eigen::LLT<Eigen::MatrixXd> llt(S);
   StateCov L;
   if (llt.info() == Eigen::Success) {
     L = llt.matrixL();
   } else {
     // Not positive definite through round-off: fall back to the symmetric eigen square root.
-    Eigen::SelfAdjointEigenSolver<StateCov> es(S);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
     L = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   std::vector<NavState> pts;

@@ -207,9 +207,9 @@ std::optional<std::string> YamlReader::key_name(const YAML::Node& key, const std
 void YamlReader::check_keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& known) {
   if (!map.IsMap()) return;
   for (const auto& kv : map) {
-    const auto name = key_name(kv.first, path);
-    if (!name) continue;
-    const std::string& k = *name;
+    const auto key = key_name(kv.first, path);
+    if (!key) continue;
+    const std::string& k = *key;
     if (!known.count(k)) {
       std::string list;
       for (const auto& name : known) list += (list.empty() ? "" : ", ") + name;

@@ -3,7 +3,7 @@
 namespace mrio {
 
 UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
-  if (ctx.imu_mean.n == 0) return UpdaterResult{name()};
+  if (ctx.imu_mean.n == 0) return not_attempted(name());
   const double g = ctx.gravity_mps2;
   // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
   // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.

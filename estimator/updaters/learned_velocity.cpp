@@ -4,7 +4,7 @@ namespace mrio {
 
 UpdaterResult LearnedVelocityUpdater::update(Ukf& ukf, const ScanContext& /*ctx*/) {
   const auto o = model_.velocity_observation();
-  if (!o) return UpdaterResult{name()};
+  if (!o) return not_attempted(name());
   // S picks the observed body axes.
   Eigen::MatrixXd S(0, 3);
   for (int i = 0; i < 3; ++i) {

@@ -23,7 +23,7 @@ bool StandstillUpdater::detect(const RadarScan& scan, const ImuMean& imu, const 
 }
 
 UpdaterResult StandstillUpdater::update(Ukf& ukf, const ScanContext& ctx) {
-  if (!ctx.standstill) return UpdaterResult{name()};
+  if (!ctx.standstill) return not_attempted(name());
   const StandstillConfig& c = config_;
   const auto hv = [](const NavState& x) -> Eigen::VectorXd { return x.v_world; };
   const double sv2 = c.velocity_sigma_mps * c.velocity_sigma_mps;

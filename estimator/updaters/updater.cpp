@@ -19,6 +19,12 @@ UpdaterResult result_of(std::string_view name, const UpdateResult& u) {
   return r;
 }
 
+UpdaterResult not_attempted(std::string_view name) {
+  UpdaterResult r;
+  r.name = name;
+  return r;
+}
+
 UpdaterResult refused(std::string_view name, std::string_view reason) {
   UpdaterResult r;
   r.name = name;

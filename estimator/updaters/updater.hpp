@@ -50,6 +50,8 @@ NavState at_scan_time(const NavState& x, const ScanContext& ctx);
 
 /// An UpdaterResult from the filter's UpdateResult ("gated" or "numerical" when refused).
 UpdaterResult result_of(std::string_view name, const UpdateResult& u);
+/// Nothing to do this scan (no measurement: not standstill, no IMU samples, no model prediction).
+UpdaterResult not_attempted(std::string_view name);
 /// An attempted update refused before reaching the filter (e.g. "no estimate", "not converged").
 UpdaterResult refused(std::string_view name, std::string_view reason);
 
