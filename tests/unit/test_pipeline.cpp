@@ -186,6 +186,31 @@ TEST(Pipeline, DatasetNoiseIsADefaultThatTheUsersConfigOverrides) {
   EXPECT_DOUBLE_EQ(user.state.accel_bias_random_walk, 3e-3);
 }
 
+TEST(Calibration, ReadsWhatMrioCalibrateWritesAndNamesBadKeys) {
+  const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_calibration_yaml";
+  std::filesystem::create_directories(dir);
+  // The form tools/mrio/cmd_calibrate.cpp writes.
+  std::ofstream(dir + "/good.yaml") << "# mrio calibrate x: doppler\n"
+                                       "T_body_radar: {translation: [0.15, 0, 0.2], rotation_xyzw: [0, 0, 0.7071068, 0.7071068]}\n"
+                                       "radar_time_offset_s: 0.0184  # radar stamp minus IMU time\n";
+  const Calibration c = read_calibration(dir + "/good.yaml");
+  EXPECT_NEAR(c.radar_time_offset_s, 0.0184, 1e-12);
+  EXPECT_LT((c.T_body_radar.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-6);
+  const PipelineConfig p = apply_calibration(c, PipelineConfig{});
+  EXPECT_NEAR(p.state.initial_time_offset_s, 0.0184, 1e-12);
+  EXPECT_EQ(p.rig.T_body_radar.translation(), Eigen::Vector3d(0.15, 0, 0.2));
+  std::ofstream(dir + "/bad.yaml") << "radar_time_offset_s: 5\nextra: 1\n";
+  try {
+    read_calibration(dir + "/bad.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.yaml:1: 'T_body_radar': missing required key"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:1: 'radar_time_offset_s': must be within -1..1 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml:2: 'extra': unknown key"), std::string::npos) << m;
+  }
+}
+
 TEST(Pipeline, UnknownVariantIsAClearError) {
   try {
     variant_config("lstm-magic");
