@@ -60,6 +60,20 @@ for key in ("ate_trans_m", "ate_rot_deg"):
         check(isinstance(j.get(key, {}).get(stat), float), "%s.%s is a number" % (key, stat))
 check([r["segment_m"] for r in j.get("rpe", [])] == [1.0, 2.0, 5.0], "rpe has the default 1, 2, 5 m segments")
 check(j.get("alignment") == "se3", "default alignment is se3")
+# An RPE segment longer than the reference measures nothing: no numbers (not rmse 0.000 with n 0).
+rc, out, err = run("eval", "--gt", gt, "--est", est, "--segments", "1", "100")
+check(rc == 0 and any(l.startswith("RPE 100 m trans [%]") and l.split()[5] == "-" for l in out.splitlines()),
+      "an empty RPE segment prints '-' (%s)" % out.strip().splitlines()[-2:])
+rc, out, err = run("eval", "--gt", gt, "--est", est, "--segments", "100", "--json")
+e = json.loads(out)["rpe"][0]["trans_pct"] if rc == 0 else {}
+check(e.get("count") == 0 and e.get("rmse", 0) is None, "and null statistics in the JSON (%s)" % e)
+# Usage errors exit 2 as documented (not CLI11's 105/106), and an unknown command is named.
+rc, out, err = run("run")
+check(rc == 2, "a missing required argument exits 2 (got %d)" % rc)
+rc, out, err = run("eval", "--gt", gt, "--est", est, "--align", "umeyama")
+check(rc == 2, "a bad option value exits 2 (got %d)" % rc)
+rc, out, err = run("sim")
+check(rc == 2 and "unknown command 'sim'; did you mean simulate?" in err, "an unknown command is named (%s)" % err.strip())
 
 # Each alignment is accepted and reported; the table names what it shows.
 for a in ("none", "origin", "se3", "sim3"):

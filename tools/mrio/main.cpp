@@ -34,10 +34,23 @@ int main(int argc, char** argv) {
     std::cerr << app.help();
     return 2;
   }
+  // An unknown subcommand is named, with the ones that start like it (CLI11 says only "A subcommand is
+  // required").
+  if (const std::string first = argv[1]; !first.empty() && first[0] != '-' && !runners.count(first)) {
+    std::string like, all;
+    for (const auto& [name, run] : runners) {
+      all += (all.empty() ? "" : ", ") + name;
+      if (name.rfind(first, 0) == 0 || first.rfind(name, 0) == 0) like += (like.empty() ? "" : " or ") + name;
+    }
+    std::cerr << "mrio: unknown command '" << first << "'" << (like.empty() ? "" : "; did you mean " + like + "?")
+              << "\ncommands: " << all << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 2, as documented (not CLI11's own codes).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   for (CLI::App* sub : app.get_subcommands()) {
     const std::string name = sub->get_name();

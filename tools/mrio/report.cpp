@@ -5,6 +5,9 @@
 namespace mrio::cli {
 
 nlohmann::json stats_json(const ErrorStats& s) {
+  if (s.count == 0)  // nothing to measure (e.g. an RPE segment longer than the run): no numbers, not zeros
+    return {{"count", 0},        {"rmse", nullptr}, {"mean", nullptr}, {"median", nullptr},
+            {"std", nullptr},    {"min", nullptr},  {"max", nullptr}};
   return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
           {"std", s.std},     {"min", s.min},   {"max", s.max}};
 }
@@ -36,6 +39,10 @@ namespace {
 
 std::string row(const char* label, const ErrorStats& s, double factor) {
   char buf[256];
+  if (s.count == 0) {  // e.g. an RPE segment longer than the reference: nothing measured, not zero error
+    std::snprintf(buf, sizeof buf, "%-24s %9s %9s %9s %9s %9s %9s %7d\n", label, "-", "-", "-", "-", "-", "-", 0);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%-24s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %7zu\n", label, s.rmse * factor,
                 s.mean * factor, s.median * factor, s.std * factor, s.min * factor, s.max * factor, s.count);
   return buf;
