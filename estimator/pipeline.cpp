@@ -171,18 +171,10 @@ void OdometryPipeline::initialise(TimeNs t) {
   x.p_body_radar = config_.rig.T_body_radar.translation();
   const FilterNoiseConfig& nc = config_.noise;
   const StateLayout& L = ukf_.layout();
-  StateVec sig = StateVec::Zero(L.dim());
-  const auto set = [&](StateBlock b, double s) {
-    if (L.has(b)) sig.segment(L.offset(b), block_size(b)).setConstant(s);
-  };
-  set(StateBlock::kPosition, nc.initial_position_sigma);
-  set(StateBlock::kAttitude, nc.initial_rotation_sigma);
-  set(StateBlock::kVelocity, nc.initial_velocity_sigma);
-  set(StateBlock::kGyroBias, nc.initial_gyro_bias_sigma);
-  set(StateBlock::kAccelBias, sc.initial_accel_bias_sigma_mps2);
-  set(StateBlock::kTimeOffset, sc.initial_time_offset_sigma_s);
-  set(StateBlock::kExtrinsicRotation, sc.initial_extrinsic_rotation_sigma_rad);
-  set(StateBlock::kExtrinsicTranslation, sc.initial_extrinsic_translation_sigma_m);
+  const StateVec sig = per_block(
+      L, {nc.initial_position_sigma, nc.initial_rotation_sigma, nc.initial_velocity_sigma, nc.initial_gyro_bias_sigma,
+          sc.initial_accel_bias_sigma_mps2, sc.initial_time_offset_sigma_s, sc.initial_extrinsic_rotation_sigma_rad,
+          sc.initial_extrinsic_translation_sigma_m});
   StateCov P = sig.cwiseAbs2().asDiagonal();
   // The first pose defines the world's heading, so yaw starts (nearly) certain; roll and pitch carry the
   // accelerometer's uncertainty. Both are set about world axes and carried into the body tangent space.

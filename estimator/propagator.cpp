@@ -49,19 +49,11 @@ BodyImu Propagator::at(TimeNs t) const {
 StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
   const FilterNoiseConfig& nc = noise_;
   const double a_density = imu_velocity_ || model_integrates_imu_ ? nc.imu_velocity_density : nc.acceleration_density;
-  StateVec q = StateVec::Zero(L.dim());
-  const auto set = [&](StateBlock b, double density) {
-    if (L.has(b)) q.segment(L.offset(b), block_size(b)).setConstant(density * density * dt);
-  };
-  set(StateBlock::kPosition, nc.position_density);
-  set(StateBlock::kAttitude, nc.gyro_noise_density);
-  set(StateBlock::kVelocity, a_density);
-  set(StateBlock::kGyroBias, nc.gyro_bias_random_walk);
-  set(StateBlock::kAccelBias, state_.accel_bias_random_walk);
-  set(StateBlock::kTimeOffset, state_.time_offset_random_walk);
-  set(StateBlock::kExtrinsicRotation, state_.extrinsic_rotation_random_walk);
-  set(StateBlock::kExtrinsicTranslation, state_.extrinsic_translation_random_walk);
-  return q.asDiagonal();
+  const StateVec density =
+      per_block(L, {nc.position_density, nc.gyro_noise_density, a_density, nc.gyro_bias_random_walk,
+                    state_.accel_bias_random_walk, state_.time_offset_random_walk,
+                    state_.extrinsic_rotation_random_walk, state_.extrinsic_translation_random_walk});
+  return StateVec(density.cwiseAbs2() * dt).asDiagonal();
 }
 
 void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {

@@ -39,6 +39,13 @@ std::vector<StateBlock> StateLayout::blocks() const {
   return out;
 }
 
+StateVec per_block(const StateLayout& L, const std::array<double, kStateBlocks>& values) {
+  StateVec v = StateVec::Zero(L.dim());
+  for (StateBlock b : L.blocks())
+    v.segment(L.offset(b), block_size(b)).setConstant(values[static_cast<std::size_t>(b)]);
+  return v;
+}
+
 Eigen::Isometry3d NavState::T_world_body() const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = q_world_body.toRotationMatrix();

@@ -75,6 +75,10 @@ struct NavState {
   Eigen::Isometry3d T_body_radar() const;
 };
 
+/// A tangent vector with every component of each active block set to that block's entry of `values`
+/// (given in StateBlock order; the inactive blocks' entries are ignored).
+StateVec per_block(const StateLayout& layout, const std::array<double, kStateBlocks>& values);
+
 /// x [+] d on the active blocks of `layout` (d has layout.dim() entries).
 NavState boxplus(const NavState& x, const StateVec& d, const StateLayout& layout = {});
 /// a [-] b: the d with b [+] d = a on the active blocks.

@@ -33,19 +33,8 @@ NavState nominal() {
 }
 
 StateCov prior(const StateLayout& L) {
-  StateVec s = StateVec::Zero(L.dim());
-  const auto set = [&](StateBlock b, double v) {
-    if (L.has(b)) s.segment(L.offset(b), block_size(b)).setConstant(v);
-  };
-  set(StateBlock::kPosition, 0.05);
-  set(StateBlock::kAttitude, 0.01);
-  set(StateBlock::kVelocity, 0.05);
-  set(StateBlock::kGyroBias, 0.002);
-  set(StateBlock::kAccelBias, 0.02);
-  set(StateBlock::kTimeOffset, 0.005);
-  set(StateBlock::kExtrinsicRotation, 0.01);
-  set(StateBlock::kExtrinsicTranslation, 0.01);
-  return s.cwiseAbs2().asDiagonal();
+  // position, attitude, velocity, gyro bias, accel bias, time offset, extrinsic rotation and translation
+  return per_block(L, {0.05, 0.01, 0.05, 0.002, 0.02, 0.005, 0.01, 0.01}).cwiseAbs2().asDiagonal();
 }
 
 // A truth drawn from N(estimate, P) on the manifold.
