@@ -22,6 +22,25 @@ endif()
 option(MRIO_BUILD_TESTS "Build the test suite" ON)
 option(MRIO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# Sanitizer and fuzzing builds (tools/run-sanitizers configures build-san with both, under clang).
+option(MRIO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MRIO_FUZZ "Also build the libFuzzer binaries of tests/fuzz (needs clang)" OFF)
+option(MRIO_WITH_TORCH "Build the motion-model trainer where libtorch is installed" ON)
+if(MRIO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and frees every block as hand-aligned,
+  # while Debian's libpcl was built trusting it: clouds allocated inside libpcl would then be freed at
+  # the wrong address. Trusting malloc is right on x86-64 glibc.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+if(MRIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MRIO_FUZZ needs clang's libFuzzer (configure with CXX=clang++; tools/run-sanitizers does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # The project card's packages. Each target links only what it uses.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -40,7 +59,7 @@ endif()
 
 # Warnings for our own code only (third-party headers come in as SYSTEM through imported targets).
 add_library(mrio_warnings INTERFACE)
-target_compile_options(mrio_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+target_compile_options(mrio_warnings INTERFACE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 add_subdirectory(estimator)
 add_subdirectory(sim)

@@ -53,6 +53,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   mrio_test(test_calibration_scenarios LIBS sim calibrate LABEL scenario)
 endif()
 
+# Every parser as a fuzz target, replayed over its corpus and past crash inputs (tests/fuzz/README.md).
+add_subdirectory(fuzz)
+
 # The command line as a user runs it (exit codes, messages, JSON), and a cross-check of `mrio eval --json`
 # against an independent numpy/scipy implementation of evo's APE. Both need Debian's python3 (tools/install-deps).
 find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
@@ -65,6 +68,10 @@ set_tests_properties(cli.eval cli.evo_reference PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.sweep COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.py $<TARGET_FILE:mrio>
                                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
 set_tests_properties(cli.sweep PROPERTIES LABELS "unit;cli")
+# The recorder under kill -9: mrio live against the emulator, killed mid-run, repaired, read back.
+add_test(NAME cli.live_kill COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_live_kill_test.py $<TARGET_FILE:mrio>
+                                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/live_kill_work)
+set_tests_properties(cli.live_kill PROPERTIES LABELS "unit;cli")
 # The ROS bag import against an independent reader (python3-rosbag) on the real recording in ../shared.
 if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_test.py

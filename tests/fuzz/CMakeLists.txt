@@ -1,0 +1,36 @@
+# Fuzz targets (README.md here): one per parser. Each builds as a plain replay test in every build (label
+# fuzz: its seed corpus and every past crash input through the normal build), and as a libFuzzer binary
+# when MRIO_FUZZ is on (clang; tools/run-sanitizers).
+add_library(fuzz_util STATIC fuzz_util.cpp)
+target_link_libraries(fuzz_util PUBLIC estimator PRIVATE mrio_warnings)
+target_compile_definitions(fuzz_util PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+#   mrio_fuzz(NAME [LIBS lib...]): tests/fuzz/NAME.cpp, corpus/NAME/, crashes/NAME/
+function(mrio_fuzz name)
+  cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
+  add_executable(${name}_replay ${name}.cpp replay_main.cpp)
+  target_link_libraries(${name}_replay PRIVATE fuzz_util ${F_LIBS} mrio_warnings)
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
+  endif()
+  add_test(NAME fuzz.${name} COMMAND ${name}_replay ${inputs})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS "unit;fuzz" TIMEOUT 300)
+  if(MRIO_FUZZ)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE fuzz_util ${F_LIBS} mrio_warnings)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endif()
+endfunction()
+
+mrio_fuzz(fuzz_tlv LIBS hardware)
+mrio_fuzz(fuzz_xsens LIBS hardware)
+mrio_fuzz(fuzz_radar_cfg)
+mrio_fuzz(fuzz_tum)
+mrio_fuzz(fuzz_dataset)
+mrio_fuzz(fuzz_scene LIBS sim)
+mrio_fuzz(fuzz_scenario LIBS sim)
+mrio_fuzz(fuzz_motion_model)
+mrio_fuzz(fuzz_sweep LIBS sweep)
+mrio_fuzz(fuzz_calibration LIBS hardware)
+mrio_fuzz(fuzz_pointcloud2 LIBS hardware)

@@ -1,0 +1,45 @@
+// One file of a dataset folder replaced by the input, the others those of a small valid dataset: the first
+// byte picks the file (dataset.yaml, imu.csv, radar_frames.csv, radar.csv, groundtruth.tum). The folder is
+// read as mrio run and mrio check read it; on a refusal it is repaired as mrio check --repair does and
+// read again.
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include "estimator/dataset.hpp"
+#include "tests/fuzz/fuzz_util.hpp"
+
+namespace {
+
+using namespace mrio;
+
+constexpr std::array<const char*, 5> kFiles = {"dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv",
+                                               "groundtruth.tum"};
+
+// A small valid dataset (tests/fuzz/dataset: the first frames of a simulated one, see make-corpus) is
+// the template every input replaces one file of.
+std::string template_dir() {
+  return std::string(fuzz::source_dir()) + "/tests/fuzz/dataset";
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace fs = std::filesystem;
+  if (size == 0) return 0;
+  const std::string dir = fuzz::scratch_dir() + "/dataset";
+  fs::remove_all(dir);
+  fs::copy(template_dir(), dir);
+  const char* file = kFiles[data[0] % kFiles.size()];
+  fuzz::write_scratch(std::string("dataset/") + file, fuzz::as_text(data + 1, size - 1));
+  try {
+    (void)read_dataset(dir);
+  } catch (const Error&) {
+    fuzz::refuse_cleanly([&] {
+      (void)repair_dataset_tail(dir);
+      (void)read_dataset(dir);
+    });
+  }
+  fuzz::refuse_cleanly([&] { (void)read_dataset_info(dir + "/dataset.yaml"); });
+  return 0;
+}
