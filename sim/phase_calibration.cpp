@@ -62,8 +62,10 @@ PhaseCalibrationResult measure_range_bias_and_phase(const RadarConfig& cfg, cons
   if (setup.frames < 1) throw Error("phase calibration: need at least one frame");
   PhaseCalibrationResult out;
   Rng rng(derive_seed(setup.seed, 77));
-  out.reflector_radar = Eigen::Vector3d(setup.target_distance_m + rng.normal(setup.placement_sigma_m),
-                                        rng.normal(setup.placement_sigma_m), rng.normal(setup.placement_sigma_m));
+  // Drawn z, y, x: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
+  const double dz = rng.normal(setup.placement_sigma_m), dy = rng.normal(setup.placement_sigma_m),
+               dx = rng.normal(setup.placement_sigma_m);
+  out.reflector_radar = Eigen::Vector3d(setup.target_distance_m + dx, dy, dz);
   const Scene room = reflector_room(out.reflector_radar.cast<float>(),
                                     static_cast<float>(std::pow(10.0, setup.reflector_rcs_dbsm / 10.0)));
   const RayCaster caster(room);

@@ -239,8 +239,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     Eigen::Vector3f d2 = d - 2.0f * d.dot(r.normal) * r.normal;
     // A rough mirror blurs its image: draw the bounce from the specular lobe (Monte Carlo over rays).
     const float rough = static_cast<float>(m.roughness_deg * kPi / 180);
-    d2 += rough * Eigen::Vector3f(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()),
-                                  static_cast<float>(rng.normal()));
+    // Drawn z, y, x: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
+    const float lz = static_cast<float>(rng.normal()), ly = static_cast<float>(rng.normal()),
+                lx = static_cast<float>(rng.normal());
+    d2 += rough * Eigen::Vector3f(lx, ly, lz);
     d2.normalize();
     if (d2.dot(r.normal) <= 0.0f) continue;
     const Eigen::Vector3f p1 = origin + r.distance * d + 1e-3f * r.normal;
@@ -301,7 +303,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   for (Cell& c : cells) {
     float pp = 0.0f, log_sum = 0.0f;
     for (int n = 0; n < kAnt; ++n) {
-      c.x[n] += cf(static_cast<float>(rng.normal()) * noise_sigma, static_cast<float>(rng.normal()) * noise_sigma);
+      // Imaginary part drawn first: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
+      const float im = static_cast<float>(rng.normal()) * noise_sigma, re = static_cast<float>(rng.normal()) * noise_sigma;
+      c.x[n] += cf(re, im);
       const float a2 = std::norm(c.x[n]);
       pp += a2;
       log_sum += std::log10(a2 + 1e-12f);

@@ -7,6 +7,7 @@
 #include "estimator/association.hpp"
 #include "estimator/geometry.hpp"
 #include "estimator/hungarian.hpp"
+#include "tests/unit/draw.hpp"
 
 namespace mrio {
 namespace {
@@ -74,7 +75,7 @@ TEST(Association, RecoversTheTrueCorrespondencesOfAMovedScan) {
   std::uniform_real_distribution<double> x(1.0, 8.0), y(-4.0, 4.0), z(-0.5, 0.5);
   std::vector<Eigen::Vector3d> prev;
   while (prev.size() < 30) {
-    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    const Eigen::Vector3d p = test::draw_zyx(x, y, z, rng);
     bool far = true;
     for (const auto& q : prev) far &= (q - p).norm() > 0.5;
     if (far) prev.push_back(p);

@@ -8,6 +8,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
+#include "tests/unit/draw.hpp"
 
 namespace mrio {
 namespace {
@@ -35,8 +36,8 @@ Dataset make_dataset(bool with_truth, std::uint32_t seed = 3) {
   for (int i = 0; i < 400; ++i) {
     ImuSample s;
     s.t = 1'000'000'000LL + i * 5'000'000LL;
-    s.gyro = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
-    s.accel = Eigen::Vector3d(n(rng), n(rng), 9.81 + n(rng));
+    s.gyro = test::draw_zyx(n, n, n, rng) * 0.1;
+    s.accel = test::draw_zyx(n, n, n, rng) + Eigen::Vector3d(0.0, 0.0, 9.81);
     ds.imu.push_back(s);
   }
   Trajectory gt;
@@ -47,7 +48,8 @@ Dataset make_dataset(bool with_truth, std::uint32_t seed = 3) {
     const int count = (f % 9 == 4) ? 0 : 5 + (f * 7) % 50;                // some empty frames, as real chips send
     for (int k = 0; k < count; ++k) {
       RadarDetection d;
-      d.p_radar = Eigen::Vector3d(std::abs(n(rng)) * 5, n(rng) * 2, n(rng) * 0.5);
+      d.p_radar = test::draw_zyx(n, n, n, rng).cwiseProduct(Eigen::Vector3d(5.0, 2.0, 0.5));
+      d.p_radar.x() = std::abs(d.p_radar.x());
       d.doppler_mps = n(rng);
       d.snr_db = 10 + std::abs(n(rng)) * 10;
       d.noise_db = 60 + n(rng);

@@ -6,6 +6,7 @@
 #include "estimator/error.hpp"
 #include "estimator/evaluation.hpp"
 #include "estimator/geometry.hpp"
+#include "tests/unit/draw.hpp"
 
 namespace mrio {
 namespace {
@@ -59,7 +60,7 @@ TEST(Umeyama, RecoversAKnownRigidTransform) {
   std::mt19937 rng(11);
   std::normal_distribution<double> n(0.0, 2.0);
   Eigen::Matrix3Xd x(3, 30);
-  for (int i = 0; i < 30; ++i) x.col(i) = Eigen::Vector3d(n(rng), n(rng), n(rng));
+  for (int i = 0; i < 30; ++i) x.col(i) = test::draw_zyx(n, n, n, rng);
   const Eigen::Isometry3d T = some_transform();
   const Eigen::Matrix3Xd y = (T.linear() * x).colwise() + T.translation();
   const AlignmentResult a = umeyama_alignment(x, y, false);
@@ -72,7 +73,7 @@ TEST(Umeyama, RecoversScaleWithSim3) {
   std::mt19937 rng(12);
   std::normal_distribution<double> n(0.0, 2.0);
   Eigen::Matrix3Xd x(3, 20);
-  for (int i = 0; i < 20; ++i) x.col(i) = Eigen::Vector3d(n(rng), n(rng), n(rng));
+  for (int i = 0; i < 20; ++i) x.col(i) = test::draw_zyx(n, n, n, rng);
   const Eigen::Isometry3d T = some_transform();
   const Eigen::Matrix3Xd y = ((2.5 * T.linear()) * x).colwise() + T.translation();
   const AlignmentResult a = umeyama_alignment(x, y, true);
@@ -156,7 +157,7 @@ TEST(Evaluate, KnownNoiseGivesItsStatistics) {
   Trajectory est;
   for (const auto& p : ref) {
     StampedPose q = p;
-    q.p_world += Eigen::Vector3d(n(rng), n(rng), n(rng));
+    q.p_world += test::draw_zyx(n, n, n, rng);
     est.push_back(q);
   }
   EvalConfig c;

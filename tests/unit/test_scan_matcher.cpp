@@ -34,7 +34,11 @@ std::vector<Eigen::Vector3d> corridor(std::mt19937& rng, int n, double x0, doubl
   std::uniform_real_distribution<double> x(x0, x1), z(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.02);
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(x(rng), (i % 2 ? 1.5 : -1.5) + noise(rng), z(rng));
+  for (int i = 0; i < n; ++i) {
+    const double wall = (i % 2 ? 1.5 : -1.5);
+    const double pz = z(rng), py = wall + noise(rng), px = x(rng);  // z, y, x: see tests/unit/draw.hpp
+    pts.emplace_back(px, py, pz);
+  }
   return pts;
 }
 
@@ -115,7 +119,8 @@ TEST(ScanMatcherNdt, SparseMapNeedsCellsOfThreePoints) {
     const std::vector<Eigen::Vector3d> map = sparse_room(rng, 200 + 100 * (k % 2));
     const std::vector<Eigen::Vector3d> scan = sparse_room(rng, 30);
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
-    truth.translation() = Eigen::Vector3d(off(rng), off(rng), 0.0);
+    const double dy = off(rng), dx = off(rng);  // y, x: see tests/unit/draw.hpp
+    truth.translation() = Eigen::Vector3d(dx, dy, 0.0);
     truth.linear() = so3_exp(Eigen::Vector3d(0.0, 0.0, yaw(rng)));
     std::vector<Eigen::Vector3d> moved;
     for (const auto& p : scan) moved.push_back(truth.inverse() * p);

@@ -8,6 +8,7 @@
 #include "estimator/motion_model.hpp"
 #include "estimator/propagator.hpp"
 #include "estimator/ukf.hpp"
+#include "tests/unit/draw.hpp"
 
 namespace mrio {
 namespace {
@@ -61,7 +62,7 @@ std::vector<double> run_filter(const Truth& T, unsigned seed, int steps, const s
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
   // An explicit return type: returning the Eigen expression itself would dangle.
-  auto vec3 = [&](double s) -> Eigen::Vector3d { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  auto vec3 = [&](double s) -> Eigen::Vector3d { return test::draw_zyx(n, n, n, rng) * s; };
   NavState truth;
   truth.v_world = {0.5, 0.1, 0.0};
   truth.b_g = T.bias;
@@ -172,7 +173,7 @@ std::vector<std::pair<double, double>> run_strapdown(unsigned seed, const std::v
                                                      NavState* final_truth = nullptr, NavState* final_est = nullptr) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  auto vec3 = [&](double s) -> Eigen::Vector3d { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  auto vec3 = [&](double s) -> Eigen::Vector3d { return test::draw_zyx(n, n, n, rng) * s; };
   const double g = 9.81, sg = 2e-3, sa = 0.02, sp = 0.02, sr = 0.01;
   const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
   FilterNoiseConfig nc;
