@@ -15,17 +15,48 @@ std::string join_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+// Walks the tree as a reader would (aliases followed, so "billion laughs" counts what it expands to) and
+// refuses nesting or size beyond the limits before any reader recurses into it.
+void check_shape(const YAML::Node& node, int depth, std::size_t& nodes, const std::string& name) {
+  if (++nodes > YamlReader::kMaxNodes)
+    throw ParseError(name, YamlReader::line_of(node),
+                     "more than " + std::to_string(YamlReader::kMaxNodes) + " nodes (aliases expanding?)");
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (depth >= YamlReader::kMaxDepth)
+    throw ParseError(name, YamlReader::line_of(node),
+                     "nested deeper than " + std::to_string(YamlReader::kMaxDepth) + " levels");
+  for (const auto& it : node) {
+    if (node.IsMap()) {
+      check_shape(it.first, depth + 1, nodes, name);
+      check_shape(it.second, depth + 1, nodes, name);
+    } else {
+      check_shape(it, depth + 1, nodes, name);
+    }
+  }
+}
+
 YAML::Node load_or_throw(const std::string& text, const std::string& name) {
+  if (text.size() > YamlReader::kMaxBytes)
+    throw ParseError(name, 0, "larger than " + std::to_string(YamlReader::kMaxBytes >> 20) + " MiB");
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ParseError(name, e.mark.line + 1, "YAML syntax error: " + e.msg);
   }
+  std::size_t nodes = 0;
+  check_shape(root, 0, nodes, name);
+  return root;
 }
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(path, 0, "cannot open file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size > static_cast<std::streamoff>(YamlReader::kMaxBytes))
+    throw ParseError(path, 0, "larger than " + std::to_string(YamlReader::kMaxBytes >> 20) + " MiB");
+  in.seekg(0);
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -205,7 +236,12 @@ std::optional<std::string> YamlReader::key_name(const YAML::Node& key, const std
 }
 
 void YamlReader::check_keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& known) {
-  if (!map.IsMap()) return;
+  if (!map.IsDefined() || map.IsNull()) return;
+  if (!map.IsMap()) {
+    // A section given as a list or a value would otherwise pass with every key at its default.
+    error(map, path.empty() ? "(top level)" : path, "expected a mapping of keys");
+    return;
+  }
   for (const auto& kv : map) {
     const auto key = key_name(kv.first, path);
     if (!key) continue;

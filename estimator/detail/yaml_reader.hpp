@@ -15,7 +15,12 @@ namespace mrio::detail {
 
 class YamlReader {
  public:
-  /// Loads and parses `path`; a YAML syntax error throws ParseError at its line.
+  /// Limits on hostile input (docs/reliability.md): no configuration file of ours comes near them.
+  static constexpr std::size_t kMaxBytes = 16u << 20;     ///< file size
+  static constexpr int kMaxDepth = 32;                    ///< nesting of maps and sequences
+  static constexpr std::size_t kMaxNodes = 1'000'000;     ///< nodes, counting each use of an alias
+
+  /// Loads and parses `path`; a YAML syntax error, or input beyond the limits, throws ParseError.
   explicit YamlReader(const std::string& path);
   /// Parses YAML text held in memory; `name` stands for the file in messages.
   YamlReader(const std::string& text, const std::string& name);

@@ -141,6 +141,35 @@ TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   }
 }
 
+// Hostile YAML (docs/reliability.md): nesting and alias expansion beyond the limits are refused with the
+// file and line, before any reader recurses into them; ordinary nesting is not.
+TEST(PipelineConfigYaml, RefusesNestingAndAliasExpansionBeyondTheLimits) {
+  const auto message = [](const std::string& text) {
+    try {
+      (void)read_pipeline_config_text(text, "hostile.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const auto nested = [](int depth) {
+    return "association: " + std::string(static_cast<std::size_t>(depth), '[') + "1" +
+           std::string(static_cast<std::size_t>(depth), ']') + "\n";
+  };
+  EXPECT_NE(message(nested(20)).find("hostile.yaml:1: 'association': expected a mapping of keys"), std::string::npos);
+  EXPECT_NE(message(nested(40)).find("hostile.yaml:1: nested deeper than 32 levels"), std::string::npos);
+  EXPECT_NE(message(nested(100000)).find("hostile.yaml:"), std::string::npos);  // no stack overflow
+  // Ten levels of ten aliases each: 1e10 nodes when expanded, 200 bytes of text.
+  std::string laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 10; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 10; ++k) laughs += ", " + prev;
+    laughs += "]\n";
+  }
+  EXPECT_NE(message(laughs).find("more than 1000000 nodes (aliases expanding?)"), std::string::npos);
+}
+
 TEST(ConfigSchema, EveryKeyIsWrittenReadBackAndDocumented) {
   // Every key of the schema appears once in the written YAML, and reading a changed value back changes
   // exactly that key: the table, not a hand-written list, drives the reader and the writer.
