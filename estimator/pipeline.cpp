@@ -149,6 +149,7 @@ std::vector<PoseEstimate> OdometryPipeline::drain(bool force) {
       ++stats_.out_of_order_scans;
       continue;
     }
+    if (!covered) ++stats_.scans_ahead_of_imu;
     out.push_back(process(std::move(s)));
   }
   return out;

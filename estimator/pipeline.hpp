@@ -74,6 +74,9 @@ struct PipelineStats {
   int scans = 0, empty_scans = 0, non_finite_points = 0, out_of_order_scans = 0, out_of_order_imu = 0,
       non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0, doppler_updates = 0,
       standstill_updates = 0, learned_velocity_updates = 0;
+  /// Scans processed before the IMU had reached their time (the next scan made them stale, or the end of
+  /// the data came): live, an IMU stream lagging by more than a frame; their propagation ends early.
+  int scans_ahead_of_imu = 0;
 };
 
 class OdometryPipeline {

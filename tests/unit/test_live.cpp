@@ -116,12 +116,17 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
     offsets.push_back(static_cast<double>(sent.radar[k].t - got.radar[k].t));
   }
   const auto offset = static_cast<TimeNs>(median_of(offsets));
-  // The live path is the offline path: its poses are exactly those of `mrio run` on the recording
+  // The live path is the offline path: its poses are exactly those of `mrio run` on the recording, as
+  // long as no scan had to be processed before its IMU arrived (a slow host, e.g. a sanitizer build, lets
+  // the IMU stream lag by a frame; the pipeline counts those scans and the poses then differ slightly).
   const RunResult rerun = run_dataset(got, pc, eval);
   ASSERT_EQ(rerun.estimate.size(), live.size());
+  EXPECT_EQ(rerun.stats.scans_ahead_of_imu, 0);
+  const double exact = pipe.stats().scans_ahead_of_imu == 0 ? 1e-9 : 0.01;
   for (std::size_t k = 0; k < live.size(); ++k) {
     ASSERT_EQ(live[k].t, rerun.estimate[k].t);
-    ASSERT_LT((live[k].p_world - rerun.estimate[k].p_world).norm(), 1e-9) << "pose " << k;
+    ASSERT_LT((live[k].p_world - rerun.estimate[k].p_world).norm(), exact)
+        << "pose " << k << "; " << pipe.stats().scans_ahead_of_imu << " scans ran ahead of the IMU live";
   }
   const EvalResult online = evaluate(*sent.groundtruth, shifted(live, offset), eval);
   EXPECT_EQ(online.matched, offline.eval.matched);

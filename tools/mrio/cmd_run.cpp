@@ -85,6 +85,7 @@ nlohmann::json run_json(const RunResult& r) {
                 {"empty_scans", s.empty_scans},
                 {"non_finite_points", s.non_finite_points},
                 {"out_of_order_scans", s.out_of_order_scans},
+                {"scans_ahead_of_imu", s.scans_ahead_of_imu},
                 {"out_of_order_imu", s.out_of_order_imu},
                 {"non_finite_imu", s.non_finite_imu},
                 {"imu_gaps", s.imu_gaps},
