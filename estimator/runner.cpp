@@ -155,7 +155,7 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
       if (k.section == section) known.insert(k.key);
     y.check_keys(n, section, known);
     for (const ConfigKey& k : pipeline_config_schema()) {
-      if (k.section != section || !n[k.key]) continue;
+      if (k.section != section || !detail::YamlReader::at(n, k.key)) continue;
       double value = 0.0;
       switch (k.type) {
         case ConfigType::kBool: k.ref_bool(c) = y.get_bool(n, k.key, section, k.ref_bool(c)); continue;
@@ -171,13 +171,13 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
               found = true;
             }
           }
-          if (!found) y.error(n[k.key], k.path(), "'" + name + "' is not " + list);
+          if (!found) y.error(detail::YamlReader::at(n, k.key), k.path(), "'" + name + "' is not " + list);
           continue;
         }
         case ConfigType::kInt: {
           const long long v = y.get_int(n, k.key, section, k.ref_int(c));
           if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
-            y.error(n[k.key], k.path(), "out of range");
+            y.error(detail::YamlReader::at(n, k.key), k.path(), "out of range");
             continue;
           }
           k.ref_int(c) = static_cast<int>(v);
@@ -189,7 +189,7 @@ PipelineConfig read_pipeline_yaml(detail::YamlReader& y, const PipelineConfig& b
           break;
       }
       const bool ok = (k.min_open ? value > k.min : value >= k.min) && value <= k.max;
-      if (!ok) y.error(n[k.key], k.path(), k.range_text());
+      if (!ok) y.error(detail::YamlReader::at(n, k.key), k.path(), k.range_text());
     }
   }
   y.finish();

@@ -48,32 +48,32 @@ void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
       s.type = MotionSegment::Type::kStraight;
       s.length_m = y.get_double(n, "length", path, 0.0, true);
       s.speed_mps = y.get_double(n, "speed", path, 0.0);
-      if (s.length_m <= 0.0) y.error(n["length"], path + ".length", "must be > 0");
+      if (s.length_m <= 0.0) y.error(YamlReader::at(n, "length"), path + ".length", "must be > 0");
     } else if (type == "arc") {
       y.check_keys(n, path, {"type", "radius", "angle_deg", "speed"});
       s.type = MotionSegment::Type::kArc;
       s.radius_m = y.get_double(n, "radius", path, 0.0, true);
       s.angle_rad = y.get_double(n, "angle_deg", path, 0.0, true) * kDeg;
       s.speed_mps = y.get_double(n, "speed", path, 0.0);
-      if (s.radius_m <= 0.0) y.error(n["radius"], path + ".radius", "must be > 0");
-      if (s.angle_rad == 0.0) y.error(n["angle_deg"], path + ".angle_deg", "must not be 0");
+      if (s.radius_m <= 0.0) y.error(YamlReader::at(n, "radius"), path + ".radius", "must be > 0");
+      if (s.angle_rad == 0.0) y.error(YamlReader::at(n, "angle_deg"), path + ".angle_deg", "must not be 0");
     } else if (type == "turn") {
       y.check_keys(n, path, {"type", "angle_deg", "rate_deg"});
       s.type = MotionSegment::Type::kTurn;
       s.angle_rad = y.get_double(n, "angle_deg", path, 0.0, true) * kDeg;
       s.rate_rad_s = y.get_double(n, "rate_deg", path, 0.0) * kDeg;
-      if (s.angle_rad == 0.0) y.error(n["angle_deg"], path + ".angle_deg", "must not be 0");
+      if (s.angle_rad == 0.0) y.error(YamlReader::at(n, "angle_deg"), path + ".angle_deg", "must not be 0");
     } else if (type == "pause") {
       y.check_keys(n, path, {"type", "duration"});
       s.type = MotionSegment::Type::kPause;
       s.duration_s = y.get_double(n, "duration", path, 0.0, true);
-      if (s.duration_s <= 0.0) y.error(n["duration"], path + ".duration", "must be > 0");
+      if (s.duration_s <= 0.0) y.error(YamlReader::at(n, "duration"), path + ".duration", "must be > 0");
     } else if (type == "figure_eight") {
       // Two full circles of opposite sense: the calibration loop.
       y.check_keys(n, path, {"type", "radius", "speed"});
       const double r = y.get_double(n, "radius", path, 0.0, true);
       const double v = y.get_double(n, "speed", path, 0.0);
-      if (r <= 0.0) y.error(n["radius"], path + ".radius", "must be > 0");
+      if (r <= 0.0) y.error(YamlReader::at(n, "radius"), path + ".radius", "must be > 0");
       MotionSegment a{MotionSegment::Type::kArc, 0.0, r, 2 * 3.14159265358979323846, 0.0, v, 0.0};
       MotionSegment b = a;
       b.angle_rad = -a.angle_rad;
@@ -82,7 +82,7 @@ void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
       continue;
     } else {
       if (!type.empty())
-        y.error(n["type"], path + ".type",
+        y.error(YamlReader::at(n, "type"), path + ".type",
                 "unknown segment type '" + type + "' (straight, arc, turn, pause, figure_eight)");
       continue;
     }
@@ -106,7 +106,7 @@ Scenario load_scenario(const std::string& path) {
   s.scene_file = resolve(base, y.get_string(root, "scene", "", "", true));
   s.radar_config_file = resolve(base, y.get_string(root, "radar_config", "", "", true));
   const long long seed = y.get_int(root, "seed", "", 1);
-  if (seed < 0) y.error(root["seed"], "seed", "must be >= 0");
+  if (seed < 0) y.error(YamlReader::at(root, "seed"), "seed", "must be >= 0");
   s.seed = static_cast<std::uint64_t>(seed);
   if (YAML::Node st = y.child(root, "start_time", "", false)) {
     const auto t = st.IsScalar() ? parse_seconds(st.Scalar()) : std::nullopt;
@@ -114,10 +114,10 @@ Scenario load_scenario(const std::string& path) {
     s.start_time = t.value_or(s.start_time);
   }
   s.duration_s = y.get_double(root, "duration", "", 0.0);
-  if (s.duration_s < 0.0) y.error(root["duration"], "duration", "must be >= 0 (0: the whole motion)");
+  if (s.duration_s < 0.0) y.error(YamlReader::at(root, "duration"), "duration", "must be >= 0 (0: the whole motion)");
   s.groundtruth_rate_hz = y.get_double(root, "groundtruth_rate", "", s.groundtruth_rate_hz);
   if (!(s.groundtruth_rate_hz > 0.0 && s.groundtruth_rate_hz <= 10000.0))
-    y.error(root["groundtruth_rate"], "groundtruth_rate", "must be in (0, 10000] Hz");
+    y.error(YamlReader::at(root, "groundtruth_rate"), "groundtruth_rate", "must be in (0, 10000] Hz");
 
   if (YAML::Node rig = y.child(root, "rig", "", true)) {
     y.check_keys(rig, "rig", {"T_body_radar", "T_body_imu"});
@@ -141,7 +141,7 @@ Scenario load_scenario(const std::string& path) {
     m.knot_interval_s = y.get_double(t, "knot_interval", p, m.knot_interval_s);
     m.rest_s = y.get_double(t, "rest", p, m.rest_s);
     for (const char* k : {"speed", "max_accel", "turn_rate_deg", "max_yaw_accel_deg", "knot_interval"}) {
-      if (t[k] && y.get_double(t, k, p, 1.0) <= 0.0) y.error(t[k], p + "." + k, "must be > 0");
+      if (YamlReader::at(t, k) && y.get_double(t, k, p, 1.0) <= 0.0) y.error(YamlReader::at(t, k), p + "." + k, "must be > 0");
     }
     if (YAML::Node segs = y.child(t, "segments", p, true)) load_segments(y, segs, m);
     if (YAML::Node v = y.child(t, "vibration", p, false)) {
@@ -170,7 +170,7 @@ Scenario load_scenario(const std::string& path) {
     imu.timestamp_jitter_s = y.get_double(n, "timestamp_jitter", p, imu.timestamp_jitter_s);
     imu.gravity_mps2 = y.get_double(n, "gravity", p, imu.gravity_mps2);
     imu.noise = y.get_bool(n, "noise", p, imu.noise);
-    if (!(imu.rate_hz > 0.0 && imu.rate_hz <= 10000.0)) y.error(n["rate"], "imu.rate", "must be in (0, 10000] Hz");
+    if (!(imu.rate_hz > 0.0 && imu.rate_hz <= 10000.0)) y.error(YamlReader::at(n, "rate"), "imu.rate", "must be in (0, 10000] Hz");
   }
 
   RadarSimConfig& r = s.radar;
@@ -193,9 +193,9 @@ Scenario load_scenario(const std::string& path) {
     r.multipath_min_specular = y.get_double(n, "multipath_min_specular", p, r.multipath_min_specular);
     r.platform_radius_m = y.get_double(n, "platform_radius", p, r.platform_radius_m);
     r.array_phase_error_deg = y.get_double(n, "array_phase_error_deg", p, r.array_phase_error_deg);
-    if (n["device_seed"]) {
+    if (YamlReader::at(n, "device_seed")) {
       const long long d = y.get_int(n, "device_seed", p, 0);
-      if (d < 0) y.error(n["device_seed"], p + ".device_seed", "must be >= 0 (0: the run's seed)");
+      if (d < 0) y.error(YamlReader::at(n, "device_seed"), p + ".device_seed", "must be >= 0 (0: the run's seed)");
       r.device_seed = static_cast<std::uint64_t>(d);
     }
     r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
@@ -203,10 +203,10 @@ Scenario load_scenario(const std::string& path) {
     r.time_offset_s = y.get_double(n, "time_offset", p, r.time_offset_s);
     for (const char* k :
          {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg"}) {
-      if (n[k] && y.get_double(n, k, p, 1.0) <= 0.0) y.error(n[k], p + "." + k, "must be > 0");
+      if (YamlReader::at(n, k) && y.get_double(n, k, p, 1.0) <= 0.0) y.error(YamlReader::at(n, k), p + "." + k, "must be > 0");
     }
     if (r.max_points < 1 || r.max_points > 500)
-      y.error(n["max_points"], "radar.max_points", "must be in 1..500 (the DSP's bound)");
+      y.error(YamlReader::at(n, "max_points"), "radar.max_points", "must be in 1..500 (the DSP's bound)");
   }
   if (YAML::Node n = y.child(root, "phenomena", "", false)) {
     y.check_keys(n, "phenomena", {"multipath", "sidelobes", "false_alarms", "fluctuation"});
@@ -232,7 +232,7 @@ Scenario load_scenario(const std::string& path) {
   try {
     MotionTrajectory probe(s.motion);
   } catch (const Error& e) {
-    throw ParseError(path, YamlReader::line_of(root["trajectory"]), std::string("trajectory: ") + e.what());
+    throw ParseError(path, YamlReader::line_of(YamlReader::at(root, "trajectory")), std::string("trajectory: ") + e.what());
   }
   return s;
 }

@@ -124,16 +124,16 @@ class SceneLoader {
       m.specular = y_.get_double(kv.second, "specular", path, m.specular, true);
       m.roughness_deg = y_.get_double(kv.second, "roughness_deg", path, m.roughness_deg);
       m.roughness_mm = y_.get_double(kv.second, "roughness_mm", path, m.roughness_mm);
-      if (m.roughness_mm < 0.0) y_.error(kv.second["roughness_mm"], path + ".roughness_mm", "must be >= 0");
+      if (m.roughness_mm < 0.0) y_.error(YamlReader::at(kv.second, "roughness_mm"), path + ".roughness_mm", "must be >= 0");
       m.scatterers_per_m2 = y_.get_double(kv.second, "scatterers_per_m2", path, 0.0);
       m.scatterer_rcs_dbsm = y_.get_double(kv.second, "scatterer_rcs_dbsm", path, m.scatterer_rcs_dbsm);
       if (m.scatterers_per_m2 < 0.0 || m.scatterers_per_m2 > 100.0)
-        y_.error(kv.second["scatterers_per_m2"], path + ".scatterers_per_m2", "must be in [0, 100]");
-      if (m.reflectivity < 0.0) y_.error(kv.second["reflectivity"], path + ".reflectivity", "must be >= 0");
+        y_.error(YamlReader::at(kv.second, "scatterers_per_m2"), path + ".scatterers_per_m2", "must be in [0, 100]");
+      if (m.reflectivity < 0.0) y_.error(YamlReader::at(kv.second, "reflectivity"), path + ".reflectivity", "must be >= 0");
       if (m.specular < 0.0 || m.specular > 1.0)
-        y_.error(kv.second["specular"], path + ".specular", "must be in [0, 1]");
-      if (m.roughness_deg <= 0.0 && kv.second["roughness_deg"])
-        y_.error(kv.second["roughness_deg"], path + ".roughness_deg", "must be > 0");
+        y_.error(YamlReader::at(kv.second, "specular"), path + ".specular", "must be in [0, 1]");
+      if (m.roughness_deg <= 0.0 && YamlReader::at(kv.second, "roughness_deg"))
+        y_.error(YamlReader::at(kv.second, "roughness_deg"), path + ".roughness_deg", "must be > 0");
       material_index_[name] = static_cast<int>(scene_.materials.size());
       scene_.materials.push_back(m);
     }
@@ -141,14 +141,14 @@ class SceneLoader {
 
   // The index of the material `n` names; on any error (recorded) 0, which finish() never lets be used.
   int material_ref(const YAML::Node& n, const std::string& path) {
-    if (!n["material"]) {
+    if (!YamlReader::at(n, "material")) {
       y_.get_string(n, "material", path, "", true);  // records the missing key
       return 0;
     }
     const std::string name = y_.get_string(n, "material", path, "");
     auto it = material_index_.find(name);
     if (it == material_index_.end()) {
-      y_.error(n["material"], path + ".material", "unknown material '" + name + "'");
+      y_.error(YamlReader::at(n, "material"), path + ".material", "unknown material '" + name + "'");
       return 0;
     }
     return it->second;
@@ -174,9 +174,9 @@ class SceneLoader {
       auto to = y_.get_vector(n, "to", path, 2, true);
       const double h = y_.get_double(n, "height", path, 3.0, true);
       const double z = y_.get_double(n, "z", path, 0.0);
-      if (h <= 0.0) y_.error(n["height"], path + ".height", "must be > 0");
+      if (h <= 0.0) y_.error(YamlReader::at(n, "height"), path + ".height", "must be > 0");
       if (from && to) {
-        if (((*from) - (*to)).norm() < 1e-6) y_.error(n["to"], path + ".to", "wall has zero length");
+        if (((*from) - (*to)).norm() < 1e-6) y_.error(YamlReader::at(n, "to"), path + ".to", "wall has zero length");
         const int obj = add_object(name, type, mat);
         const auto P = [&](const Eigen::VectorXd& xy, double zz) {
           return Eigen::Vector3f(static_cast<float>(xy[0]), static_cast<float>(xy[1]), static_cast<float>(zz));
@@ -188,7 +188,7 @@ class SceneLoader {
       auto c = y_.get_vector(n, "center", path, 3, true);
       auto s = y_.get_vector(n, "size", path, 3, true);
       const double yaw = y_.get_double(n, "yaw_deg", path, 0.0) * M_PI / 180.0;
-      if (s && (s->array() <= 0.0).any()) y_.error(n["size"], path + ".size", "sizes must be > 0");
+      if (s && (s->array() <= 0.0).any()) y_.error(YamlReader::at(n, "size"), path + ".size", "sizes must be > 0");
       if (c && s) add_box(scene_, *c, *s, yaw, add_object(name, type, mat));
     } else if (type == "cylinder") {
       y_.check_keys(n, path, {"type", "name", "material", "center", "radius", "z", "segments"});
@@ -196,9 +196,9 @@ class SceneLoader {
       auto z = y_.get_vector(n, "z", path, 2, true);
       const double r = y_.get_double(n, "radius", path, 0.1, true);
       const long long seg = y_.get_int(n, "segments", path, 16);
-      if (r <= 0.0) y_.error(n["radius"], path + ".radius", "must be > 0");
-      if (seg < 3 || seg > 256) y_.error(n["segments"], path + ".segments", "must be in 3..256");
-      if (z && (*z)[1] <= (*z)[0]) y_.error(n["z"], path + ".z", "expected [z_min, z_max] with z_max > z_min");
+      if (r <= 0.0) y_.error(YamlReader::at(n, "radius"), path + ".radius", "must be > 0");
+      if (seg < 3 || seg > 256) y_.error(YamlReader::at(n, "segments"), path + ".segments", "must be in 3..256");
+      if (z && (*z)[1] <= (*z)[0]) y_.error(YamlReader::at(n, "z"), path + ".z", "expected [z_min, z_max] with z_max > z_min");
       if (c && z && r > 0.0 && seg >= 3 && seg <= 256)
         add_cylinder(scene_, Eigen::Vector2d((*c)[0], (*c)[1]), r, (*z)[0], (*z)[1], static_cast<int>(seg),
                      add_object(name, type, mat));
@@ -211,7 +211,7 @@ class SceneLoader {
       if (!file.empty())
         load_obj(n, path, file, pos ? Eigen::Vector3d(*pos) : Eigen::Vector3d::Zero(), yaw, scale, mat, name);
     } else if (!type.empty()) {
-      y_.error(n["type"], path + ".type", "unknown object type '" + type + "' (wall, box, cylinder, mesh)");
+      y_.error(YamlReader::at(n, "type"), path + ".type", "unknown object type '" + type + "' (wall, box, cylinder, mesh)");
     }
     (void)before;
   }
@@ -224,7 +224,7 @@ class SceneLoader {
     cfg.vertex_color = false;
     tinyobj::ObjReader reader;
     if (!reader.ParseFromFile(full.string(), cfg)) {
-      y_.error(n["file"], path + ".file", "cannot load OBJ '" + full.string() + "': " + reader.Error());
+      y_.error(YamlReader::at(n, "file"), path + ".file", "cannot load OBJ '" + full.string() + "': " + reader.Error());
       return;
     }
     const auto& attrib = reader.GetAttrib();
@@ -240,7 +240,7 @@ class SceneLoader {
           const int vi = idx[f + k].vertex_index;
           // tinyobjloader passes an index outside the vertex list through (resolved negative indices too).
           if (vi < 0 || static_cast<std::size_t>(vi) >= n_vertices) {
-            y_.error(n["file"], path + ".file",
+            y_.error(YamlReader::at(n, "file"), path + ".file",
                      "OBJ '" + full.string() + "': face " + std::to_string(f / 3 + 1) + " of shape '" + shape.name +
                          "' uses vertex " + std::to_string(vi + 1) + " of " + std::to_string(n_vertices));
             return;
@@ -252,7 +252,7 @@ class SceneLoader {
         ++count;
       }
     }
-    if (count == 0) y_.error(n["file"], path + ".file", "OBJ '" + full.string() + "' has no faces");
+    if (count == 0) y_.error(YamlReader::at(n, "file"), path + ".file", "OBJ '" + full.string() + "' has no faces");
   }
 
   // Poisson-many scatterers per triangle, uniform on it, from one seeded stream in triangle order.

@@ -73,6 +73,11 @@ YamlReader::YamlReader(const std::string& text, const std::string& name)
   if (!root_.IsMap()) throw ParseError(name, line_of(root_), "expected a YAML mapping at the top level");
 }
 
+YAML::Node YamlReader::at(const YAML::Node& map, const std::string& key) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  return map[key];
+}
+
 int YamlReader::line_of(const YAML::Node& node) {
   if (!node.IsDefined()) return 0;
   const YAML::Mark m = node.Mark();

@@ -28,6 +28,10 @@ class YamlReader {
   const YAML::Node& root() const { return root_; }
   const std::string& name() const { return name_; }
 
+  /// map[key] when `map` is a mapping, else an Undefined node. yaml-cpp's operator[] throws its own
+  /// BadSubscript on a scalar and InvalidNode on an iterator's pair: readers index through this instead.
+  static YAML::Node at(const YAML::Node& map, const std::string& key);
+
   /// 1-based line of a node (0 if unknown).
   static int line_of(const YAML::Node& node);
 

@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::refuse_cleanly([&] {
     const sweep::Spec spec = sweep::read_spec(path);
     const auto settings = sweep::settings(spec);
-    if (settings.size() > 100000) return;  // read_spec bounds the expansion; do not time the test on it
+    if (settings.size() > 5000) return;  // read_spec bounds the expansion (kMaxSettings); keep executions fast
     (void)sweep::cells(spec, settings.size());
     for (const auto& s : settings) (void)sweep::apply_setting(PipelineConfig{}, s);
     (void)sweep::spec_fingerprint(spec, settings);

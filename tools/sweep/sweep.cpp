@@ -82,7 +82,7 @@ Spec read_spec(const std::string& path) {
                {"scenarios", "seeds", "variant", "sampling", "samples", "sampler_seed", "parameters", "config"});
   if (YAML::Node sc = y.child(root, "scenarios", "", true)) {
     if (!sc.IsSequence() || sc.size() == 0) y.error(sc, "scenarios", "expected a non-empty list of scenario files");
-    for (const auto& n : sc) {
+    for (const auto& n : sc.IsSequence() ? sc : YAML::Node(YAML::NodeType::Sequence)) {
       if (!n.IsScalar()) {
         y.error(n, "scenarios", "expected a scenario file name");
         continue;
@@ -94,7 +94,7 @@ Spec read_spec(const std::string& path) {
   }
   if (YAML::Node sd = y.child(root, "seeds", "", false)) {
     if (!sd.IsSequence()) y.error(sd, "seeds", "expected a list of integers");
-    for (const auto& n : sd) {
+    for (const auto& n : sd.IsSequence() ? sd : YAML::Node(YAML::NodeType::Sequence)) {
       try {
         s.seeds.push_back(n.as<std::uint64_t>());
       } catch (const YAML::Exception&) {
@@ -113,16 +113,20 @@ Spec read_spec(const std::string& path) {
   } else if (sampling == "lhs") {
     s.sampling = Sampling::kLatinHypercube;
   } else {
-    y.error(root["sampling"], "sampling", "'" + sampling + "' is not one of grid, random, lhs");
+    y.error(detail::YamlReader::at(root, "sampling"), "sampling", "'" + sampling + "' is not one of grid, random, lhs");
   }
-  s.samples = static_cast<int>(y.get_int(root, "samples", "", 0, s.sampling != Sampling::kGrid));
-  if (s.sampling != Sampling::kGrid && s.samples <= 0) y.error(root["samples"], "samples", "must be positive");
+  const long long samples = y.get_int(root, "samples", "", 0, s.sampling != Sampling::kGrid);
+  if (s.sampling != Sampling::kGrid && samples <= 0)
+    y.error(detail::YamlReader::at(root, "samples"), "samples", "must be positive");
+  if (samples > static_cast<long long>(kMaxSettings))
+    y.error(detail::YamlReader::at(root, "samples"), "samples", "more than " + std::to_string(kMaxSettings));
+  s.samples = static_cast<int>(std::clamp(samples, 0LL, static_cast<long long>(kMaxSettings)));
   s.sampler_seed = static_cast<std::uint64_t>(y.get_int(root, "sampler_seed", "", 1));
   const std::string cfg = y.get_string(root, "config", "", "");
   if (!cfg.empty()) s.config = resolve(cfg);
   if (YAML::Node ps = y.child(root, "parameters", "", true)) {
     if (!ps.IsMap() || ps.size() == 0) y.error(ps, "parameters", "expected a map of config paths to values or ranges");
-    for (const auto& kv : ps) {
+    for (const auto& kv : ps.IsMap() ? ps : YAML::Node(YAML::NodeType::Map)) {
       Parameter p;
       const auto name = y.key_name(kv.first, "parameters");
       if (!name) continue;
@@ -130,8 +134,13 @@ Spec read_spec(const std::string& path) {
       const std::string where = "parameters." + p.path;
       const YAML::Node v = kv.second;
       if (v.IsSequence()) {
-        for (const auto& e : v) p.values.push_back(e.Scalar());
+        for (const auto& e : v) {
+          if (!e.IsScalar()) y.error(e, where, "expected a value, not a list or mapping");
+          p.values.push_back(e.Scalar());
+        }
         if (p.values.empty()) y.error(v, where, "empty list of values");
+        if (p.values.size() > kMaxValuesPerParameter)
+          y.error(v, where, "more than " + std::to_string(kMaxValuesPerParameter) + " values");
       } else if (v.IsMap()) {
         y.check_keys(v, where, {"min", "max", "steps"});
         p.is_range = true;
@@ -140,6 +149,10 @@ Spec read_spec(const std::string& path) {
         p.steps = static_cast<int>(y.get_int(v, "steps", where, 0, s.sampling == Sampling::kGrid));
         if (y.ok() && p.max < p.min) y.error(v, where, "max is below min");
         if (y.ok() && s.sampling == Sampling::kGrid && p.steps < 1) y.error(v, where, "a grid range needs steps >= 1");
+        if (p.steps > static_cast<int>(kMaxValuesPerParameter)) {
+          y.error(v, where, "more than " + std::to_string(kMaxValuesPerParameter) + " steps");
+          p.steps = 0;
+        }
         if (p.steps >= 1) {
           for (int i = 0; i < p.steps; ++i)
             p.values.push_back(number(p.steps == 1 ? p.min : p.min + (p.max - p.min) * i / (p.steps - 1)));
@@ -148,6 +161,12 @@ Spec read_spec(const std::string& path) {
         y.error(v, where, "expected a list of values or {min, max, steps}");
       }
       s.parameters.push_back(std::move(p));
+    }
+    if (s.sampling == Sampling::kGrid) {
+      std::size_t grid = 1;  // saturating product of the value counts
+      for (const auto& p : s.parameters) grid = p.values.empty() ? grid : std::min(grid * p.values.size(), kMaxSettings + 1);
+      if (grid > kMaxSettings)
+        y.error(ps, "parameters", "the grid has more than " + std::to_string(kMaxSettings) + " settings");
     }
   }
   y.finish();

@@ -25,6 +25,11 @@ struct Parameter {
 
 enum class Sampling { kGrid, kRandom, kLatinHypercube };
 
+/// Limits on a spec (docs/reliability.md): a list or grid range of one parameter, and the settings a
+/// spec expands to (the grid's product or the samples drawn).
+constexpr std::size_t kMaxValuesPerParameter = 1000;
+constexpr std::size_t kMaxSettings = 1'000'000;
+
 struct Spec {
   std::string file;                    ///< where it was read from
   std::vector<std::string> scenarios;  ///< scenario YAML paths (resolved)
