@@ -27,14 +27,26 @@ std::string template_dir() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
   if (size == 0) return 0;
+  // The folder is restored from the template only where the last input changed it (speed: most inputs
+  // edit one file and are refused without a repair).
   const std::string dir = fuzz::scratch_dir() + "/dataset";
-  fs::remove_all(dir);
-  fs::copy(template_dir(), dir);
+  static bool whole_folder_dirty = true;
+  static const char* dirty_file = nullptr;
+  if (whole_folder_dirty) {
+    fs::remove_all(dir);
+    fs::copy(template_dir(), dir);
+  } else if (dirty_file) {
+    fs::copy_file(fs::path(template_dir()) / dirty_file, fs::path(dir) / dirty_file,
+                  fs::copy_options::overwrite_existing);
+  }
   const char* file = kFiles[data[0] % kFiles.size()];
   fuzz::write_scratch(std::string("dataset/") + file, fuzz::as_text(data + 1, size - 1));
+  dirty_file = file;
+  whole_folder_dirty = false;
   try {
     (void)read_dataset(dir);
   } catch (const Error&) {
+    whole_folder_dirty = true;  // the repair may cut any file
     fuzz::refuse_cleanly([&] {
       (void)repair_dataset_tail(dir);
       (void)read_dataset(dir);
