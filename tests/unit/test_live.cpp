@@ -121,7 +121,7 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // the IMU stream lag by a frame; the pipeline counts those scans and the poses then differ slightly).
   const RunResult rerun = run_dataset(got, pc, eval);
   ASSERT_EQ(rerun.estimate.size(), live.size());
-  EXPECT_EQ(rerun.stats.scans_ahead_of_imu, 0);
+  EXPECT_LE(rerun.stats.scans_ahead_of_imu, 1);  // the last scan, when the recording ends before its IMU
   const double exact = pipe.stats().scans_ahead_of_imu == 0 ? 1e-9 : 0.01;
   for (std::size_t k = 0; k < live.size(); ++k) {
     ASSERT_EQ(live[k].t, rerun.estimate[k].t);
@@ -129,7 +129,10 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
         << "pose " << k << "; " << pipe.stats().scans_ahead_of_imu << " scans ran ahead of the IMU live";
   }
   const EvalResult online = evaluate(*sent.groundtruth, shifted(live, offset), eval);
-  EXPECT_EQ(online.matched, offline.eval.matched);
+  // Every live pose is matched to truth, but on a slow host (a sanitizer build) the arrival jitter can move
+  // the first or last one just outside the truth's span.
+  EXPECT_GE(online.matched + 1, offline.eval.matched);
+  EXPECT_LE(online.matched, offline.eval.matched);
   // The host clock adds about a millisecond of arrival jitter, and the estimator is that sensitive: moving
   // the simulated scans by U(0, 1 ms) alone spreads its offline ATE over 20-28 cm on this scenario (22 cm
   // without; live runs score 16-33 cm, with IMU jitter too). So "scores like" means within that spread.
