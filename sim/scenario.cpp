@@ -24,7 +24,12 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 std::string resolve(const fs::path& base, const std::string& p) {
   if (p.empty()) return p;
   const fs::path q(p);
-  return (q.is_absolute() ? q : fs::weakly_canonical(base / q)).string();
+  if (q.is_absolute()) return q.string();
+  // The non-throwing overload: a name the OS refuses (too long, a bad component) is reported by the
+  // existence check below as a missing file, not thrown as std::filesystem_error.
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(base / q, ec);
+  return (ec ? (base / q).lexically_normal() : c).string();
 }
 
 Eigen::Vector3d vec3(YamlReader& y, const YAML::Node& n, const std::string& key, const std::string& path,
@@ -227,7 +232,8 @@ Scenario load_scenario(const std::string& path) {
   y.finish();
   // Referenced files are checked last so that their own errors name their own file and line.
   for (const auto& f : {s.scene_file, s.radar_config_file}) {
-    if (!fs::exists(f)) throw ParseError(path, 0, "referenced file '" + f + "' does not exist");
+    std::error_code ec;
+    if (!fs::exists(f, ec)) throw ParseError(path, 0, "referenced file '" + f + "' does not exist");
   }
   try {
     MotionTrajectory probe(s.motion);

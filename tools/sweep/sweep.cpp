@@ -88,7 +88,8 @@ Spec read_spec(const std::string& path) {
         continue;
       }
       const std::string p = resolve(n.Scalar());
-      if (!fs::exists(p)) y.error(n, "scenarios", "no such scenario file '" + p + "'");
+      std::error_code ec;  // a name the OS refuses (too long) is a missing file, not a filesystem_error
+      if (!fs::exists(p, ec)) y.error(n, "scenarios", "no such scenario file '" + p + "'");
       s.scenarios.push_back(p);
     }
   }
