@@ -99,6 +99,11 @@ std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std
     return "data holds " + std::to_string(pc.data.size()) + " bytes where row_step x height says " +
            std::to_string(expected);
   std::vector<RadarDetection> out;
+  // An empty cloud claiming 4e9 rows of zero points (or columns of zero rows) would loop without bound.
+  if (pc.width == 0 || pc.height == 0) {
+    scan.detections.clear();
+    return {};
+  }
   out.reserve(static_cast<std::size_t>(pc.width) * pc.height);
   for (std::uint32_t r = 0; r < pc.height; ++r) {
     for (std::uint32_t c = 0; c < pc.width; ++c) {
