@@ -15,6 +15,10 @@ std::string join_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+[[noreturn]] void too_large(const std::string& name) {
+  throw ParseError(name, 0, "larger than " + std::to_string(YamlReader::kMaxBytes >> 20) + " MiB");
+}
+
 // Walks the tree as a reader would (aliases followed, so "billion laughs" counts what it expands to) and
 // refuses nesting or size beyond the limits before any reader recurses into it.
 void check_shape(const YAML::Node& node, int depth, std::size_t& nodes, const std::string& name) {
@@ -36,8 +40,7 @@ void check_shape(const YAML::Node& node, int depth, std::size_t& nodes, const st
 }
 
 YAML::Node load_or_throw(const std::string& text, const std::string& name) {
-  if (text.size() > YamlReader::kMaxBytes)
-    throw ParseError(name, 0, "larger than " + std::to_string(YamlReader::kMaxBytes >> 20) + " MiB");
+  if (text.size() > YamlReader::kMaxBytes) too_large(name);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -54,8 +57,7 @@ std::string read_file(const std::string& path) {
   if (!in) throw ParseError(path, 0, "cannot open file");
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
-  if (size > static_cast<std::streamoff>(YamlReader::kMaxBytes))
-    throw ParseError(path, 0, "larger than " + std::to_string(YamlReader::kMaxBytes >> 20) + " MiB");
+  if (size > static_cast<std::streamoff>(YamlReader::kMaxBytes)) too_large(path);  // before reading it
   in.seekg(0);
   std::ostringstream ss;
   ss << in.rdbuf();
