@@ -45,7 +45,8 @@ void CliEmulator::serve() {
           const std::string answer = firmware_answer(line);
           if (answer == "Done" && line.rfind("sensorStart", 0) == 0) started_ = true;
           if (answer == "Done" && line.rfind("sensorStop", 0) == 0) started_ = false;
-          pty_.master.write_all(line + "\r\n" + answer + "\r\n" + kCliPrompt);
+          const std::string reply = line + "\r\n" + answer + "\r\n" + kCliPrompt;
+          if (!pty_.master.write_all(reply.data(), reply.size(), &running_)) break;
         }
         line.clear();
       }

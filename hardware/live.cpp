@@ -133,7 +133,7 @@ bool DeviceEmulator::serve_imu() {
       }
       default: reply = encode_xbus(xbus::kError, {4});  // invalid message
     }
-    imu_.master.write_all(reply.data(), reply.size());
+    imu_.master.write_all(reply.data(), reply.size(), &running_);
   }
   return imu_measuring_;
 }
@@ -170,11 +170,11 @@ void DeviceEmulator::stream() {
         s.acceleration = ds_.imu[i].accel;
         s.rate_of_turn = ds_.imu[i].gyro;
         const auto bytes = encode_mtdata2(s);
-        imu_.master.write_all(bytes.data(), bytes.size());
+        if (!imu_.master.write_all(bytes.data(), bytes.size(), &running_)) break;
         ++i;
       } else {
         const auto bytes = encode_tlv_frame(from_radar_scan(ds_.radar[k]));
-        data_.master.write_all(bytes.data(), bytes.size());
+        if (!data_.master.write_all(bytes.data(), bytes.size(), &running_)) break;
         ++k;
       }
     }

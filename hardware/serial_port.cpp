@@ -89,17 +89,24 @@ void SerialPort::close() {
   fd_ = -1;
 }
 
-void SerialPort::write_all(const void* data, std::size_t n) {
+bool SerialPort::write_all(const void* data, std::size_t n, const std::atomic<bool>* keep_going) {
   const auto* p = static_cast<const std::uint8_t*>(data);
   while (n > 0) {
+    if (keep_going && !*keep_going) return false;
     const ssize_t w = ::write(fd_, p, n);
     if (w < 0) {
-      if (errno == EINTR || errno == EAGAIN) continue;
-      throw SerialError(sys_error(name_, "write failed"));
+      if (errno == EINTR) continue;
+      if (errno != EAGAIN) throw SerialError(sys_error(name_, "write failed"));
+      // Full (a non-blocking port): wait until it takes more, looking at keep_going every 50 ms.
+      pollfd pfd{fd_, POLLOUT, 0};
+      if (::poll(&pfd, 1, keep_going ? 50 : -1) < 0 && errno != EINTR)
+        throw SerialError(sys_error(name_, "poll failed"));
+      continue;
     }
     p += w;
     n -= static_cast<std::size_t>(w);
   }
+  return true;
 }
 
 std::size_t SerialPort::read_some(void* buf, std::size_t n, int timeout_ms) {
@@ -126,6 +133,15 @@ PtyPair open_pty(const std::string& name) {
   char path[256] = {};
   if (openpty(&master, &slave, path, nullptr, nullptr) != 0)
     throw SerialError(name + ": openpty failed: " + std::strerror(errno));
+  // The emulator's side never blocks in write(): a client that stops reading fills the slave's queue,
+  // and a blocked writer could then not be stopped (write_all with keep_going waits in steps instead).
+  const int flags = fcntl(master, F_GETFL);
+  if (flags < 0 || fcntl(master, F_SETFL, flags | O_NONBLOCK) != 0) {
+    const std::string msg = sys_error(name, "cannot make the pty master non-blocking");
+    ::close(master);
+    ::close(slave);
+    throw SerialError(msg);
+  }
   PtyPair p;
   p.master = SerialPort::adopt(master, name, 921600);
   p.slave_keepalive = SerialPort::adopt(slave, std::string(path), 921600);

@@ -3,6 +3,7 @@
 /// errors on open, read and write failures and on disconnect. Also opens pseudo-terminal pairs (the
 /// device emulator serves the chip's ports on those).
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -33,9 +34,14 @@ class SerialPort {
   const std::string& name() const { return name_; }
   int fd() const { return fd_; }
 
-  /// Writes everything; throws SerialError on failure or disconnect.
-  void write_all(const void* data, std::size_t n);
-  void write_all(const std::string& s) { write_all(s.data(), s.size()); }
+  /// Writes everything, waiting while the port cannot take more; throws SerialError on failure or
+  /// disconnect.
+  void write_all(const void* data, std::size_t n) { write_all(data, n, nullptr); }
+  void write_all(const std::string& s) { write_all(s.data(), s.size(), nullptr); }
+  /// As above, but gives up (returns false, the rest unwritten) once `keep_going` turns false: a writer
+  /// whose reader went away (a pty slave nobody reads fills up and then takes nothing) can still be
+  /// stopped. Returns true when everything was written.
+  bool write_all(const void* data, std::size_t n, const std::atomic<bool>* keep_going);
   /// Reads up to n bytes, waiting at most timeout_ms for the first; returns 0 on timeout; throws
   /// SerialError on failure or when the other end went away.
   std::size_t read_some(void* buf, std::size_t n, int timeout_ms);

@@ -80,7 +80,12 @@ def one_kill(k, frames_before_kill):
         live.wait()
     finally:
         emu.terminate()
-        emu.wait()
+        try:
+            emu.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            emu.kill()
+            emu.wait()
+            check(False, f"kill {k}: mrio emulate did not end within 30 s of SIGTERM")
         emu.stdout.close()
         log.close()
     after_kill = {n: read(os.path.join(out, n)) for n in before}

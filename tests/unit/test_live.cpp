@@ -2,7 +2,14 @@
 // session configures the radar with the shipped .cfg and records what arrives.
 #include <gtest/gtest.h>
 
+#include <condition_variable>
+#include <cstdlib>
+#include <memory>
+#include <mutex>
+#include <thread>
+
 #include "estimator/runner.hpp"
+#include "hardware/awr_cli.hpp"
 #include "hardware/live.hpp"
 #include "sim/scenario.hpp"
 
@@ -83,6 +90,39 @@ TEST(Live, ConfiguresTheImuAndReportsWhatTheDeviceRefuses) {
     EXPECT_NE(std::string(e.what()).find("GoToConfig: no acknowledgement within 200 ms"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(Live, EmulatorStopsWhenItsClientStoppedReading) {
+  // GIVEN the emulator streaming much faster than real time to a client that started the sensor and then
+  // read nothing: the data port's pty queue fills and takes no more bytes
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 4.0;
+  auto device = std::make_unique<DeviceEmulator>(sim::simulate(s, 2).dataset, 200.0);
+  {
+    SerialPort cli(device->cli_path(), 115200);
+    EXPECT_NE(send_command(cli, "sensorStart", 1000).find("Done"), std::string::npos);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_FALSE(device->finished()) << "the stream should be stalled on the full port, not done";
+  // WHEN the emulator is shut down (mrio emulate on SIGTERM)
+  std::mutex m;
+  std::condition_variable cv;
+  bool gone = false;
+  std::thread stopper([&] {
+    device.reset();
+    std::lock_guard<std::mutex> lock(m);
+    gone = true;
+    cv.notify_one();
+  });
+  // THEN it ends at once instead of waiting forever in write()
+  std::unique_lock<std::mutex> lock(m);
+  const bool ended = cv.wait_for(lock, std::chrono::seconds(5), [&] { return gone; });
+  if (!ended) {
+    ADD_FAILURE() << "the emulator did not stop within 5 s of being told to: blocked writing to a full port";
+    std::_Exit(1);  // its thread cannot be joined; end here rather than hang the suite
+  }
+  lock.unlock();
+  stopper.join();
 }
 
 TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
