@@ -7,6 +7,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "estimator/time.hpp"
@@ -59,6 +60,26 @@ class Trajectory {
 Trajectory read_tum(const std::string& path);
 /// As read_tum, from a stream; `name` appears in messages.
 Trajectory read_tum(std::istream& in, const std::string& name);
+
+/// Reads a EuRoC pose CSV (`state_groundtruth_estimate0/data.csv`, `vicon0/data.csv`, `leica0` has no
+/// rotation and is refused): "#timestamp [ns], p_RS_R_x [m], p_RS_R_y, p_RS_R_z, q_RS_w, q_RS_x, q_RS_y,
+/// q_RS_z[, more columns ignored]"; integer nanoseconds, quaternion w first. Errors as read_tum's.
+Trajectory read_euroc(const std::string& path);
+
+/// Reads a KITTI odometry poses file: per line the 3x4 matrix [R | t] of T_world_camera, row by row (12
+/// numbers). KITTI has no timestamps: with `times_path` (KITTI's times.txt, one time [s] per line, as
+/// many as poses) pose i gets line i's time, without it i seconds, so that two KITTI files pair by index
+/// (as evo compares them). Refuses a 3x3 part that is not a rotation.
+Trajectory read_kitti(const std::string& path, const std::string& times_path = "");
+
+enum class TrajectoryFormat { kAuto, kTum, kEuroc, kKitti };
+/// "auto", "tum", "euroc" or "kitti"; nullopt for anything else.
+std::optional<TrajectoryFormat> parse_trajectory_format(std::string_view name);
+/// The format of a trajectory file from its first pose line: commas -> EuRoC, 8 fields -> TUM, 12 ->
+/// KITTI; throws naming the line otherwise, or for a file without poses.
+TrajectoryFormat detect_trajectory_format(const std::string& path);
+/// Reads any of the formats above (kAuto: detected). `kitti_times` only with a KITTI file.
+Trajectory read_trajectory(const std::string& path, TrajectoryFormat format, const std::string& kitti_times = "");
 
 /// Writes a TUM file: times with nine decimals, numbers in shortest round-trip form.
 void write_tum(const std::string& path, const Trajectory& trajectory);

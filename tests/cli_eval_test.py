@@ -75,6 +75,43 @@ check(rc == 2, "a bad option value exits 2 (got %d)" % rc)
 rc, out, err = run("sim")
 check(rc == 2 and "unknown command 'sim'; did you mean simulate?" in err, "an unknown command is named (%s)" % err.strip())
 
+# The reference as EuRoC CSV (ns, w-first quaternion) and as KITTI poses with times.txt: the same poses, so
+# the same scores as the TUM file; KITTI without times next to a timestamped file is a usage error.
+def tum_rows(path):
+    rows = []
+    for line in open(path):
+        if line.strip() and not line.startswith("#"):
+            rows.append([float(v) for v in line.split()])
+    return rows
+
+
+def rotation(qx, qy, qz, qw):
+    return [[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+            [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+            [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]]
+
+
+ref = tum_rows(gt)
+euroc = write("gt_euroc.csv", "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
+              "q_RS_y [], q_RS_z []\n" + "".join(
+                  "%d,%r,%r,%r,%r,%r,%r,%r\n" % (round(t * 1e9), x, y, z, qw, qx, qy, qz)
+                  for t, x, y, z, qx, qy, qz, qw in ref))
+kitti = write("gt_kitti.txt", "".join(
+    " ".join("%r" % v for row, tr in zip(rotation(qx, qy, qz, qw), (x, y, z)) for v in row + [tr]) + "\n"
+    for t, x, y, z, qx, qy, qz, qw in ref))
+times = write("gt_times.txt", "".join("%.9f\n" % r[0] for r in ref))
+rc, out, _ = run("eval", "--gt", gt, "--est", est, "--json")
+want = json.loads(out)["ate_trans_m"]["rmse"] if rc == 0 else None
+for args in (["--gt", euroc], ["--gt", euroc, "--gt-format", "euroc"], ["--gt", kitti, "--gt-times", times]):
+    rc, out, err = run("eval", *args, "--est", est, "--json")
+    got = json.loads(out)["ate_trans_m"]["rmse"] if rc == 0 else None
+    check(rc == 0 and want is not None and abs(got - want) < 1e-6,
+          "eval %s scores as the TUM reference (%s vs %s; %s)" % (" ".join(args), got, want, err.strip()))
+rc, out, err = run("eval", "--gt", kitti, "--est", est)
+check(rc == 2 and "--gt-times" in err, "KITTI without times against TUM is a usage error (%d: %s)" % (rc, err.strip()))
+rc, out, err = run("eval", "--gt", euroc, "--gt-format", "tum", "--est", est)
+check(rc == 1 and euroc + ":2: expected 8 fields" in err, "a format forced wrongly names the line (%s)" % err.strip())
+
 # Each alignment is accepted and reported; the table names what it shows.
 for a in ("none", "origin", "se3", "sim3"):
     rc, out, _ = run("eval", "--gt", gt, "--est", est, "--align", a, "--json")

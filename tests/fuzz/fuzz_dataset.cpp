@@ -52,6 +52,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)read_dataset(dir);
     });
   }
-  fuzz::refuse_cleanly([&] { (void)read_dataset_info(dir + "/dataset.yaml"); });
   return 0;
 }

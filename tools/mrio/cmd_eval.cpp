@@ -12,6 +12,7 @@ namespace mrio::cli {
 Runner register_eval(CLI::App& app) {
   struct Options {
     std::string gt, est, align = "se3";
+    std::string gt_format = "auto", est_format = "auto", gt_times, est_times;
     double max_dt_s = 0.01;
     double t_offset_s = 0.0;
     std::vector<double> segments = {1.0, 2.0, 5.0};
@@ -19,8 +20,20 @@ Runner register_eval(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("eval", "Score an estimated trajectory against ground truth (ATE and RPE)");
-  cmd->add_option("--gt", opt->gt, "Reference trajectory, TUM format")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--est", opt->est, "Estimated trajectory, TUM format")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--gt", opt->gt, "Reference trajectory (TUM, EuRoC CSV or KITTI poses)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--est", opt->est, "Estimated trajectory (TUM, EuRoC CSV or KITTI poses)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  const auto formats = CLI::IsMember({"auto", "tum", "euroc", "kitti"});
+  cmd->add_option("--gt-format", opt->gt_format, "Format of --gt (auto: told by its first pose line)")
+      ->check(formats)
+      ->capture_default_str();
+  cmd->add_option("--est-format", opt->est_format, "Format of --est")->check(formats)->capture_default_str();
+  cmd->add_option("--gt-times", opt->gt_times, "KITTI times.txt for a KITTI --gt (one time [s] per pose)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--est-times", opt->est_times, "KITTI times.txt for a KITTI --est")->check(CLI::ExistingFile);
   cmd->add_option("--align", opt->align, "Alignment of the estimate onto the reference")
       ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
       ->capture_default_str();
@@ -39,8 +52,25 @@ Runner register_eval(CLI::App& app) {
     config.alignment = *parse_alignment(opt->align);
     config.max_dt = seconds_to_ns(opt->max_dt_s);
     config.rpe_segments_m = opt->segments;
-    const Trajectory gt = read_tum(opt->gt);
-    const Trajectory est = shifted(read_tum(opt->est), seconds_to_ns(opt->t_offset_s));
+    auto format_of = [](const std::string& name, const std::string& path) {
+      const TrajectoryFormat f = *parse_trajectory_format(name);
+      return f == TrajectoryFormat::kAuto ? detect_trajectory_format(path) : f;
+    };
+    const TrajectoryFormat gt_format = format_of(opt->gt_format, opt->gt);
+    const TrajectoryFormat est_format = format_of(opt->est_format, opt->est);
+    // KITTI poses without times.txt are stamped by index: that pairs with another such file, never with a
+    // timestamped one.
+    const bool gt_by_index = gt_format == TrajectoryFormat::kKitti && opt->gt_times.empty();
+    const bool est_by_index = est_format == TrajectoryFormat::kKitti && opt->est_times.empty();
+    if (gt_by_index != est_by_index) {
+      std::cerr << "mrio eval: " << (gt_by_index ? "--gt " + opt->gt : "--est " + opt->est)
+                << " is KITTI without timestamps and the other trajectory has its own: give "
+                << (gt_by_index ? "--gt-times" : "--est-times") << " (KITTI's times.txt)\n";
+      return 2;  // a usage error
+    }
+    const Trajectory gt = read_trajectory(opt->gt, gt_format, opt->gt_times);
+    const Trajectory est =
+        shifted(read_trajectory(opt->est, est_format, opt->est_times), seconds_to_ns(opt->t_offset_s));
     const EvalResult r = evaluate(gt, est, config);
     if (opt->json) {
       std::cout << eval_json(r).dump(2) << "\n";
