@@ -300,6 +300,54 @@ DatasetInfo read_dataset_info(const std::string& path) {
   return info;
 }
 
+ImuNoise read_kalibr_imu(const std::string& path) {
+  detail::YamlReader y(path);
+  YAML::Node map = y.root();
+  std::string where;
+  if (YAML::Node imu0 = detail::YamlReader::at(map, "imu0"); imu0 && imu0.IsMap()) {
+    map = imu0;
+    where = "imu0";
+  }
+  if (!map.IsMap()) {
+    y.error(map, "", "expected a mapping with update_rate and the four noise densities (a Kalibr imu.yaml)");
+    y.finish();
+  }
+  ImuNoise n;
+  auto get = [&](const char* key) {
+    const double v = y.get_double(map, key, where, 0.0, true);
+    if (v < 0.0) y.error(detail::YamlReader::at(map, key), where.empty() ? key : where + "." + key, "must not be negative");
+    return v;
+  };
+  n.update_rate_hz = get("update_rate");
+  n.gyroscope_noise_density = get("gyroscope_noise_density");
+  n.gyroscope_random_walk = get("gyroscope_random_walk");
+  n.accelerometer_noise_density = get("accelerometer_noise_density");
+  n.accelerometer_random_walk = get("accelerometer_random_walk");
+  if (y.ok() && n.update_rate_hz <= 0.0) y.error(detail::YamlReader::at(map, "update_rate"), "update_rate", "must be positive");
+  y.finish();
+  return n;
+}
+
+void write_kalibr_imu(const std::string& path, const ImuNoise& n, const std::string& rostopic) {
+  for (double v : {n.update_rate_hz, n.gyroscope_noise_density, n.gyroscope_random_walk,
+                   n.accelerometer_noise_density, n.accelerometer_random_walk})
+    check_finite(std::isfinite(v), path);
+  std::string text;
+  text += "# Kalibr IMU description (continuous-time noise), written by milli-rio\n";
+  text += "#Accelerometers\n";
+  text += "accelerometer_noise_density: " + format_double(n.accelerometer_noise_density) + "  # [m/s^2/sqrt(Hz)]\n";
+  text += "accelerometer_random_walk: " + format_double(n.accelerometer_random_walk) + "  # [m/s^3/sqrt(Hz)]\n";
+  text += "#Gyroscopes\n";
+  text += "gyroscope_noise_density: " + format_double(n.gyroscope_noise_density) + "  # [rad/s/sqrt(Hz)]\n";
+  text += "gyroscope_random_walk: " + format_double(n.gyroscope_random_walk) + "  # [rad/s^2/sqrt(Hz)]\n";
+  text += "rostopic: " + rostopic + "\n";
+  text += "update_rate: " + format_double(n.update_rate_hz) + "  # [Hz]\n";
+  auto out = open_for_writing(path);
+  out << text;
+  out.flush();
+  if (!out) throw Error(path + ": write failed");
+}
+
 Dataset read_dataset(const std::string& dir) {
   const fs::path d(dir);
   if (!fs::is_directory(d)) throw ParseError(dir, 0, "not a dataset folder (no such directory)");

@@ -80,6 +80,14 @@ DatasetInfo read_dataset_info(const std::string& path);
 /// is inconsistent (time not increasing, truth present on some detections only, non-finite values).
 void write_dataset(const std::string& dir, const Dataset& dataset);
 
+/// Reads a Kalibr imu.yaml (the IMU description kalibr_calibrate_imu_camera takes, as allan_variance_ros
+/// writes it): update_rate [Hz] and the four continuous-time densities, at the top level or under one
+/// `imu0:` (Kalibr's results files); other Kalibr keys (rostopic, T_i_b, model, time_offset) are ignored.
+/// Throws Error naming file, line and key for a missing, non-numeric or negative value.
+ImuNoise read_kalibr_imu(const std::string& path);
+/// Writes `noise` as a Kalibr imu.yaml (flat, with `rostopic`); read_kalibr_imu reads it back exactly.
+void write_kalibr_imu(const std::string& path, const ImuNoise& noise, const std::string& rostopic = "/imu0");
+
 /// Row writers of imu.csv, radar_frames.csv and radar.csv (for recorders that append as data arrives).
 void append_imu_row(std::string& out, const ImuSample& sample);
 void append_frame_row(std::string& out, const RadarScan& scan);

@@ -142,8 +142,24 @@ short = write("short.yaml", open(scn).read().replace("../scenes/", os.path.join(
 out_dir = os.path.join(WORK, "sim")
 rc, out, err = run("simulate", short, "--out", out_dir, "--threads", "2")
 check(rc == 0 and "points per frame" in out, "simulate runs and reports (%s)" % err.strip())
-for f in ("dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum", "scenario.yaml", "topview.png"):
+for f in ("dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum", "scenario.yaml", "topview.png",
+          "imu.yaml"):
     check(os.path.exists(os.path.join(out_dir, f)), "simulate writes " + f)
+# The Kalibr imu.yaml holds the densities dataset.yaml's imu section holds.
+def scalars(path, keys):
+    out = {}
+    for line in open(path):
+        k, _, v = line.split("#")[0].partition(":")
+        if k.strip() in keys:
+            out[k.strip()] = float(v)
+    return out
+
+
+noise_keys = ("update_rate", "gyroscope_noise_density", "gyroscope_random_walk", "accelerometer_noise_density",
+              "accelerometer_random_walk")
+kal = scalars(os.path.join(out_dir, "imu.yaml"), noise_keys)
+check(len(kal) == 5 and kal == scalars(os.path.join(out_dir, "dataset.yaml"), noise_keys),
+      "imu.yaml carries dataset.yaml's IMU noise (%s)" % kal)
 rc, out, err = run("check", out_dir)
 check(rc == 0 and "41 frames" in out, "the simulated dataset validates (%s)" % out.strip().splitlines()[:3])
 rc2, _, err2 = run("simulate", os.path.join(out_dir, "scenario.yaml"), "--out", os.path.join(WORK, "sim2"), "--no-png")

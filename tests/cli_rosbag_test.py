@@ -83,6 +83,23 @@ for v in ("milli-rio", "milli-rio-doppler", "icp"):
     check(len(poses) == len(ref_scans), f"{v}: {len(poses)} poses for {len(ref_scans)} scans")
     check(all(math.isfinite(x) for p in poses for x in p), f"{v}: non-finite pose")
 
+# The IMU's noise from a Kalibr imu.yaml: its densities go into dataset.yaml, the measured rate stays.
+kalibr = os.path.join(WORK, "imu.yaml")
+with open(kalibr, "w") as f:
+    f.write("accelerometer_noise_density: 1.86e-03\naccelerometer_random_walk: 4.33e-04\n"
+            "gyroscope_noise_density: 1.87e-04\ngyroscope_random_walk: 2.66e-05\n"
+            "rostopic: /sensor_platform/imu\nupdate_rate: 1000.0\n")
+noisy = os.path.join(WORK, "bag_dataset_noise")
+rc, so, se = run("import-rosbag", BAG, "--calib", CALIB, "--imu-yaml", kalibr, "--out", noisy)
+check(rc == 0 and "update_rate 1000 Hz, but the bag's IMU runs at" in se, f"import with --imu-yaml: exit {rc}, {se}")
+info = open(os.path.join(noisy, "dataset.yaml")).read()
+for key, value in (("gyroscope_noise_density", "0.000187"), ("accelerometer_random_walk", "0.000433")):
+    check(f"{key}: {value}" in info, f"dataset.yaml has {key}: {value}")
+check("update_rate: 1000" not in info, "the bag's measured IMU rate is kept")
+rc, so, se = run("import-rosbag", BAG, "--imu-yaml", os.path.join(SRC, "scenarios", "default_fast.yaml"),
+                 "--out", os.path.join(WORK, "y"))
+check(rc == 1 and "'update_rate': missing required key" in se, f"a file that is not Kalibr's: exit {rc}, {se}")
+
 # A wrong topic: exit 1 and the topics the bag has.
 rc, so, se = run("import-rosbag", BAG, "--radar-topic", "/nope", "--out", os.path.join(WORK, "x"))
 check(rc == 1 and "no topic '/nope'; the bag has" in se, f"wrong topic: exit {rc}, stderr {se}")

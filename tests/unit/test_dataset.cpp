@@ -253,6 +253,67 @@ TEST(Dataset, MissingFileAndFolder) {
   EXPECT_THROW(read_dataset((d / "nope").string()), ParseError);
 }
 
+std::string write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(KalibrImu, ReadsTheKeysOfKalibrsImuYaml) {
+  // GIVEN the IMU description in the layout of Kalibr's wiki (comments, a rostopic, the rate last)
+  const fs::path d = fresh_dir("kalibr");
+  const std::string flat = write_text(d / "imu.yaml",
+                                      "#Accelerometers\n"
+                                      "accelerometer_noise_density: 1.86e-03   #Noise density (continuous-time)\n"
+                                      "accelerometer_random_walk:   4.33e-04   #Bias random walk\n\n"
+                                      "#Gyroscopes\n"
+                                      "gyroscope_noise_density:     1.87e-04   #Noise density (continuous-time)\n"
+                                      "gyroscope_random_walk:       2.66e-05   #Bias random walk\n\n"
+                                      "rostopic:                    /vectornav/IMU      #the IMU ROS topic\n"
+                                      "update_rate:                 400.0      #Hz (for discretization of the values above)\n");
+  // THEN each density lands in its own field
+  const ImuNoise n = read_kalibr_imu(flat);
+  EXPECT_EQ(n.accelerometer_noise_density, 1.86e-03);
+  EXPECT_EQ(n.accelerometer_random_walk, 4.33e-04);
+  EXPECT_EQ(n.gyroscope_noise_density, 1.87e-04);
+  EXPECT_EQ(n.gyroscope_random_walk, 2.66e-05);
+  EXPECT_EQ(n.update_rate_hz, 400.0);
+  // AND Kalibr's results file (the same keys under imu0, with its extrinsic and model) reads the same
+  const std::string nested = write_text(d / "results-imu.yaml",
+                                        "imu0:\n  T_i_b:\n  - [1.0, 0.0, 0.0, 0.0]\n  - [0.0, 1.0, 0.0, 0.0]\n"
+                                        "  - [0.0, 0.0, 1.0, 0.0]\n  - [0.0, 0.0, 0.0, 1.0]\n"
+                                        "  accelerometer_noise_density: 1.86e-03\n  accelerometer_random_walk: 4.33e-04\n"
+                                        "  gyroscope_noise_density: 1.87e-04\n  gyroscope_random_walk: 2.66e-05\n"
+                                        "  model: calibrated\n  rostopic: /imu0\n  time_offset: 0.0\n  update_rate: 400.0\n");
+  EXPECT_EQ(read_kalibr_imu(nested), n);
+  // AND what we write reads back exactly
+  const ImuNoise odd{199.7, 1.0 / 3.0, 2e-7, 0.1 + 0.2, 7.5e-5};
+  write_kalibr_imu((d / "out.yaml").string(), odd);
+  EXPECT_EQ(read_kalibr_imu((d / "out.yaml").string()), odd);
+}
+
+TEST(KalibrImu, MissingNegativeOrNonNumericValuesAreNamed) {
+  const fs::path d = fresh_dir("kalibr_bad");
+  const std::string bad = write_text(d / "imu.yaml",
+                                     "accelerometer_noise_density: 1.86e-03\n"
+                                     "accelerometer_random_walk: -4.33e-04\n"
+                                     "gyroscope_noise_density: fast\n"
+                                     "update_rate: 200\n");
+  try {
+    (void)read_kalibr_imu(bad);
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(bad + ":2: 'accelerometer_random_walk': must not be negative"), std::string::npos) << m;
+    EXPECT_NE(m.find(bad + ":3: 'gyroscope_noise_density': 'fast' is not a number"), std::string::npos) << m;
+    EXPECT_NE(m.find("'gyroscope_random_walk': missing required key"), std::string::npos) << m;
+  }
+  EXPECT_THROW((void)read_kalibr_imu(write_text(d / "list.yaml", "- 1\n- 2\n")), Error);
+  EXPECT_THROW((void)read_kalibr_imu(write_text(d / "zero_rate.yaml",
+                                                "accelerometer_noise_density: 1\naccelerometer_random_walk: 1\n"
+                                                "gyroscope_noise_density: 1\ngyroscope_random_walk: 1\nupdate_rate: 0\n")),
+               Error);
+}
+
 TEST(Dataset, YamlCollectsEveryBadKeyAtOnce) {
   const fs::path d = fresh_dir("yaml_many");
   write_dataset(d.string(), make_dataset(false));

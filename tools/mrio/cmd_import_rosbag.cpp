@@ -1,6 +1,8 @@
 // mrio import-rosbag: a ROS1 bag (ti_mmwave_rospkg PointCloud2 + sensor_msgs/Imu) into a dataset folder.
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
@@ -25,7 +27,7 @@ void print_clock(const hw::TopicClock& c) {
 Runner register_import_rosbag(CLI::App& app) {
   struct Options {
     hw::RosbagImportOptions in;
-    std::string calib, out;
+    std::string calib, imu_yaml, out;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("import-rosbag", "Import a ROS1 bag (ti_mmwave_rospkg radar + IMU) as a dataset");
@@ -35,8 +37,14 @@ Runner register_import_rosbag(CLI::App& app) {
   cmd->add_option("--imu-topic", opt->in.imu_topic, "sensor_msgs/Imu topic; default: the calibration's");
   cmd->add_option("--calib", opt->calib, "Platform calibration YAML (l_b_r_*, q_b_r_* x y z w, radar_rate)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--imu-yaml", opt->imu_yaml,
+                  "Kalibr imu.yaml: the IMU's noise densities for dataset.yaml (a bag carries none)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", opt->out, "Output dataset folder")->required();
   return [opt]() {
+    // Read before the (long) import, so that a bad file is named at once.
+    const std::optional<ImuNoise> noise =
+        opt->imu_yaml.empty() ? std::nullopt : std::optional<ImuNoise>(read_kalibr_imu(opt->imu_yaml));
     if (!hw::rosbag_support()) throw Error("mrio was built without ROS bag support (run tools/install-deps)");
     if (!opt->calib.empty()) {
       opt->in.calib = hw::read_platform_calibration(opt->calib);
@@ -48,6 +56,16 @@ Runner register_import_rosbag(CLI::App& app) {
     Dataset ds = hw::import_rosbag(opt->in, &rep);
     for (const auto& p : rep.problems) std::fprintf(stderr, "%s: %s\n", opt->in.bag.c_str(), p.c_str());
     ds.info.provenance["calibration"] = opt->calib.empty() ? "none (identity extrinsics)" : opt->calib;
+    if (noise) {
+      // The densities are the file's; the rate stays the one measured on the bag's stamps.
+      const double measured = ds.info.imu.update_rate_hz;
+      ds.info.imu = *noise;
+      if (measured > 0.0) ds.info.imu.update_rate_hz = measured;
+      if (measured > 0.0 && std::fabs(noise->update_rate_hz - measured) > 0.05 * measured)
+        std::fprintf(stderr, "%s: update_rate %g Hz, but the bag's IMU runs at %.1f Hz (kept)\n", opt->imu_yaml.c_str(),
+                     noise->update_rate_hz, measured);
+      ds.info.provenance["imu_noise"] = opt->imu_yaml;
+    }
     write_dataset(opt->out, ds);
     std::printf("%s: %zu scans (%zu empty), %zu points, %zu IMU samples\n", opt->in.bag.c_str(), ds.radar.size(),
                 rep.empty_scans, rep.points, ds.imu.size());

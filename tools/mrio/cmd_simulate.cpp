@@ -36,6 +36,8 @@ Runner register_simulate(CLI::App& app) {
         opt->threads > 0 ? opt->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const sim::SimulationResult r = sim::simulate(scenario, threads, opt->seed);
     write_dataset(opt->out, r.dataset);
+    // The IMU's noise as Kalibr describes an IMU, for other estimators run on this dataset.
+    write_kalibr_imu((std::filesystem::path(opt->out) / "imu.yaml").string(), r.dataset.info.imu);
     sim::Scenario resolved = scenario;
     if (opt->seed) resolved.seed = opt->seed;
     {
