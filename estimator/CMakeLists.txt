@@ -29,6 +29,7 @@ add_library(estimator STATIC
   pipeline.cpp
   runner.cpp
   doppler.cpp
+  point_cloud_io.cpp
   detail/yaml_reader.cpp
 )
 target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})

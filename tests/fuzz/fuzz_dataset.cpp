@@ -7,6 +7,7 @@
 #include <string>
 
 #include "estimator/dataset.hpp"
+#include "estimator/text_io.hpp"
 #include "tests/fuzz/fuzz_util.hpp"
 
 namespace {
@@ -27,20 +28,25 @@ std::string template_dir() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
   if (size == 0) return 0;
-  // The folder is restored from the template only where the last input changed it (speed: most inputs
-  // edit one file and are refused without a repair).
+  // The folder is restored from the template (held in memory) only where the last input changed it
+  // (speed: most inputs edit one file and are refused without a repair). Written with streams, not
+  // std::filesystem::copy, which fails with EINTR when libFuzzer's timer signal lands mid-copy.
   const std::string dir = fuzz::scratch_dir() + "/dataset";
+  static const std::array<std::string, kFiles.size()> originals = [] {
+    std::array<std::string, kFiles.size()> o;
+    for (std::size_t i = 0; i < kFiles.size(); ++i) o[i] = read_text_file(template_dir() + "/" + kFiles[i]);
+    return o;
+  }();
   static bool whole_folder_dirty = true;
-  static const char* dirty_file = nullptr;
+  static int dirty_file = -1;
   if (whole_folder_dirty) {
     fs::remove_all(dir);
-    fs::copy(template_dir(), dir);
-  } else if (dirty_file) {
-    fs::copy_file(fs::path(template_dir()) / dirty_file, fs::path(dir) / dirty_file,
-                  fs::copy_options::overwrite_existing);
+    for (std::size_t i = 0; i < kFiles.size(); ++i) fuzz::write_scratch(std::string("dataset/") + kFiles[i], originals[i]);
+  } else if (dirty_file >= 0) {
+    fuzz::write_scratch(std::string("dataset/") + kFiles[dirty_file], originals[dirty_file]);
   }
-  const char* file = kFiles[data[0] % kFiles.size()];
-  fuzz::write_scratch(std::string("dataset/") + file, fuzz::as_text(data + 1, size - 1));
+  const int file = data[0] % static_cast<int>(kFiles.size());
+  fuzz::write_scratch(std::string("dataset/") + kFiles[file], fuzz::as_text(data + 1, size - 1));
   dirty_file = file;
   whole_folder_dirty = false;
   try {

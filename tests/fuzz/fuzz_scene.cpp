@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "estimator/text_io.hpp"
 #include "sim/scene.hpp"
 #include "tests/fuzz/fuzz_util.hpp"
 
@@ -10,11 +11,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace mrio;
   namespace fs = std::filesystem;
   static const bool meshes_ready = [] {
-    for (const char* m : {"chair.obj", "trolley.obj"}) {
-      const fs::path to = fs::path(fuzz::scratch_dir()) / "scene/meshes" / m;
-      fs::create_directories(to.parent_path());
-      fs::copy_file(fs::path(fuzz::source_dir()) / "scenes/meshes" / m, to, fs::copy_options::overwrite_existing);
-    }
+    // Streams, not std::filesystem::copy_file, which fails with EINTR under libFuzzer's timer signal.
+    for (const char* m : {"chair.obj", "trolley.obj"})
+      fuzz::write_scratch(std::string("scene/meshes/") + m,
+                          read_text_file((fs::path(fuzz::source_dir()) / "scenes/meshes" / m).string()));
     return true;
   }();
   (void)meshes_ready;

@@ -8,6 +8,7 @@
 
 #include "estimator/error.hpp"
 #include "estimator/runner.hpp"
+#include "estimator/text_io.hpp"
 #include "sim/scenario.hpp"
 #include "tools/plot/chart.hpp"
 #include "tools/plot/figures.hpp"
@@ -66,6 +67,17 @@ TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {
   while (std::getline(f, line))
     if (line.rfind("current,", 0) == 0 && line.substr(line.rfind(',') + 1) != "-1") ++matched;
   EXPECT_GT(matched, 3);
+  // AND the map files hold every registered point (16 bytes each after their headers)
+  std::size_t rows = 0;
+  std::ifstream reg(dir / "milli-rio" / "registered_points.csv");
+  while (std::getline(reg, line)) ++rows;
+  ASSERT_GT(rows, 100u);
+  const std::string pcd = read_text_file((dir / "milli-rio" / "map.pcd").string());
+  const std::string ply = read_text_file((dir / "milli-rio" / "map.ply").string());
+  EXPECT_NE(pcd.find("POINTS " + std::to_string(rows - 1) + "\nDATA binary\n"), std::string::npos);
+  EXPECT_EQ(pcd.size() - (pcd.find("DATA binary\n") + 12), 16 * (rows - 1));
+  EXPECT_NE(ply.find("element vertex " + std::to_string(rows - 1) + "\n"), std::string::npos);
+  EXPECT_EQ(ply.size() - (ply.find("end_header\n") + 11), 16 * (rows - 1));
 }
 
 TEST(Figures, HeatmapColoursEveryCellAndMarksMissingOnes) {

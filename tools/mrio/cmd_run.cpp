@@ -180,7 +180,7 @@ void write_run_report(const std::string& out, const std::string& input, const st
     r << "![" << name << "](" << name << ")\n\n";
   }
   r << "Files: `metrics.json`, `<variant>/estimate.tum`, `<variant>/config.yaml` (rerun with `--config`), "
-       "`<variant>/registered_points.csv`, `<variant>/association_frame.csv`.\n";
+       "`<variant>/registered_points.csv` (also as `map.pcd` and `map.ply`), `<variant>/association_frame.csv`.\n";
   std::ofstream(fs::path(out) / "report.md") << r.str();
 }
 

@@ -11,6 +11,7 @@
 
 #include "estimator/error.hpp"
 #include "estimator/evaluation.hpp"
+#include "estimator/point_cloud_io.hpp"
 #include "estimator/text_io.hpp"
 #include "estimator/trajectory.hpp"
 #include "tools/plot/chart.hpp"
@@ -63,6 +64,7 @@ void write_run_extras(const std::string& variant_dir, const Dataset& ds, const R
   for (const auto& s : ds.radar) by_time[s.t] = &s;
   const Eigen::Isometry3d& T_br = run.config.rig.T_body_radar;
   std::string pts = "x,y,z,snr_db\n";
+  std::vector<CloudPoint> cloud;
   std::size_t best = 0, best_matches = 0;
   for (std::size_t k = 0; k < run.poses.size(); ++k) {
     const auto& p = run.poses[k];
@@ -75,10 +77,14 @@ void write_run_extras(const std::string& variant_dir, const Dataset& ds, const R
       for (int i = 0; i < 3; ++i) append_double(pts, w[i]), pts.push_back(',');
       append_double(pts, d.snr_db);
       pts.push_back('\n');
+      cloud.push_back({w, d.snr_db});
     }
     if (k > 0 && p.matches.size() > best_matches) best = k, best_matches = p.matches.size();
   }
   write_file(dir / "registered_points.csv", pts);
+  // The same map for point-cloud tools (intensity: SNR [dB]).
+  write_pcd((dir / "map.pcd").string(), cloud);
+  write_ply((dir / "map.ply").string(), cloud);
   std::string a = "role,index,x,y,z,snr_db,source,match\n";
   if (best > 0) {
     const auto cur = by_time.find(run.poses[best].t), prev = by_time.find(run.poses[best - 1].t);
