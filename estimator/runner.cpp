@@ -88,7 +88,8 @@ double percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
-RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const EvalConfig& eval) {
+RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const EvalConfig& eval,
+                      const ProgressFn& progress) {
   RunResult r;
   r.variant = config.variant;
   r.config = config;
@@ -103,6 +104,7 @@ RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const Eva
       pipe.feed_imu(ds.imu[i++]);
     } else {
       take(pipe.feed_radar(ds.radar[k++]));
+      if (progress) progress(k, ds.radar.size());
     }
   }
   take(pipe.flush());

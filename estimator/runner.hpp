@@ -8,6 +8,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/evaluation.hpp"
 #include "estimator/pipeline.hpp"
+#include "estimator/progress.hpp"
 
 namespace mrio {
 
@@ -39,8 +40,10 @@ struct RunResult {
   double drift_pct = 0.0;  ///< end-point error after origin alignment / path length [%]
 };
 
-/// Feeds every IMU sample and scan of the dataset, in time order, to a fresh pipeline.
-RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, const EvalConfig& eval = {});
+/// Feeds every IMU sample and scan of the dataset, in time order, to a fresh pipeline; `progress` hears
+/// of every scan fed.
+RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, const EvalConfig& eval = {},
+                      const ProgressFn& progress = {});
 
 /// The defaults a dataset implies: its rig and its IMU noise (dataset.yaml) on top of `defaults`. A user's
 /// --config goes on top of this, and the variant last: variant_config(v, read_pipeline_config(f, dataset_config(ds))).

@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -359,7 +360,7 @@ std::string resolved_yaml(const Scenario& s) {
   return std::string(e.c_str()) + "\n";
 }
 
-SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_override) {
+SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_override, const ProgressFn& progress) {
   const std::uint64_t seed = seed_override ? seed_override : s.seed;
   SimulationResult result;
   result.scene = load_scene(s.scene_file);
@@ -405,13 +406,19 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   };
   const auto t0 = std::chrono::steady_clock::now();
   threads = std::max(1, std::min(threads, n_frames));
+  std::atomic<std::size_t> rendered{0};
+  auto render_and_report = [&](int k) {
+    render(k);
+    const std::size_t n = ++rendered;
+    if (progress) progress(n, static_cast<std::size_t>(n_frames));
+  };
   if (threads == 1) {
-    for (int k = 0; k < n_frames; ++k) render(k);
+    for (int k = 0; k < n_frames; ++k) render_and_report(k);
   } else {
     std::vector<std::thread> pool;
     for (int w = 0; w < threads; ++w) {
       pool.emplace_back([&, w] {
-        for (int k = w; k < n_frames; k += threads) render(k);
+        for (int k = w; k < n_frames; k += threads) render_and_report(k);
       });
     }
     for (auto& th : pool) th.join();

@@ -8,6 +8,7 @@
 
 #include "estimator/dataset.hpp"
 #include "estimator/radar_config.hpp"
+#include "estimator/progress.hpp"
 #include "sim/imu_sim.hpp"
 #include "sim/motion.hpp"
 #include "sim/radar_sim.hpp"
@@ -58,7 +59,9 @@ struct SimulationResult {
 };
 
 /// Runs the scenario: motion, IMU, radar frames (in parallel on `threads` threads; the result does not
-/// depend on the thread count), ground truth. seed_override replaces the scenario's seed when non-zero.
-SimulationResult simulate(const Scenario& scenario, int threads = 1, std::uint64_t seed_override = 0);
+/// depend on the thread count), ground truth. seed_override replaces the scenario's seed when non-zero;
+/// `progress` hears of every radar frame rendered.
+SimulationResult simulate(const Scenario& scenario, int threads = 1, std::uint64_t seed_override = 0,
+                          const ProgressFn& progress = {});
 
 }  // namespace mrio::sim

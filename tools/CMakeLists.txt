@@ -1,3 +1,4 @@
+add_subdirectory(progress)
 add_subdirectory(sweep)
 add_subdirectory(plot)
 add_subdirectory(calibrate)
@@ -17,7 +18,7 @@ add_executable(mrio
   mrio/cmd_config.cpp
   mrio/report.cpp
 )
-target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate progress CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
 if(MRIO_HAVE_TORCH)
   target_sources(mrio PRIVATE mrio/cmd_train_motion.cpp)
   target_link_libraries(mrio PRIVATE motion_train)

@@ -15,6 +15,7 @@
 #include "tools/mrio/commands.hpp"
 #include "tools/mrio/report.hpp"
 #include "tools/plot/figures.hpp"
+#include "tools/progress/progress.hpp"
 
 namespace mrio::cli {
 
@@ -189,7 +190,7 @@ Runner register_run(CLI::App& app) {
     std::string input, out, config, calibration;
     std::vector<std::string> variants = known_variants();
     std::uint64_t seed = 0;
-    bool no_figures = false;
+    bool no_figures = false, quiet = false;
     std::string align = "origin";
   };
   auto opt = std::make_shared<Options>();
@@ -215,6 +216,7 @@ Runner register_run(CLI::App& app) {
       ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
       ->capture_default_str();
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures (report.md keeps the tables)");
+  cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");
   return [opt]() {
     for (const auto& v : opt->variants) variant_config(v);  // an unknown variant fails before any work
     Dataset ds;
@@ -222,7 +224,10 @@ Runner register_run(CLI::App& app) {
       ds = read_dataset(opt->input);
     } else {
       const sim::Scenario s = sim::load_scenario(opt->input);
-      ds = sim::simulate(s, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), opt->seed).dataset;
+      ProgressLine line("simulate " + s.name + ": frames", !opt->quiet);
+      ds = sim::simulate(s, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), opt->seed,
+                         [&line](std::size_t done, std::size_t total) { line.update(done, total); })
+               .dataset;
     }
     // Defaults, then what the dataset says (rig, IMU noise), then the calibration, then the user's config;
     // the variant last.
@@ -238,7 +243,11 @@ Runner register_run(CLI::App& app) {
     std::string resolved;
     for (const auto& v : opt->variants) {
       const PipelineConfig c = variant_config(v, base);
-      RunResult r = run_dataset(ds, c, eval);
+      RunResult r;
+      {
+        ProgressLine line("run " + v + ": scans", !opt->quiet);
+        r = run_dataset(ds, c, eval, [&line](std::size_t done, std::size_t total) { line.update(done, total); });
+      }
       for (const auto& w : r.health.warnings) std::cerr << "warning: " << v << ": " << w << "\n";
       const fs::path dir = fs::path(opt->out) / v;
       fs::create_directories(dir);

@@ -11,6 +11,7 @@
 #include "sim/scenario.hpp"
 #include "sim/topview.hpp"
 #include "tools/mrio/commands.hpp"
+#include "tools/progress/progress.hpp"
 
 namespace mrio::cli {
 
@@ -19,7 +20,7 @@ Runner register_simulate(CLI::App& app) {
     std::string scenario, out;
     std::uint64_t seed = 0;
     int threads = 0;
-    bool png = true;
+    bool png = true, quiet = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd =
@@ -30,11 +31,17 @@ Runner register_simulate(CLI::App& app) {
   cmd->add_option("--threads", opt->threads,
                   "Threads rendering radar frames (0: all cores); output does not depend on it");
   cmd->add_flag("!--no-png", opt->png, "Skip the top-view PNG");
+  cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");
   return [opt]() {
     const sim::Scenario scenario = sim::load_scenario(opt->scenario);
     const int threads =
         opt->threads > 0 ? opt->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const sim::SimulationResult r = sim::simulate(scenario, threads, opt->seed);
+    sim::SimulationResult r;
+    {
+      ProgressLine line("simulate " + scenario.name + ": frames", !opt->quiet);
+      r = sim::simulate(scenario, threads, opt->seed,
+                        [&line](std::size_t done, std::size_t total) { line.update(done, total); });
+    }
     write_dataset(opt->out, r.dataset);
     // The IMU's noise as Kalibr describes an IMU, for other estimators run on this dataset.
     write_kalibr_imu((std::filesystem::path(opt->out) / "imu.yaml").string(), r.dataset.info.imu);

@@ -21,6 +21,7 @@
 #include "estimator/error.hpp"
 #include "estimator/runner.hpp"
 #include "estimator/text_io.hpp"
+#include "tools/progress/progress.hpp"
 #include "sim/rng.hpp"
 #include "sim/scenario.hpp"
 
@@ -305,16 +306,6 @@ std::string_view without_runtime(const std::string& row) {
   return std::string_view(row).substr(0, row.rfind(','));
 }
 
-std::string fmt_duration(double s) {
-  char buf[32];
-  if (s >= 3600) {
-    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  }
-  return buf;
-}
-
 }  // namespace
 
 CellsFile read_cells(const std::string& path) {
@@ -471,7 +462,7 @@ std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const 
     const double eta = f ? el / static_cast<double>(f) * static_cast<double>(n - f) : 0.0;
     std::fprintf(stderr, "\rsweep [%s%s] %zu/%zu cells (%zu done before) elapsed %s ETA %s ",
                  std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), f, n, resumed,
-                 fmt_duration(el).c_str(), f ? fmt_duration(eta).c_str() : "?");
+                 cli::format_duration(el).c_str(), f ? cli::format_duration(eta).c_str() : "?");
     if (final) std::fprintf(stderr, "\n");
   };
   auto worker = [&]() {
