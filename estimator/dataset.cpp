@@ -183,13 +183,6 @@ void require_file(const fs::path& p) {
   if (!fs::exists(p)) throw ParseError(p.string(), 0, "missing: a dataset folder needs this file");
 }
 
-void write_checked(const std::string& path, const std::string& text) {
-  auto out = open_for_writing(path);
-  out << text;
-  out.flush();
-  if (!out) throw Error(path + ": write failed");
-}
-
 std::string dataset_yaml(const DatasetInfo& info) {
   YAML::Emitter y;
   y << YAML::BeginMap;
@@ -342,10 +335,7 @@ void write_kalibr_imu(const std::string& path, const ImuNoise& n, const std::str
   text += "gyroscope_random_walk: " + format_double(n.gyroscope_random_walk) + "  # [rad/s^2/sqrt(Hz)]\n";
   text += "rostopic: " + rostopic + "\n";
   text += "update_rate: " + format_double(n.update_rate_hz) + "  # [Hz]\n";
-  auto out = open_for_writing(path);
-  out << text;
-  out.flush();
-  if (!out) throw Error(path + ": write failed");
+  write_text_file(path, text);
 }
 
 Dataset read_dataset(const std::string& dir) {
@@ -426,20 +416,20 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
 
   fs::create_directories(dir);
   const fs::path d(dir);
-  write_checked((d / "dataset.yaml").string(), dataset_yaml(ds.info));
+  write_text_file((d / "dataset.yaml").string(), dataset_yaml(ds.info));
 
   std::string s = std::string(kImuCsvHeader) + "\n";
   for (const auto& m : ds.imu) append_imu_row(s, m);
-  write_checked((d / "imu.csv").string(), s);
+  write_text_file((d / "imu.csv").string(), s);
 
   s = "t_ns,frame,num_detections\n";
   for (const auto& scan : ds.radar) append_frame_row(s, scan);
-  write_checked((d / "radar_frames.csv").string(), s);
+  write_text_file((d / "radar_frames.csv").string(), s);
 
   s = "t_ns,frame,x,y,z,doppler,snr_db,noise_db";
   s += any_truth ? ",source,surface\n" : "\n";
   for (const auto& scan : ds.radar) append_detection_rows(s, scan, any_truth);
-  write_checked((d / "radar.csv").string(), s);
+  write_text_file((d / "radar.csv").string(), s);
 
   const fs::path gt = d / "groundtruth.tum";
   if (ds.groundtruth) {
@@ -501,9 +491,9 @@ DatasetRepair repair_dataset_tail(const std::string& dir) {
     end = nl + 1;
   }
   radar.resize(end);
-  if (rep.imu_bytes_cut) write_checked((d / "imu.csv").string(), imu);
-  if (rep.frames_bytes_cut) write_checked((d / "radar_frames.csv").string(), frames);
-  if (rep.radar_bytes_cut || rep.orphan_detections) write_checked((d / "radar.csv").string(), radar);
+  if (rep.imu_bytes_cut) write_text_file((d / "imu.csv").string(), imu);
+  if (rep.frames_bytes_cut) write_text_file((d / "radar_frames.csv").string(), frames);
+  if (rep.radar_bytes_cut || rep.orphan_detections) write_text_file((d / "radar.csv").string(), radar);
   return rep;
 }
 

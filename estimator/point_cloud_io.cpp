@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 
 #include "estimator/error.hpp"
 #include "estimator/text_io.hpp"
@@ -30,40 +29,27 @@ std::string float_records(const std::string& path, const std::vector<CloudPoint>
   return out;
 }
 
-void write_all(const std::string& path, const std::string& header, const std::string& body) {
-  std::ofstream out = open_for_writing(path);
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
-  out.write(body.data(), static_cast<std::streamsize>(body.size()));
-  out.flush();
-  if (!out) throw Error(path + ": write failed");
-}
-
 }  // namespace
 
 void write_pcd(const std::string& path, const std::vector<CloudPoint>& points) {
-  const std::string body = float_records(path, points);
   const std::string n = std::to_string(points.size());
-  write_all(path,
-            "# .PCD v0.7 - Point Cloud Data file format\n"
-            "VERSION 0.7\n"
-            "FIELDS x y z intensity\n"
-            "SIZE 4 4 4 4\n"
-            "TYPE F F F F\n"
-            "COUNT 1 1 1 1\n"
-            "WIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA binary\n",
-            body);
+  write_text_file(path, "# .PCD v0.7 - Point Cloud Data file format\n"
+                        "VERSION 0.7\n"
+                        "FIELDS x y z intensity\n"
+                        "SIZE 4 4 4 4\n"
+                        "TYPE F F F F\n"
+                        "COUNT 1 1 1 1\n"
+                        "WIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA binary\n" +
+                            float_records(path, points));
 }
 
 void write_ply(const std::string& path, const std::vector<CloudPoint>& points) {
-  const std::string body = float_records(path, points);
-  write_all(path,
-            "ply\n"
-            "format binary_little_endian 1.0\n"
-            "comment written by milli-rio\n"
-            "element vertex " + std::to_string(points.size()) + "\n"
-            "property float x\nproperty float y\nproperty float z\nproperty float intensity\n"
-            "end_header\n",
-            body);
+  write_text_file(path, "ply\n"
+                        "format binary_little_endian 1.0\n"
+                        "comment written by milli-rio\n"
+                        "element vertex " + std::to_string(points.size()) + "\n"
+                        "property float x\nproperty float y\nproperty float z\nproperty float intensity\n"
+                        "end_header\n" + float_records(path, points));
 }
 
 }  // namespace mrio

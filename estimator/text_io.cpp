@@ -152,4 +152,11 @@ std::string read_text_file(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
+void write_text_file(const std::string& path, std::string_view bytes) {
+  auto out = open_for_writing(path);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.flush();
+  if (!out) throw Error(path + ": write failed");
+}
+
 }  // namespace mrio

@@ -36,6 +36,9 @@ std::string_view trim(std::string_view s);
 
 /// The whole file as bytes; throws Error "path: cannot open for reading".
 std::string read_text_file(const std::string& path);
+/// Writes the bytes as the whole file (created or truncated); throws Error naming the path when it cannot
+/// open or write it.
+void write_text_file(const std::string& path, std::string_view bytes);
 
 /// Reads a text file line by line, counting lines (1-based) and stripping a trailing '\r'.
 class LineReader {

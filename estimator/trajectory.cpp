@@ -79,6 +79,16 @@ double Trajectory::path_length() const {
 
 namespace {
 
+// The next line that holds data, trimmed, into `t` (blank lines and '#' comments skipped, as every
+// trajectory format here allows); false at the end of the file.
+bool next_data_line(LineReader& reader, std::string& line, std::string_view& t) {
+  while (reader.next(line)) {
+    t = trim(line);
+    if (!t.empty() && t.front() != '#') return true;
+  }
+  return false;
+}
+
 // The checks every trajectory format shares: a unit quaternion (within rounding of the file's digits) and
 // time that increases, each named at the line.
 void append_pose(LineReader& reader, Trajectory& traj, const StampedPose& p) {
@@ -97,9 +107,8 @@ Trajectory read_tum_lines(LineReader& reader) {
   std::string line;
   static const char* kColumns[8] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   Trajectory traj;
-  while (reader.next(line)) {
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+  std::string_view t;
+  while (next_data_line(reader, line, t)) {
     const auto f = split_whitespace(t);
     if (f.size() != 8) {
       reader.fail("expected 8 fields 'timestamp tx ty tz qx qy qz qw', found " + std::to_string(f.size()));
@@ -159,9 +168,8 @@ Trajectory read_euroc(const std::string& path) {
                                     "q_RS_w",    "q_RS_x",   "q_RS_y",   "q_RS_z"};
   Trajectory traj;
   std::string line;
-  while (reader.next(line)) {
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+  std::string_view t;
+  while (next_data_line(reader, line, t)) {
     const auto f = split(t, ',');
     if (f.size() < 8) {
       reader.fail("expected at least 8 comma-separated fields 'timestamp [ns], p_RS_R_x, p_RS_R_y, p_RS_R_z, q_RS_w, "
@@ -184,9 +192,8 @@ Trajectory read_kitti(const std::string& path, const std::string& times_path) {
   if (!times_path.empty()) {
     LineReader tr(times_path);
     std::string line;
-    while (tr.next(line)) {
-      const std::string_view t = trim(line);
-      if (t.empty() || t.front() == '#') continue;
+    std::string_view t;
+    while (next_data_line(tr, line, t)) {
       const auto f = split_whitespace(t);
       if (f.size() != 1) tr.fail("expected one timestamp [s] per line, found " + std::to_string(f.size()) + " fields");
       times.push_back(tr.parse_seconds_field(f[0], "timestamp"));
@@ -196,9 +203,8 @@ Trajectory read_kitti(const std::string& path, const std::string& times_path) {
   Trajectory traj;
   std::string line;
   std::size_t index = 0;
-  while (reader.next(line)) {
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+  std::string_view t;
+  while (next_data_line(reader, line, t)) {
     const auto f = split_whitespace(t);
     if (f.size() != 12) {
       reader.fail("expected 12 fields (a 3x4 matrix [R | t], row by row), found " + std::to_string(f.size()));
@@ -241,9 +247,8 @@ std::optional<TrajectoryFormat> parse_trajectory_format(std::string_view name) {
 TrajectoryFormat detect_trajectory_format(const std::string& path) {
   LineReader reader(path);
   std::string line;
-  while (reader.next(line)) {
-    const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+  std::string_view t;
+  while (next_data_line(reader, line, t)) {
     if (t.find(',') != std::string_view::npos) return TrajectoryFormat::kEuroc;
     const std::size_t n = split_whitespace(t).size();
     if (n == 8) return TrajectoryFormat::kTum;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -226,7 +227,7 @@ Runner register_run(CLI::App& app) {
       const sim::Scenario s = sim::load_scenario(opt->input);
       ProgressLine line("simulate " + s.name + ": frames", !opt->quiet);
       ds = sim::simulate(s, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), opt->seed,
-                         [&line](std::size_t done, std::size_t total) { line.update(done, total); })
+                         std::ref(line))
                .dataset;
     }
     // Defaults, then what the dataset says (rig, IMU noise), then the calibration, then the user's config;
@@ -246,7 +247,7 @@ Runner register_run(CLI::App& app) {
       RunResult r;
       {
         ProgressLine line("run " + v + ": scans", !opt->quiet);
-        r = run_dataset(ds, c, eval, [&line](std::size_t done, std::size_t total) { line.update(done, total); });
+        r = run_dataset(ds, c, eval, std::ref(line));
       }
       for (const auto& w : r.health.warnings) std::cerr << "warning: " << v << ": " << w << "\n";
       const fs::path dir = fs::path(opt->out) / v;

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -40,7 +41,7 @@ Runner register_simulate(CLI::App& app) {
     {
       ProgressLine line("simulate " + scenario.name + ": frames", !opt->quiet);
       r = sim::simulate(scenario, threads, opt->seed,
-                        [&line](std::size_t done, std::size_t total) { line.update(done, total); });
+                        std::ref(line));
     }
     write_dataset(opt->out, r.dataset);
     // The IMU's noise as Kalibr describes an IMU, for other estimators run on this dataset.

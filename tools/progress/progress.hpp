@@ -23,6 +23,8 @@ class ProgressLine {
   ProgressLine& operator=(const ProgressLine&) = delete;
   /// `done` of `total` finished; safe to call from several threads.
   void update(std::size_t done, std::size_t total);
+  /// The same, so that std::ref(line) serves as the library's progress callback.
+  void operator()(std::size_t done, std::size_t total) { update(done, total); }
 
  private:
   std::string label_;
