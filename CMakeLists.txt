@@ -61,10 +61,49 @@ endif()
 add_library(mrio_warnings INTERFACE)
 target_compile_options(mrio_warnings INTERFACE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
+include(GNUInstallDirs)  # install folders, used by the subdirectories' install() rules too
 add_subdirectory(estimator)
 add_subdirectory(sim)
 add_subdirectory(hardware)
 add_subdirectory(tools)
+
+# The shipped data (models, radar .cfg files, scenes, scenarios) is found at run time in share/mrio beside
+# the program's bin/ (estimator/data_files.hpp). The build tree mirrors that layout with links to the
+# repository's folders, so build/bin/mrio finds build/share/mrio/models as an installed mrio finds
+# PREFIX/share/mrio/models. The scenarios' relative paths (../scenes, ../hardware/configs) hold in both.
+set(MRIO_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/share/mrio)
+set(MRIO_DATA_FOLDERS models scenes scenarios hardware/configs)
+file(MAKE_DIRECTORY ${MRIO_BUILD_DATA_DIR}/hardware)
+foreach(folder ${MRIO_DATA_FOLDERS})
+  if(NOT IS_SYMLINK ${MRIO_BUILD_DATA_DIR}/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${MRIO_BUILD_DATA_DIR}/${folder} SYMBOLIC)
+  endif()
+endforeach()
+
+# Install: `cmake --install build --prefix P` puts the mrio CLI in P/bin, the libraries in P/lib, their
+# headers in P/include/mrio/{estimator,sim,hardware}, the data in P/share/mrio, and a CMake package in
+# P/lib/cmake/mrio: find_package(mrio) gives mrio::estimator, mrio::sim and mrio::hardware. Their
+# private dependencies stay private (link-only, found again by the package for the static libraries).
+include(CMakePackageConfigHelpers)
+set(MRIO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/mrio)
+foreach(lib estimator sim hardware)
+  # Position-independent, so that they link into shared objects too (the Python module, a user's plugin).
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${lib} OUTPUT_NAME mrio_${lib} POSITION_INDEPENDENT_CODE ON)
+  add_library(mrio::${lib} ALIAS ${lib})
+  install(DIRECTORY ${lib}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mrio/${lib}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN detail EXCLUDE PATTERN configs EXCLUDE)
+endforeach()
+install(TARGETS estimator sim hardware EXPORT mrioTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mrio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT mrioTargets NAMESPACE mrio:: DESTINATION ${MRIO_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/mrioConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mrioConfig.cmake
+                              INSTALL_DESTINATION ${MRIO_INSTALL_CMAKEDIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mrioConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mrioConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mrioConfigVersion.cmake
+        DESTINATION ${MRIO_INSTALL_CMAKEDIR})
+install(DIRECTORY models scenes scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/mrio)
+install(DIRECTORY hardware/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/mrio/hardware)
 
 if(MRIO_BUILD_TESTS)
   enable_testing()

@@ -30,12 +30,13 @@ add_library(estimator STATIC
   runner.cpp
   doppler.cpp
   point_cloud_io.cpp
+  data_files.cpp
   detail/yaml_reader.cpp
 )
-target_include_directories(estimator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${PCL_LIBRARIES} mrio_warnings)
+# Headers are included as "estimator/x.hpp": from the source tree here, from PREFIX/include/mrio installed.
+target_include_directories(estimator PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/mrio>)
+target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${PCL_LIBRARIES} $<BUILD_INTERFACE:mrio_warnings>)
 target_include_directories(estimator SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS}
-                                            MRIO_DEFAULT_MOTION_MODEL="${PROJECT_SOURCE_DIR}/models/motion_lstm.mrio")
+target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS})
 # PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen; the warning is theirs, not ours.
 set_source_files_properties(scan_matcher.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

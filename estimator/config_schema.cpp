@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "estimator/data_files.hpp"
 #include "estimator/pipeline.hpp"
 #include "estimator/text_io.hpp"
 
@@ -115,7 +116,10 @@ std::vector<ConfigKey> build_schema() {
     k.doc = "the learned model's file (empty: the shipped models/motion_lstm.mrio)";
     k.ref_string = MRIO_MEMBER(motion_model_file);
     k.get = [](const PipelineConfig& c) {
-      return c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file;
+      // The shipped model where it is found; empty (which means it) where it is not, so that printing the
+      // configuration never needs the data folder.
+      return c.motion_model_file.empty() ? find_shipped_file(kShippedMotionModel).value_or("")
+                                         : c.motion_model_file;
     };
     add(k);
   }

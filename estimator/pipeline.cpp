@@ -4,13 +4,14 @@
 #include <chrono>
 #include <cmath>
 
+#include "estimator/data_files.hpp"
 #include "estimator/error.hpp"
 #include "estimator/lstm_motion.hpp"
 
 namespace mrio {
 
 std::string default_motion_model_file() {
-  return MRIO_DEFAULT_MOTION_MODEL;
+  return shipped_file(kShippedMotionModel);
 }
 
 std::vector<std::string> known_variants() {

@@ -126,7 +126,9 @@ class OdometryPipeline {
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base = {});
 /// The variants `mrio run` knows.
 std::vector<std::string> known_variants();
-/// The shipped learned motion model (models/motion_lstm.mrio in the source tree).
+/// The shipped learned motion model's path inside the data folder (estimator/data_files.hpp).
+inline constexpr const char* kShippedMotionModel = "models/motion_lstm.mrio";
+/// The shipped learned motion model's file; throws Error where the data folder or the file is missing.
 std::string default_motion_model_file();
 
 }  // namespace mrio

@@ -10,7 +10,7 @@ add_library(hardware STATIC
   platform_calib.cpp
   rosbag_import.cpp
 )
-target_link_libraries(hardware PUBLIC estimator PRIVATE util yaml-cpp mrio_warnings)
+target_link_libraries(hardware PUBLIC estimator PRIVATE util yaml-cpp $<BUILD_INTERFACE:mrio_warnings>)
 
 # ROS1 bags through Debian's rosbag_storage (REFERENCE.md section 7). Its CMake config wants Debian's python.
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)

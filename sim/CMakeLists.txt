@@ -12,4 +12,4 @@ add_library(sim STATIC
 )
 target_link_libraries(sim PUBLIC estimator
                           PRIVATE embree tinyobjloader::tinyobjloader yaml-cpp opencv_core opencv_imgproc
-                                  opencv_imgcodecs mrio_warnings)
+                                  opencv_imgcodecs $<BUILD_INTERFACE:mrio_warnings>)

@@ -76,6 +76,11 @@ set_tests_properties(cli.sweep PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.live_kill COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_live_kill_test.py $<TARGET_FILE:mrio>
                                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/live_kill_work)
 set_tests_properties(cli.live_kill PROPERTIES LABELS "unit;cli")
+# The installed tree used from outside: cmake --install into a temporary prefix, moved, its mrio run, and
+# an out-of-tree program built with find_package(mrio) (tests/consumer). Not under the sanitizers.
+add_test(NAME cli.install COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_install_test.py ${CMAKE_COMMAND}
+                                  ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_work)
+set_tests_properties(cli.install PROPERTIES LABELS "cli;install")
 # The ROS bag import against an independent reader (python3-rosbag) on the real recording in ../shared.
 if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_test.py
