@@ -81,6 +81,12 @@ set_tests_properties(cli.live_kill PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.install COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_install_test.py ${CMAKE_COMMAND}
                                   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_work)
 set_tests_properties(cli.install PROPERTIES LABELS "cli;install")
+# The Python module (tools/python) with pytest, against the CLI it must agree with.
+if(MRIO_HAVE_PYTHON)
+  add_test(NAME python.pytest COMMAND ${DEBIAN_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS "cli;python"
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MRIO=$<TARGET_FILE:mrio>;MRIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
 # The ROS bag import against an independent reader (python3-rosbag) on the real recording in ../shared.
 if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_test.py

@@ -61,6 +61,15 @@ p = sh(T.mrio, "config", must=False)
 check(p.returncode == 0 and os.path.join(prefix, "share/mrio/models/motion_lstm.mrio") in p.stdout,
       "mrio config shows the installed model")
 
+# The Python module, where built, imported from the moved prefix finds the prefix's data.
+site = os.path.join(prefix, "lib", "python3", "dist-packages")
+if os.path.isdir(os.path.join(BUILD, "python")):
+    p = sh(sys.executable, "-c", "import mrio; print(mrio.__file__); print(mrio.data_dir())",
+           env=dict(env, PYTHONPATH=site), must=False)
+    lines = p.stdout.split()
+    check(p.returncode == 0 and len(lines) == 2 and lines[0].startswith(site)
+          and lines[1] == os.path.join(prefix, "share", "mrio"), f"installed python module: {p.stdout} {p.stderr}")
+
 # A project outside the tree, built against the moved prefix only.
 cbuild = os.path.join(WORK, "consumer_build")
 sh(CMAKE, "-S", os.path.join(SRC, "tests", "consumer"), "-B", cbuild, "-DCMAKE_BUILD_TYPE=Release",

@@ -24,3 +24,24 @@ if(MRIO_HAVE_TORCH)
   target_link_libraries(mrio PRIVATE motion_train)
   target_compile_definitions(mrio PRIVATE MRIO_HAVE_TORCH)
 endif()
+
+# The Python module `mrio` (pybind11 from Debian; docs/python.md) into build/python. Not under the
+# sanitizers: Debian's python3 does not load an ASan-built extension.
+# pybind11 asks PYTHON_EXECUTABLE which Python to build for: Debian's, whatever libtorch's package left in
+# the cache from PATH (a pyenv shim on this machine, REFERENCE.md section 7).
+if(EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND NOT MRIO_SANITIZE)
+  message(STATUS "Python module: enabled")
+  # NO_EXTRAS: no LTO (a serial link step, and GCC 12 false alarms inside libstdc++ under it).
+  pybind11_add_module(mrio_python NO_EXTRAS python/mrio_python.cpp)
+  set_target_properties(mrio_python PROPERTIES OUTPUT_NAME mrio LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(mrio_python PRIVATE estimator sim mrio_warnings)
+  install(TARGETS mrio_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+  set(MRIO_HAVE_PYTHON ON CACHE INTERNAL "Python module")
+else()
+  message(STATUS "Python module: disabled (install pybind11-dev)")
+  set(MRIO_HAVE_PYTHON OFF CACHE INTERNAL "Python module")
+endif()
