@@ -9,6 +9,7 @@ add_library(hardware STATIC
   live.cpp
   platform_calib.cpp
   rosbag_import.cpp
+  rosbag_export.cpp
 )
 target_link_libraries(hardware PUBLIC estimator PRIVATE util yaml-cpp $<BUILD_INTERFACE:mrio_warnings>)
 

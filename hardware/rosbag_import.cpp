@@ -85,9 +85,15 @@ std::string where(const std::string& topic, std::size_t index, TimeNs bag_t) {
 
 std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std::size_t& non_finite) {
   if (!pc.error.empty()) return pc.error;
-  std::optional<std::uint32_t> ox, oy, oz, ov, oi;
+  // Two layouts: ti_mmwave_rospkg's (velocity, intensity; our radar axes) and reve's rio layout
+  // (v_doppler_mps, snr_db, noise_db; x right, y boresight, z up), told apart by the Doppler field's name.
+  const bool rio = std::any_of(pc.fields.begin(), pc.fields.end(), [](const auto& f) { return f.name == "v_doppler_mps"; });
+  std::optional<std::uint32_t> ox, oy, oz, ov, oi, on;
   for (auto [name, off, req] : {std::tuple{"x", &ox, true}, std::tuple{"y", &oy, true}, std::tuple{"z", &oz, true},
-                                std::tuple{"velocity", &ov, true}, std::tuple{"intensity", &oi, false}}) {
+                                std::tuple{rio ? "v_doppler_mps" : "velocity", &ov, true},
+                                std::tuple{rio ? "snr_db" : "intensity", &oi, false},
+                                std::tuple{rio ? "noise_db" : "", &on, false}}) {
+    if (*name == '\0') continue;
     const std::string e = find_float_field(pc, name, req, *off);
     if (!e.empty()) return e;
   }
@@ -110,12 +116,16 @@ std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std
       const std::uint8_t* p =
           pc.data.data() + static_cast<std::size_t>(r) * pc.row_step + static_cast<std::size_t>(c) * pc.point_step;
       RadarDetection d;
-      // ti_mmwave_rospkg publishes in the ROS convention (x forward, y left, z up): our radar frame.
-      d.p_radar = Eigen::Vector3d(read_float(p + *ox, pc.big_endian), read_float(p + *oy, pc.big_endian),
-                                  read_float(p + *oz, pc.big_endian));
+      // ti_mmwave_rospkg publishes in the ROS convention (x forward, y left, z up): our radar frame. A rio
+      // point is (x = -y_ours, y = x_ours, z = z_ours).
+      const double x = read_float(p + *ox, pc.big_endian), y = read_float(p + *oy, pc.big_endian);
+      d.p_radar = rio ? Eigen::Vector3d(y, -x, read_float(p + *oz, pc.big_endian))
+                      : Eigen::Vector3d(x, y, read_float(p + *oz, pc.big_endian));
       d.doppler_mps = read_float(p + *ov, pc.big_endian);
       d.snr_db = oi ? read_float(p + *oi, pc.big_endian) : 0.0;
-      if (!d.p_radar.allFinite() || !std::isfinite(d.doppler_mps) || !std::isfinite(d.snr_db)) {
+      d.noise_db = on ? read_float(p + *on, pc.big_endian) : 0.0;
+      if (!d.p_radar.allFinite() || !std::isfinite(d.doppler_mps) || !std::isfinite(d.snr_db) ||
+          !std::isfinite(d.noise_db)) {
         ++non_finite;
         continue;
       }

@@ -67,9 +67,11 @@ Dataset import_rosbag(const RosbagImportOptions& options, RosbagImportReport* re
 Dataset import_rosbag_contents(const rosbag_raw::Contents& contents, const RosbagImportOptions& options,
                                RosbagImportReport* report = nullptr);
 
-/// Decodes one PointCloud2 (float32 x, y, z, velocity and, optionally, intensity as SNR [dB]) into `scan`'s
-/// detections; points with a non-finite value are dropped and counted. Returns what is wrong with a
-/// malformed message (nothing decoded then), or an empty string.
+/// Decodes one PointCloud2 into `scan`'s detections: ti_mmwave_rospkg's layout (float32 x, y, z, velocity
+/// and, optionally, intensity as SNR [dB]) or reve's rio layout (x, y, z, v_doppler_mps, optionally snr_db
+/// and noise_db, in reve's radar axes x right, y boresight, z up; mapped back to ours). Points with a
+/// non-finite value are dropped and counted. Returns what is wrong with a malformed message (nothing
+/// decoded then), or an empty string.
 std::string decode_point_cloud(const rosbag_raw::Cloud& cloud, RadarScan& scan, std::size_t& non_finite);
 
 }  // namespace mrio::hw

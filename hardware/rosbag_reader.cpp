@@ -1,12 +1,16 @@
 // The only translation unit that includes ROS headers; compiled as C++17 (see rosbag_reader.hpp).
 #include "hardware/rosbag_reader.hpp"
 
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <tuple>
 
 namespace mrio::hw {
 
@@ -20,6 +24,30 @@ namespace {
 
 std::int64_t to_ns(const ros::Time& t) {
   return static_cast<std::int64_t>(t.sec) * 1000000000LL + static_cast<std::int64_t>(t.nsec);
+}
+
+template <class Vector3>
+void set_xyz(Vector3& v, const double* a) {
+  v.x = a[0];
+  v.y = a[1];
+  v.z = a[2];
+}
+
+void set_header(std_msgs::Header& h, std::uint32_t seq, const ros::Time& stamp, const std::string& frame_id) {
+  h.seq = seq;
+  h.stamp = stamp;
+  h.frame_id = frame_id;
+}
+
+ros::Time to_ros(std::int64_t ns, const char* what) {
+  if (ns <= 0) {
+    throw std::runtime_error(std::string(what) + " at " + std::to_string(ns) +
+                             " ns is not a ROS time (bags need times after 1970-01-01)");
+  }
+  ros::Time t;
+  t.sec = static_cast<std::uint32_t>(ns / 1000000000LL);
+  t.nsec = static_cast<std::uint32_t>(ns % 1000000000LL);
+  return t;
 }
 
 void open(rosbag::Bag& bag, const std::string& path) {
@@ -97,6 +125,74 @@ Contents read(const std::string& path, const std::string& radar_topic, const std
     throw std::runtime_error(std::string("damaged bag: ") + e.what());
   }
   return out;
+}
+
+void write(const std::string& path, const Output& out) {
+  // Every message by (time, kind, index), so that the bag is in time order whatever the lists hold.
+  std::vector<std::tuple<std::int64_t, int, std::size_t>> order;
+  auto add = [&](const std::string& topic, int kind, std::size_t n, auto time_of) {
+    if (topic.empty()) return;
+    for (std::size_t i = 0; i < n; ++i) order.emplace_back(time_of(i), kind, i);
+  };
+  add(out.radar_topic, 0, out.clouds.size(), [&](std::size_t i) { return out.clouds[i].bag_t; });
+  add(out.imu_topic, 1, out.imu.size(), [&](std::size_t i) { return out.imu[i].bag_t; });
+  add(out.pose_topic, 2, out.poses.size(), [&](std::size_t i) { return out.poses[i].t; });
+  add(out.twist_topic, 3, out.twists.size(), [&](std::size_t i) { return out.twists[i].t; });
+  std::sort(order.begin(), order.end());
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Write);
+    for (const auto& [t, kind, i] : order) {
+      const ros::Time bag_t = to_ros(t, "a message");
+      if (kind == 0) {
+        const Cloud& c = out.clouds[i];
+        sensor_msgs::PointCloud2 m;
+        set_header(m.header, c.seq, to_ros(c.header_t, "a radar header stamp"), out.radar_frame_id);
+        m.height = c.height;
+        m.width = c.width;
+        for (const Field& f : c.fields) {
+          sensor_msgs::PointField pf;
+          pf.name = f.name;
+          pf.offset = f.offset;
+          pf.datatype = f.datatype;
+          pf.count = f.count;
+          m.fields.push_back(pf);
+        }
+        m.is_bigendian = c.big_endian;
+        m.point_step = c.point_step;
+        m.row_step = c.row_step;
+        m.data = c.data;
+        m.is_dense = true;
+        bag.write(out.radar_topic, bag_t, m);
+      } else if (kind == 1) {
+        const Imu& s = out.imu[i];
+        sensor_msgs::Imu m;
+        set_header(m.header, static_cast<std::uint32_t>(i), to_ros(s.header_t, "an IMU header stamp"), out.imu_frame_id);
+        m.orientation_covariance[0] = -1.0;  // no orientation (REP 145)
+        set_xyz(m.angular_velocity, s.gyro);
+        set_xyz(m.linear_acceleration, s.accel);
+        bag.write(out.imu_topic, bag_t, m);
+      } else if (kind == 2) {
+        const Pose& p = out.poses[i];
+        geometry_msgs::PoseStamped m;
+        set_header(m.header, static_cast<std::uint32_t>(i), bag_t, out.pose_frame_id);
+        set_xyz(m.pose.position, p.p);
+        set_xyz(m.pose.orientation, p.q);
+        m.pose.orientation.w = p.q[3];
+        bag.write(out.pose_topic, bag_t, m);
+      } else {
+        const Twist& w = out.twists[i];
+        geometry_msgs::TwistStamped m;
+        set_header(m.header, static_cast<std::uint32_t>(i), bag_t, out.twist_frame_id);
+        set_xyz(m.twist.linear, w.linear);
+        set_xyz(m.twist.angular, w.angular);
+        bag.write(out.twist_topic, bag_t, m);
+      }
+    }
+    bag.close();
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error(std::string("cannot write the bag: ") + e.what());
+  }
 }
 
 }  // namespace rosbag_raw

@@ -47,6 +47,35 @@ struct Contents {
   std::vector<Imu> imu;
 };
 
+/// geometry_msgs/PoseStamped.
+struct Pose {
+  std::int64_t t = 0;           ///< header stamp and bag time [ns]
+  double p[3] = {0, 0, 0};      ///< position [m]
+  double q[4] = {0, 0, 0, 1};   ///< orientation x, y, z, w
+};
+
+/// geometry_msgs/TwistStamped.
+struct Twist {
+  std::int64_t t = 0;
+  double linear[3] = {0, 0, 0};   ///< [m/s]
+  double angular[3] = {0, 0, 0};  ///< [rad/s]
+};
+
+/// A new bag's contents: each list goes on its topic (an empty topic: the list is left out). Clouds and
+/// IMU samples are written at their bag_t with their header_t as the header stamp; poses and twists at t.
+struct Output {
+  std::string radar_topic, imu_topic, pose_topic, twist_topic;
+  std::string radar_frame_id, imu_frame_id, pose_frame_id, twist_frame_id;
+  std::vector<Cloud> clouds;
+  std::vector<Imu> imu;
+  std::vector<Pose> poses;
+  std::vector<Twist> twists;
+};
+
+/// Writes a new bag (replacing the file), every message in time order (equal times: radar, IMU, pose,
+/// twist). Throws std::runtime_error when the file cannot be written or a time is not a ROS time (> 0).
+void write(const std::string& bag, const Output& out);
+
 /// Topic -> message type of every connection in the bag. Throws std::runtime_error on an unreadable bag.
 std::map<std::string, std::string> topics(const std::string& bag);
 

@@ -28,5 +28,9 @@ Contents read(const std::string&, const std::string&, const std::string&) {
   unavailable();
 }
 
+void write(const std::string&, const Output&) {
+  unavailable();
+}
+
 }  // namespace rosbag_raw
 }  // namespace mrio::hw

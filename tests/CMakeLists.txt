@@ -92,6 +92,10 @@ if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_test.py
                                              $<TARGET_FILE:mrio> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rosbag_work)
   set_tests_properties(cli.rosbag_reference PROPERTIES LABELS "unit;cli")
+  # export-rosbag read back by python3-rosbag and by import-rosbag (both cloud layouts).
+  add_test(NAME cli.rosbag_export COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_export_test.py
+                                          $<TARGET_FILE:mrio> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rosbag_export_work)
+  set_tests_properties(cli.rosbag_export PROPERTIES LABELS "unit;cli")
 endif()
 
 # Benchmarks (Google Benchmark): speed is measured here, never asserted in tests.

@@ -8,19 +8,15 @@ float32 precision), and at most the one frame in flight is lost.
 usage: cli_live_kill_test.py MRIO SOURCE_DIR WORK_DIR
 """
 import os
-import shutil
 import signal
 import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cli_util import CliTest  # noqa: E402
+from cli_util import from_argv  # noqa: E402
 
-MRIO, SRC, WORK = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
-shutil.rmtree(WORK, ignore_errors=True)
-os.makedirs(WORK)
-T = CliTest(MRIO, timeout=300)
+MRIO, SRC, WORK, T = from_argv(timeout=300)
 check, run = T.check, T.run
 SCENARIO = os.path.join(SRC, "scenarios", "default_fast.yaml")
 CFG = os.path.join(SRC, "hardware", "configs", "awr1843_milli_rio_20fps.cfg")

@@ -9,12 +9,9 @@ import shutil
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cli_util import CliTest  # noqa: E402
+from cli_util import from_argv  # noqa: E402
 
-MRIO, SRC, WORK = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
-shutil.rmtree(WORK, ignore_errors=True)
-os.makedirs(WORK)
-T = CliTest(MRIO, timeout=600)
+MRIO, SRC, WORK, T = from_argv(timeout=600)
 check, run = T.check, T.run
 
 

@@ -22,3 +22,14 @@ class CliTest:
             print(f"{len(self.failures)} failures")
             sys.exit(1)
         print("ok")
+
+
+def from_argv(timeout=300):
+    """The usual `TEST MRIO SOURCE_DIR WORK_DIR` arguments: returns (mrio, source dir, work dir emptied and
+    created, a CliTest)."""
+    import os
+    import shutil
+    mrio, src, work = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    return mrio, src, work, CliTest(mrio, timeout=timeout)

@@ -12,6 +12,7 @@ add_executable(mrio
   mrio/cmd_import_tlv.cpp
   mrio/cmd_live.cpp
   mrio/cmd_import_rosbag.cpp
+  mrio/cmd_export_rosbag.cpp
   mrio/cmd_sweep.cpp
   mrio/cmd_plot.cpp
   mrio/cmd_calibrate.cpp

@@ -17,6 +17,7 @@ Runner register_import_tlv(CLI::App& app);
 Runner register_emulate(CLI::App& app);
 Runner register_live(CLI::App& app);
 Runner register_import_rosbag(CLI::App& app);
+Runner register_export_rosbag(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 Runner register_sweep_merge(CLI::App& app);
 Runner register_sweep_plot(CLI::App& app);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   runners["emulate"] = mrio::cli::register_emulate(app);
   runners["live"] = mrio::cli::register_live(app);
   runners["import-rosbag"] = mrio::cli::register_import_rosbag(app);
+  runners["export-rosbag"] = mrio::cli::register_export_rosbag(app);
   runners["sweep"] = mrio::cli::register_sweep(app);
   runners["sweep-merge"] = mrio::cli::register_sweep_merge(app);
   runners["sweep-plot"] = mrio::cli::register_sweep_plot(app);
