@@ -5,6 +5,7 @@ independent reader (Debian's python3-rosbag), then `mrio run` on the imported da
 usage: cli_rosbag_test.py MRIO SOURCE_DIR WORK_DIR
 """
 import math
+import re
 import os
 import struct
 import sys
@@ -77,6 +78,11 @@ report = open(os.path.join(run_dir, "report.md")).read()
 check("![topview.png](topview.png)" in report and "![association.png](association.png)" in report,
       "report.md lacks the figures")
 check(not os.path.exists(os.path.join(run_dir, "errors.png")), "errors.png drawn without ground truth")
+check(all(os.path.exists(os.path.join(run_dir, "topview" + e)) for e in (".svg", ".pdf")) and
+      "[topview.svg](topview.svg) [topview.pdf](topview.pdf)" in report, "report.md lacks the vector copies")
+# report.md records when, which build and which command made it (and what the dataset says of itself)
+check(re.search(r"Run \d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ by mrio ([0-9a-f]{12}(-dirty)?|unknown): `\S*mrio run ", report)
+      is not None and run_dir in report and "calibration" in report, f"report.md provenance: {report[:400]}")
 for v in ("milli-rio", "milli-rio-doppler", "icp"):
     with open(os.path.join(run_dir, v, "estimate.tum")) as f:
         poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]

@@ -20,6 +20,13 @@ add_executable(mrio
   mrio/report.cpp
 )
 target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate progress CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)
+# The commit mrio was built from, for report.md (cmake/build_info.cmake, refreshed at every build).
+set(MRIO_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(mrio_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${MRIO_BUILD_INFO} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${MRIO_BUILD_INFO} COMMENT "" VERBATIM)
+target_sources(mrio PRIVATE ${MRIO_BUILD_INFO})
+add_dependencies(mrio mrio_build_info)
 if(MRIO_HAVE_TORCH)
   target_sources(mrio PRIVATE mrio/cmd_train_motion.cpp)
   target_link_libraries(mrio PRIVATE motion_train)

@@ -43,7 +43,7 @@ TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   write_tum((dir / "groundtruth.tum").string(), *ds.groundtruth);
-  for (const std::string v : {"milli-rio", "icp"}) {
+  for (const std::string v : {"milli-rio", "icp", "imu-only"}) {
     const RunResult r = run_dataset(ds, config_for(ds, v));
     fs::create_directories(dir / v);
     write_tum((dir / v / "estimate.tum").string(), r.estimate);
@@ -51,13 +51,24 @@ TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {
   }
   // WHEN the figures are drawn
   const auto files = write_run_figures(dir.string());
-  // THEN all three exist, with ink on them and the series' own colours
-  ASSERT_EQ(files.size(), 3u);
+  // THEN all three exist as PNG, SVG and PDF, with ink on them and the series' own colours
+  ASSERT_EQ(files.size(), 9u);
   const auto [icp, ink] = coverage((dir / "topview.png").string(), palette(0));  // icp sorts first
   EXPECT_GT(ink, 0.03);
-  EXPECT_GT(icp, 0.0005);
+  EXPECT_GT(icp, 0.0002);  // mostly under milli-rio, drawn after it
   EXPECT_GT(coverage((dir / "topview.png").string(), {185, 185, 185}).first, 0.002);  // map points
-  EXPECT_GT(coverage((dir / "errors.png").string(), palette(1)).first, 0.001);        // milli-rio's curves
+  EXPECT_GT(coverage((dir / "errors.png").string(), palette(2)).first, 0.001);        // milli-rio's curves
+  // AND the IMU-only curve, metres above the others, is left out of the error panels (not squeezing them)
+  EXPECT_LT(coverage((dir / "errors.png").string(), palette(1)).first, 1e-4);
+  // AND the vector copies are real SVG and PDF, set in the DejaVu font
+  for (const char* name : {"topview", "errors", "association"}) {
+    const std::string svg = read_text_file((dir / (std::string(name) + ".svg")).string());
+    const std::string pdf = read_text_file((dir / (std::string(name) + ".pdf")).string());
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_NE(svg.find("glyph"), std::string::npos) << name;  // text as the font's glyphs
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u) << name;
+    EXPECT_NE(pdf.find("DejaVuSans"), std::string::npos) << name;  // the font embedded
+  }
   EXPECT_GT(coverage((dir / "association.png").string(), kRed).first, 0.002);         // current scan
   EXPECT_GT(coverage((dir / "association.png").string(), kBlue).first, 0.0005);  // previous scan (mostly under red)
   // AND the association frame lists matches into the previous scan
@@ -92,6 +103,12 @@ TEST(Figures, HeatmapColoursEveryCellAndMarksMissingOnes) {
 
 TEST(Figures, EmptyChartsAndUnknownMetricsAreRefused) {
   EXPECT_THROW(Chart("t", "x", "y").save(std::string(MRIO_BINARY_DIR) + "/empty.png"), Error);
+  Chart one("t", "x", "y");
+  Series line;
+  line.x = {0.0, 1.0}, line.y = {0.0, 1.0};
+  one.add(line);
+  EXPECT_THROW(one.save(std::string(MRIO_BINARY_DIR) + "/chart.jpg"), Error);  // PNG, SVG or PDF only
+  EXPECT_THROW(one.save(std::string(MRIO_BINARY_DIR) + "/no_such_dir/chart.png"), Error);
   EXPECT_THROW(write_run_figures(MRIO_BINARY_DIR), Error);  // not a run folder
   EXPECT_THROW(metric_of(sweep::CellResult{}, "speed"), Error);
   const auto t = nice_ticks(0.0, 9.3, 6);

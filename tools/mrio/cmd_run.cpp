@@ -1,6 +1,8 @@
 // mrio run: the odometry pipeline on a dataset folder or a scenario (simulated in-process), every variant
 // side by side, scored against ground truth when there is one.
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -129,7 +131,19 @@ void write_run_report(const std::string& out, const std::string& input, const st
   std::ostringstream r;
   std::size_t points = 0;
   for (const auto& s : ds.radar) points += s.detections.size();
+  // Where the numbers come from: when, which build, which command, and the dataset's own record (its
+  // scenario and seed for a simulation).
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   r << "# mrio run: " << input << "\n\n"
+    << "Run " << when << " by mrio " << kBuildCommit << ": `" << command_line() << "`";
+  bool first = true;
+  for (const auto& [key, value] : ds.info.provenance) {
+    r << (first ? "; dataset " : ", ") << key << " " << value;
+    first = false;
+  }
+  r << ".\n\n"
     << ds.radar.size() << " radar frames (" << points << " points), " << ds.imu.size() << " IMU samples, source "
     << ds.info.source
     << (ds.groundtruth ? "; scored against the ground truth, alignment " + align : "; no ground truth") << ".\n\n"
@@ -177,9 +191,16 @@ void write_run_report(const std::string& out, const std::string& input, const st
       r << "- **" << v.variant << "**: " << w << "\n";
     }
   r << "\n";
+  // The PNGs shown; their SVG and PDF copies (for papers) linked beside them.
   for (const auto& f : figures) {
-    const std::string name = fs::path(f).filename().string();
-    r << "![" << name << "](" << name << ")\n\n";
+    const fs::path p(f);
+    if (p.extension() != ".png") continue;
+    const std::string name = p.filename().string(), stem = p.stem().string();
+    r << "![" << name << "](" << name << ")\n";
+    for (const char* ext : {".svg", ".pdf"})
+      if (std::find(figures.begin(), figures.end(), (p.parent_path() / (stem + ext)).string()) != figures.end())
+        r << " [" << stem << ext << "](" << stem << ext << ")";
+    r << "\n\n";
   }
   r << "Files: `metrics.json`, `<variant>/estimate.tum`, `<variant>/config.yaml` (rerun with `--config`), "
        "`<variant>/registered_points.csv` (also as `map.pcd` and `map.ply`), `<variant>/association_frame.csv`.\n";
@@ -216,7 +237,7 @@ Runner register_run(CLI::App& app) {
                   "Alignment for the scores (origin: first poses made equal, the odometry convention)")
       ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
       ->capture_default_str();
-  cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures (report.md keeps the tables)");
+  cmd->add_flag("--no-figures", opt->no_figures, "Skip the figures (PNG, SVG, PDF; report.md keeps the tables)");
   cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");
   return [opt]() {
     for (const auto& v : opt->variants) variant_config(v);  // an unknown variant fails before any work

@@ -3,11 +3,18 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace mrio::cli {
 
 /// What a registered subcommand runs once its options are parsed; returns the process exit code.
 using Runner = std::function<int()>;
+
+/// The commit this mrio was built from ("-dirty": with uncommitted changes; "unknown" outside git).
+extern const char* const kBuildCommit;
+/// The command line as given (set by main), for the records that runs keep.
+const std::string& command_line();
+void set_command_line(int argc, char** argv);
 
 Runner register_eval(CLI::App& app);
 Runner register_check(CLI::App& app);

@@ -7,7 +7,31 @@
 #include "estimator/error.hpp"
 #include "tools/mrio/commands.hpp"
 
+namespace mrio::cli {
+namespace {
+std::string& stored_command_line() {
+  static std::string line;
+  return line;
+}
+}  // namespace
+const std::string& command_line() {
+  return stored_command_line();
+}
+void set_command_line(int argc, char** argv) {
+  std::string& line = stored_command_line();
+  line.clear();
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_of(" \t'\"$\\") == std::string::npos;
+    std::string quoted = "'";
+    for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    line += (i ? " " : "") + (plain ? a : quoted + "'");
+  }
+}
+}  // namespace mrio::cli
+
 int main(int argc, char** argv) {
+  mrio::cli::set_command_line(argc, argv);
   CLI::App app{"mrio: radar-inertial odometry testbed (Milli-RIO)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "mrio 0.1.0");

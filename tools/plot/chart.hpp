@@ -1,6 +1,7 @@
 #pragma once
-/// Small PNG charts for milli-rio's figures (OpenCV stays in chart.cpp): x-y charts with axes, "nice"
-/// ticks, labels and a legend (lines, markers, segments), stacked panels, and heatmaps with a colour bar.
+/// Small charts for milli-rio's figures, as PNG, SVG or PDF (by the file name's extension; cairo stays in
+/// chart.cpp): x-y charts with axes, "nice" ticks, labels and a legend (lines, markers, segments, each legend
+/// entry drawn as its series is), stacked panels, and heatmaps with a colour bar.
 
 #include <array>
 #include <cstdint>
@@ -48,7 +49,8 @@ class Chart {
   /// A note under the title.
   Chart& subtitle(std::string text);
 
-  /// Writes the chart as a PNG of w x h pixels. Throws Error if nothing was added or the file fails.
+  /// Writes the chart, w x h pixels (PNG) or points (SVG, PDF), in the format of the path's extension.
+  /// Throws Error if nothing was added, the extension is none of those, or the file cannot be written.
   void save(const std::string& path, int w = 900, int h = 650) const;
 
   struct Impl;  // drawing helpers, in chart.cpp
@@ -63,7 +65,7 @@ class Chart {
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
 };
 
-/// Charts one above the other in one PNG (w wide, h_each per chart).
+/// Charts one above the other in one figure (w wide, h_each per chart), format by extension.
 void save_stacked(const std::vector<const Chart*>& charts, const std::string& path, int w = 900, int h_each = 380);
 
 /// A heatmap: values[row][col] (NaN: no data, drawn hatched), rows along y from bottom to top, each cell
@@ -72,6 +74,9 @@ void save_heatmap(const std::string& path, const std::string& title, const std::
                   const std::vector<std::string>& x_ticks, const std::string& ylabel,
                   const std::vector<std::string>& y_ticks, const std::vector<std::vector<double>>& values,
                   const std::string& value_label);
+
+/// The files a figure is written as: base + ".png" (raster), ".svg" and ".pdf" (vector, for papers).
+std::vector<std::string> figure_paths(const std::string& base);
 
 /// "Nice" tick positions covering [lo, hi] (1, 2, 5 x 10^k steps), about n of them.
 std::vector<double> nice_ticks(double lo, double hi, int n = 6);

@@ -139,7 +139,12 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
   }
   Chart et("Translational error over time (origin-aligned)", "time [s]", "error [cm]");
   Chart er("Rotational error over time (origin-aligned)", "time [s]", "error [deg]");
-  bool any_error = false;
+  struct ErrorCurves {
+    std::string variant;
+    Series trans, rot;
+    double max_m;
+  };
+  std::vector<ErrorCurves> errors;
   if (gt) {
     Series g;
     g.label = "ground truth";
@@ -189,11 +194,9 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
         const Eigen::Vector3d w = A.scale * (A.R * p.p_world) + A.t;
         s.x.push_back(w.x()), s.y.push_back(w.y());
       }
-      // IMU-only runs off the map: keep the axes on the truth.
+      errors.push_back({variants[k], std::move(t), std::move(q), r.ate_trans_m.max});
+      // An estimate that ran off the map (IMU only, say) stays out of the top view, framed on the truth.
       if (r.ate_trans_m.max > 5.0 * std::max(0.5, gt->path_length())) continue;
-      et.add(std::move(t));
-      er.add(std::move(q));
-      any_error = true;
     } else {
       for (const auto& p : est) s.x.push_back(p.p_world.x()), s.y.push_back(p.p_world.y());
     }
@@ -202,11 +205,30 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
   }
   // Frame the trajectories (with 2 m around them), not the far ghosts of the map.
   if (std::isfinite(lo.x())) top.x_range(lo.x() - 2.0, hi.x() + 2.0).y_range(lo.y() - 2.0, hi.y() + 2.0);
-  top.save((dir / "topview.png").string(), 900, 800);
-  written.push_back((dir / "topview.png").string());
-  if (any_error) {
-    save_stacked({&et, &er}, (dir / "errors.png").string(), 1000, 380);
-    written.push_back((dir / "errors.png").string());
+  for (const auto& p : figure_paths((dir / "topview").string())) {
+    top.save(p, 900, 800);
+    written.push_back(p);
+  }
+  // A curve far above the others (over 4x the median of the others' maxima: IMU only, typically) would
+  // flatten them onto the bottom of the axis; it is left out and named instead.
+  std::string left_out;
+  for (auto& e : errors) {
+    std::vector<double> others;
+    for (const auto& o : errors)
+      if (&o != &e) others.push_back(o.max_m);
+    if (!others.empty() && e.max_m > 4.0 * median_of(others)) {
+      left_out += (left_out.empty() ? "" : ", ") + e.variant + " (max " + std::to_string(std::lround(100 * e.max_m)) + " cm)";
+      continue;
+    }
+    et.add(std::move(e.trans));
+    er.add(std::move(e.rot));
+  }
+  if (!left_out.empty()) et.subtitle("left out, its error would flatten the others: " + left_out);
+  if (!errors.empty()) {
+    for (const auto& p : figure_paths((dir / "errors").string())) {
+      save_stacked({&et, &er}, p, 1000, 380);
+      written.push_back(p);
+    }
   }
 
   // Association picture of one frame, radar frame seen from above.
@@ -249,8 +271,10 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
       cs.label += " (" + std::to_string(matches) + " matches)";
       c.add(std::move(ps)).add(std::move(cs)).add(std::move(ms));
       if (!gs.x.empty()) c.add(std::move(gs));
-      c.save((dir / "association.png").string(), 900, 800);
-      written.push_back((dir / "association.png").string());
+      for (const auto& p : figure_paths((dir / "association").string())) {
+        c.save(p, 900, 800);
+        written.push_back(p);
+      }
     }
   }
   return written;
@@ -365,14 +389,16 @@ std::vector<std::string> write_sweep_figures(const std::string& dir, const sweep
   if (rows.empty()) return out;
   if (spec.parameters.size() >= 2) {
     for (const char* m : {"ghost_fraction", "matches_per_frame", "f1", "ate_trans_rmse_m"}) {
-      const std::string p = (fs::path(dir) / (std::string("heatmap_") + m + ".png")).string();
-      write_sweep_heatmap(p, spec, sets, rows, spec.parameters[0].path, spec.parameters[1].path, m);
-      out.push_back(p);
+      for (const auto& p : figure_paths((fs::path(dir) / (std::string("heatmap_") + m)).string())) {
+        write_sweep_heatmap(p, spec, sets, rows, spec.parameters[0].path, spec.parameters[1].path, m);
+        out.push_back(p);
+      }
     }
   }
-  const std::string p = (fs::path(dir) / "pareto.png").string();
-  write_sweep_pareto(p, spec, sets, rows);
-  out.push_back(p);
+  for (const auto& p : figure_paths((fs::path(dir) / "pareto").string())) {
+    write_sweep_pareto(p, spec, sets, rows);
+    out.push_back(p);
+  }
   return out;
 }
 
