@@ -31,6 +31,7 @@ add_library(estimator STATIC
   doppler.cpp
   point_cloud_io.cpp
   data_files.cpp
+  evo_archive.cpp
   detail/yaml_reader.cpp
 )
 # Headers are included as "estimator/x.hpp": from the source tree here, from PREFIX/include/mrio installed.

@@ -124,6 +124,7 @@ AlignedPairs align_pairs(const Trajectory& reference, const Trajectory& estimate
     out.T_world_ref.push_back(reference[ri].T_world_body());
     out.T_world_est.push_back(estimate[ei].T_world_body());
     out.times.push_back(reference[ri].t);
+    out.estimate_times.push_back(estimate[ei].t);
   }
   AlignmentResult& a = out.alignment;
   switch (config.alignment) {

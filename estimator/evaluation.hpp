@@ -92,7 +92,8 @@ EvalResult evaluate(const Trajectory& reference, const Trajectory& estimate, con
 struct AlignedPairs {
   std::vector<Eigen::Isometry3d> T_world_ref;
   std::vector<Eigen::Isometry3d> T_world_est;
-  std::vector<TimeNs> times;
+  std::vector<TimeNs> times;           ///< the reference poses' times
+  std::vector<TimeNs> estimate_times;  ///< the estimate poses' times (within max_dt of times)
   AlignmentResult alignment;
 };
 AlignedPairs align_pairs(const Trajectory& reference, const Trajectory& estimate, const EvalConfig& config);

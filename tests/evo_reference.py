@@ -9,13 +9,20 @@ absolute pose error as evo (github.com/MichaelGrupp/evo) computes it:
 - errors: translation |p_est - p_ref|, rotation angle of R_ref^T R_est (scipy rotvec norm), degrees;
 - statistics: rmse, mean, median, population std, min, max.
 
+`--save-results` archives are read as evo's load_res_file reads them (zipfile, numpy.load) and checked
+against the same implementation: info.json with evo's title, stats.json, error_array, timestamps,
+seconds_from_start, distances_from_start, distances, alignment_transformation_sim3, and the synchronised
+trajectories.
+
 Random trajectories with noise, drift, clock offsets and unequal rates are generated with a fixed seed.
 usage: evo_reference.py MRIO WORK_DIR
 """
+import io
 import json
 import os
 import subprocess
 import sys
+import zipfile
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -95,7 +102,52 @@ def reference_ape(ref_path, est_path, align, max_diff):
     def stats(e):
         return {"rmse": float(np.sqrt(np.mean(e ** 2))), "mean": float(np.mean(e)), "median": float(np.median(e)),
                 "std": float(np.std(e)), "min": float(np.min(e)), "max": float(np.max(e))}
-    return len(ir), stats(trans), stats(rot)
+    A = np.eye(4)
+    A[:3, :3], A[:3, 3] = c * R, t
+    extra = {"trans": trans, "t_est": te[ie], "p_ref": pr, "p_est": pe, "A": A}
+    return len(ir), stats(trans), stats(rot), extra
+
+
+def accumulated(x):
+    return np.concatenate(([0.0], np.cumsum(np.linalg.norm(x[1:] - x[:-1], axis=1))))
+
+
+# evo's titles of a translational APE (evo/main_ape.py), by alignment
+TITLES = {"none": "\n(not aligned)", "origin": "\n(with origin alignment)",
+          "se3": "\n(with SE(3) Umeyama alignment)", "sim3": "\n(with Sim(3) Umeyama alignment)"}
+
+
+def check_archive(path, align, ref_file, est_file, trans, extra, case):
+    """The archive read as evo's load_res_file reads it (zip of info.json, stats.json, .npy arrays, .tum
+    trajectories), against the independent implementation."""
+    bad = []
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+        info, stats = json.loads(z.read("info.json")), json.loads(z.read("stats.json"))
+        arrays = {n[:-4]: np.load(io.BytesIO(z.read(n))) for n in names if n.endswith(".npy")}
+        tum = {n: np.loadtxt(io.StringIO(z.read(n).decode())) for n in names if n.endswith(".tum")}
+    if info != {"title": "APE w.r.t. translation part (m)" + TITLES[align], "ref_name": ref_file,
+                "est_name": est_file, "label": "APE (m)"}:
+        bad.append("info.json %s" % info)
+    e = extra["trans"]
+    want = dict(trans, sse=float(np.sum(e ** 2)))
+    if set(stats) != set(want) or any(abs(stats[k] - want[k]) > 1e-9 for k in want):
+        bad.append("stats.json %s vs %s" % (stats, want))
+    expect = {"error_array": e, "timestamps": extra["t_est"], "seconds_from_start": extra["t_est"] - extra["t_est"][0],
+              "distances_from_start": accumulated(extra["p_ref"]), "distances": accumulated(extra["p_est"])}
+    if align != "none":
+        expect["alignment_transformation_sim3"] = extra["A"]
+    if set(arrays) != set(expect):
+        bad.append("arrays %s" % sorted(arrays))
+    for k, v in expect.items():  # times to 1 us: the files hold seconds near 1.6e9, where doubles step 0.24 us
+        if k in arrays and (arrays[k].shape != v.shape or arrays[k].dtype != np.float64 or
+                            not np.allclose(arrays[k], v, rtol=0, atol=1e-6 if k == "timestamps" else 1e-7)):
+            bad.append("%s differs" % k)
+    r_tum, e_tum = tum.get(os.path.basename(ref_file) + ".tum"), tum.get(os.path.basename(est_file) + ".tum")
+    if r_tum is None or e_tum is None or not np.allclose(r_tum[:, 1:4], extra["p_ref"], atol=1e-9) or \
+            not np.allclose(e_tum[:, 1:4], extra["p_est"], atol=1e-7) or not np.allclose(e_tum[:, 0], extra["t_est"], atol=1e-6):
+        bad.append("trajectories %s" % sorted(tum))
+    return ["case %d %s: archive: %s" % (case, align, b) for b in bad]
 
 
 checks, failures = 0, []
@@ -125,15 +177,17 @@ for case in range(12):
     write_tum(est_file, t_est, p_est, r_est)
     for align in ("none", "origin", "se3", "sim3"):
         max_diff = [0.01, 0.02, 0.005][case % 3]
+        archive = os.path.join(WORK, "res%d_%s.zip" % (case, align))
         p = subprocess.run([MRIO, "eval", "--gt", ref_file, "--est", est_file, "--align", align, "--max-dt",
-                            str(max_diff), "--json"], capture_output=True, text=True)
+                            str(max_diff), "--json", "--save-results", archive], capture_output=True, text=True)
         if p.returncode != 0:
             checks += 1
             failures.append("case %d %s: mrio failed: %s" % (case, align, p.stderr))
             continue
         got = json.loads(p.stdout)
-        n, trans, rot = reference_ape(ref_file, est_file, align, max_diff)
-        checks += 1
+        n, trans, rot, extra = reference_ape(ref_file, est_file, align, max_diff)
+        checks += 2
+        failures += check_archive(archive, align, ref_file, est_file, trans, extra, case)
         if got["matched"] != n:
             failures.append("case %d %s: matched %d, reference %d" % (case, align, got["matched"], n))
             continue

@@ -4,6 +4,7 @@
 
 #include "estimator/error.hpp"
 #include "estimator/evaluation.hpp"
+#include "estimator/evo_archive.hpp"
 #include "tools/mrio/commands.hpp"
 #include "tools/mrio/report.hpp"
 
@@ -17,6 +18,7 @@ Runner register_eval(CLI::App& app) {
     double t_offset_s = 0.0;
     std::vector<double> segments = {1.0, 2.0, 5.0};
     bool json = false;
+    std::string save_results;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("eval", "Score an estimated trajectory against ground truth (ATE and RPE)");
@@ -47,6 +49,8 @@ Runner register_eval(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of the table");
+  cmd->add_option("--save-results", opt->save_results,
+                  "Also write evo's result archive (a .zip as evo_ape --save_results writes, for evo_res)");
   return [opt]() {
     EvalConfig config;
     config.alignment = *parse_alignment(opt->align);
@@ -72,6 +76,7 @@ Runner register_eval(CLI::App& app) {
     const Trajectory est =
         shifted(read_trajectory(opt->est, est_format, opt->est_times), seconds_to_ns(opt->t_offset_s));
     const EvalResult r = evaluate(gt, est, config);
+    if (!opt->save_results.empty()) write_evo_ape_archive(opt->save_results, gt, est, config, opt->gt, opt->est);
     if (opt->json) {
       std::cout << eval_json(r).dump(2) << "\n";
     } else {
