@@ -34,10 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.row_step = r.u32();
   c.big_endian = r.u8() & 1;
   const int fields = r.u8() % 9;
-  static const char* const kNames[] = {"x", "y", "z", "velocity", "intensity", "noise", "rgb", ""};
+  // ti_mmwave_rospkg's names, reve's rio names (the other layout decode_point_cloud reads), and others.
+  static const char* const kNames[] = {"x",   "y", "z", "velocity", "intensity", "noise", "rgb", "", "v_doppler_mps",
+                                       "snr_db", "noise_db"};
   for (int i = 0; i < fields; ++i) {
     hw::rosbag_raw::Field f;
-    f.name = kNames[r.u8() % 8];
+    f.name = kNames[r.u8() % 11];
     f.offset = r.u32();
     f.datatype = r.u8();
     f.count = r.u32();
