@@ -182,10 +182,14 @@ RpeResult relative_error(const std::vector<Eigen::Isometry3d>& T_world_ref,
 }
 
 EvalResult evaluate(const Trajectory& reference, const Trajectory& estimate, const EvalConfig& config) {
-  const AlignedPairs ap = align_pairs(reference, estimate, config);
+  return evaluate_pairs(align_pairs(reference, estimate, config), reference.size(), estimate.size(), config);
+}
+
+EvalResult evaluate_pairs(const AlignedPairs& ap, std::size_t reference_poses, std::size_t estimate_poses,
+                          const EvalConfig& config) {
   EvalResult r;
-  r.reference_poses = reference.size();
-  r.estimate_poses = estimate.size();
+  r.reference_poses = reference_poses;
+  r.estimate_poses = estimate_poses;
   r.matched = ap.times.size();
   r.alignment = config.alignment;
   r.max_dt = config.max_dt;

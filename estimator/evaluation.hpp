@@ -97,6 +97,9 @@ struct AlignedPairs {
   AlignmentResult alignment;
 };
 AlignedPairs align_pairs(const Trajectory& reference, const Trajectory& estimate, const EvalConfig& config);
+/// evaluate() on pairs already aligned by align_pairs() (for callers that need the pairs too).
+EvalResult evaluate_pairs(const AlignedPairs& pairs, std::size_t reference_poses, std::size_t estimate_poses,
+                          const EvalConfig& config);
 
 /// Relative error over sub-trajectories of length segment_m along the reference path: for every start i the
 /// first j whose path distance from i reaches segment_m; error E = (Tr_i^-1 Tr_j)^-1 (Te_i^-1 Te_j).

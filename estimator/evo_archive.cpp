@@ -142,12 +142,18 @@ std::string zip_store(const std::vector<std::pair<std::string, std::string>>& en
 
 void write_evo_ape_archive(const std::string& path, const Trajectory& reference, const Trajectory& estimate,
                            const EvalConfig& config, const std::string& ref_name, const std::string& est_name) {
-  const EvalResult r = evaluate(reference, estimate, config);
   const AlignedPairs ap = align_pairs(reference, estimate, config);
+  EvalConfig ate_only = config;
+  ate_only.rpe_segments_m.clear();  // the archive holds the APE only
+  write_evo_ape_archive(path, ap, evaluate_pairs(ap, reference.size(), estimate.size(), ate_only), ref_name, est_name);
+}
+
+void write_evo_ape_archive(const std::string& path, const AlignedPairs& ap, const EvalResult& r,
+                           const std::string& ref_name, const std::string& est_name) {
   const ErrorStats& s = r.ate_trans_m;
   double sse = 0.0;
   for (double e : r.trans_errors_m) sse += e * e;
-  const std::string info = "{\"title\": " + json_string(title_of(config.alignment)) + ", \"ref_name\": " +
+  const std::string info = "{\"title\": " + json_string(title_of(r.alignment)) + ", \"ref_name\": " +
                            json_string(ref_name) + ", \"est_name\": " + json_string(est_name) +
                            ", \"label\": \"APE (m)\"}";
   const std::string stats = "{\"rmse\": " + format_double(s.rmse) + ", \"mean\": " + format_double(s.mean) +
@@ -169,7 +175,7 @@ void write_evo_ape_archive(const std::string& path, const Trajectory& reference,
       {"distances_from_start.npy", npy_float64(accumulated(ap.T_world_ref), {n})},
       {"distances.npy", npy_float64(accumulated(ap.T_world_est), {n})},
   };
-  if (config.alignment != Alignment::kNone) {
+  if (r.alignment != Alignment::kNone) {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     T.topLeftCorner<3, 3>() = ap.alignment.scale * ap.alignment.R;
     T.topRightCorner<3, 1>() = ap.alignment.t;

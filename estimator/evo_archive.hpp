@@ -19,6 +19,10 @@ namespace mrio {
 /// Throws Error when the file cannot be written or evaluate() refuses.
 void write_evo_ape_archive(const std::string& path, const Trajectory& reference, const Trajectory& estimate,
                            const EvalConfig& config, const std::string& ref_name, const std::string& est_name);
+/// The same from pairs and their scores already computed (align_pairs(), evaluate_pairs()), so that a caller
+/// that prints the scores too associates and aligns once.
+void write_evo_ape_archive(const std::string& path, const AlignedPairs& pairs, const EvalResult& result,
+                           const std::string& ref_name, const std::string& est_name);
 
 /// The bytes of a .npy file (format 1.0) of float64 values, little-endian, C order, with this shape.
 std::string npy_float64(const std::vector<double>& values, const std::vector<std::size_t>& shape);

@@ -7,6 +7,12 @@
 
 namespace mrio::hw {
 
+Eigen::Matrix3d R_rio_radar() {
+  Eigen::Matrix3d R;
+  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  return R;
+}
+
 PlatformCalibration read_platform_calibration(const std::string& path) {
   detail::YamlReader y(path);
   const YAML::Node& root = y.root();
@@ -34,9 +40,7 @@ PlatformCalibration read_platform_calibration(const std::string& path) {
   y.finish();
   // q_b_r rotates reve's radar axes (x right, y boresight, z up) into the body; our radar frame (x
   // boresight, y left, z up) enters them as x_rio = -y, y_rio = x, z_rio = z.
-  Eigen::Matrix3d R_rio_radar;
-  R_rio_radar << 0, -1, 0, 1, 0, 0, 0, 0, 1;
-  c.T_body_radar.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix() * R_rio_radar;
+  c.T_body_radar.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix() * R_rio_radar();
   c.T_body_radar.translation() = Eigen::Vector3d(tx, ty, tz);
   return c;
 }

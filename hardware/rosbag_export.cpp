@@ -8,24 +8,17 @@
 #include "estimator/error.hpp"
 #include "estimator/text_io.hpp"
 #include "estimator/time.hpp"
+#include "hardware/rosbag_import.hpp"
 
 namespace mrio::hw {
 
 namespace {
 
-constexpr std::uint8_t kFloat32 = 7;  // sensor_msgs/PointField FLOAT32
 constexpr std::uint32_t kPointStep = 32;
 
 void put_float(std::uint8_t* p, double v) {
   const auto f = static_cast<float>(v);
   std::memcpy(p, &f, 4);  // little-endian, as the bag says (is_bigendian false) on x86-64
-}
-
-// reve's radar axes (x right, y boresight, z up) from ours (x boresight, y left, z up).
-Eigen::Matrix3d R_rio_radar() {
-  Eigen::Matrix3d R;
-  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
-  return R;
 }
 
 }  // namespace
@@ -50,7 +43,7 @@ rosbag_raw::Cloud encode_point_cloud(const RadarScan& scan, BagCloudFormat forma
                                                                {"v_doppler_mps", 20}, {"noise_db", 24}, {"range", 28}}
           : std::vector<std::pair<const char*, std::uint32_t>>{{"x", 0}, {"y", 4}, {"z", 8}, {"intensity", 16},
                                                                {"velocity", 20}};
-  for (const auto& [name, offset] : fields) c.fields.push_back({name, offset, kFloat32, 1});
+  for (const auto& [name, offset] : fields) c.fields.push_back({name, offset, kPointFieldFloat32, 1});
   c.data.assign(static_cast<std::size_t>(c.row_step), 0);
   const Eigen::Matrix3d R = R_rio_radar();
   for (std::size_t i = 0; i < scan.detections.size(); ++i) {

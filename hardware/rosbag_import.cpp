@@ -15,7 +15,6 @@ namespace mrio::hw {
 
 namespace {
 
-constexpr std::uint8_t kFloat32 = 7;  // sensor_msgs/PointField FLOAT32
 
 /// Decides a topic's clock and returns the dataset time of each message (see import_rosbag()).
 template <class Msg>
@@ -52,7 +51,7 @@ std::string find_float_field(const rosbag_raw::Cloud& pc, const std::string& nam
                              std::optional<std::uint32_t>& offset) {
   for (const auto& f : pc.fields) {
     if (f.name != name) continue;
-    if (f.datatype != kFloat32 || f.count != 1)
+    if (f.datatype != kPointFieldFloat32 || f.count != 1)
       return "field '" + name + "' is not one float32 (datatype " + std::to_string(f.datatype) + ", count " +
              std::to_string(f.count) + ")";
     if (static_cast<std::uint64_t>(f.offset) + 4 > pc.point_step)
@@ -111,16 +110,17 @@ std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std
     return {};
   }
   out.reserve(static_cast<std::size_t>(pc.width) * pc.height);
+  const Eigen::Matrix3d R_radar_rio = R_rio_radar().transpose();
   for (std::uint32_t r = 0; r < pc.height; ++r) {
     for (std::uint32_t c = 0; c < pc.width; ++c) {
       const std::uint8_t* p =
           pc.data.data() + static_cast<std::size_t>(r) * pc.row_step + static_cast<std::size_t>(c) * pc.point_step;
       RadarDetection d;
       // ti_mmwave_rospkg publishes in the ROS convention (x forward, y left, z up): our radar frame. A rio
-      // point is (x = -y_ours, y = x_ours, z = z_ours).
-      const double x = read_float(p + *ox, pc.big_endian), y = read_float(p + *oy, pc.big_endian);
-      d.p_radar = rio ? Eigen::Vector3d(y, -x, read_float(p + *oz, pc.big_endian))
-                      : Eigen::Vector3d(x, y, read_float(p + *oz, pc.big_endian));
+      // point is in reve's axes, mapped back by R_rio_radar()^T (exact: its entries are 0 and +-1).
+      const Eigen::Vector3d xyz(read_float(p + *ox, pc.big_endian), read_float(p + *oy, pc.big_endian),
+                                read_float(p + *oz, pc.big_endian));
+      d.p_radar = rio ? Eigen::Vector3d(R_radar_rio * xyz) : xyz;
       d.doppler_mps = read_float(p + *ov, pc.big_endian);
       d.snr_db = oi ? read_float(p + *oi, pc.big_endian) : 0.0;
       d.noise_db = on ? read_float(p + *on, pc.big_endian) : 0.0;

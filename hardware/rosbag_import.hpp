@@ -13,6 +13,14 @@
 
 namespace mrio::hw {
 
+/// sensor_msgs/PointField's FLOAT32 datatype code.
+constexpr std::uint8_t kPointFieldFloat32 = 7;
+
+/// reve's radar axes (x right, y forward along the boresight, z up) from ours (x boresight, y left, z up):
+/// p_rio = R_rio_radar() p_ours, i.e. x_rio = -y, y_rio = x, z_rio = z, as reve remaps a ti_mmwave_rospkg
+/// point. The calibration reader, the rio cloud decoder and the exporter all use this one definition.
+Eigen::Matrix3d R_rio_radar();
+
 /// A platform calibration file in the style of the `reve` radar ego-velocity package: the radar's pose in
 /// the IMU body frame (l_b_r_{x,y,z} [m]; q_b_r_{x,y,z,w} the rotation radar -> body) and, optionally, the
 /// topic names and the nominal radar rate. reve and ekf_rio give q_b_r for their own radar axes (x right,

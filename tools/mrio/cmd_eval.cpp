@@ -75,8 +75,9 @@ Runner register_eval(CLI::App& app) {
     const Trajectory gt = read_trajectory(opt->gt, gt_format, opt->gt_times);
     const Trajectory est =
         shifted(read_trajectory(opt->est, est_format, opt->est_times), seconds_to_ns(opt->t_offset_s));
-    const EvalResult r = evaluate(gt, est, config);
-    if (!opt->save_results.empty()) write_evo_ape_archive(opt->save_results, gt, est, config, opt->gt, opt->est);
+    const AlignedPairs pairs = align_pairs(gt, est, config);
+    const EvalResult r = evaluate_pairs(pairs, gt.size(), est.size(), config);
+    if (!opt->save_results.empty()) write_evo_ape_archive(opt->save_results, pairs, r, opt->gt, opt->est);
     if (opt->json) {
       std::cout << eval_json(r).dump(2) << "\n";
     } else {

@@ -56,8 +56,18 @@ void same_length(py::ssize_t n, py::ssize_t m, const char* what) {
   }
 }
 
-F64 matrix_rows(std::size_t n, py::ssize_t cols) {
-  return F64({static_cast<py::ssize_t>(n), cols});
+// An (n, size of the vector) float64 array whose row i is row(i) (an Eigen vector).
+template <typename Row>
+F64 rows_of(std::size_t n, Row row) {
+  using Vector = decltype(row(std::size_t{0}));
+  const auto cols = static_cast<py::ssize_t>(Vector::RowsAtCompileTime);
+  F64 out({static_cast<py::ssize_t>(n), cols});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector v = row(i);
+    for (py::ssize_t k = 0; k < cols; ++k) o(static_cast<py::ssize_t>(i), k) = v[k];
+  }
+  return out;
 }
 
 // ---- trajectories ----
@@ -102,23 +112,12 @@ I64 trajectory_times(const Trajectory& tr) {
 }
 
 F64 trajectory_xyz(const Trajectory& tr) {
-  F64 out = matrix_rows(tr.size(), 3);
-  auto o = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < tr.size(); ++i) {
-    for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = tr[i].p_world[k];
-  }
-  return out;
+  return rows_of(tr.size(), [&](std::size_t i) -> Eigen::Vector3d { return tr[i].p_world; });
 }
 
 F64 trajectory_quat(const Trajectory& tr) {
-  F64 out = matrix_rows(tr.size(), 4);
-  auto o = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < tr.size(); ++i) {
-    const auto& q = tr[i].q_world_body;
-    const auto r = static_cast<py::ssize_t>(i);
-    o(r, 0) = q.x(), o(r, 1) = q.y(), o(r, 2) = q.z(), o(r, 3) = q.w();
-  }
-  return out;
+  // Eigen's coeffs() are x, y, z, w
+  return rows_of(tr.size(), [&](std::size_t i) -> Eigen::Vector4d { return tr[i].q_world_body.coeffs(); });
 }
 
 F64 trajectory_matrices(const Trajectory& tr) {
@@ -176,12 +175,7 @@ F64 detection_column(const RadarScan& s, Get get) {
 }
 
 F64 scan_points(const RadarScan& s) {
-  F64 out = matrix_rows(s.detections.size(), 3);
-  auto o = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < s.detections.size(); ++i) {
-    for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = s.detections[i].p_radar[k];
-  }
-  return out;
+  return rows_of(s.detections.size(), [&](std::size_t i) -> Eigen::Vector3d { return s.detections[i].p_radar; });
 }
 
 // Per-point truth of a simulated scan (None for recordings): the source names and surface ids.
@@ -214,13 +208,7 @@ std::vector<ImuSample> make_imu(const I64& t_ns, const F64& gyro, const F64& acc
 
 template <typename Get>
 F64 imu_column(const std::vector<ImuSample>& imu, Get get) {
-  F64 out = matrix_rows(imu.size(), 3);
-  auto o = out.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < imu.size(); ++i) {
-    const Eigen::Vector3d v = get(imu[i]);
-    for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = v[k];
-  }
-  return out;
+  return rows_of(imu.size(), [&](std::size_t i) -> Eigen::Vector3d { return get(imu[i]); });
 }
 
 // ---- configuration and evaluation ----
@@ -434,12 +422,7 @@ PYBIND11_MODULE(mrio, m) {
           "flush", [](OdometryPipeline& p) { return pose_list(p.flush()); }, "processes what is still buffered")
       .def("map_points", [](const OdometryPipeline& p) {
         const auto pts = p.map_points();
-        F64 out = matrix_rows(pts.size(), 3);
-        auto o = out.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = pts[i][k];
-        }
-        return out;
+        return rows_of(pts.size(), [&](std::size_t i) -> Eigen::Vector3d { return pts[i]; });
       });
 
   m.def(
