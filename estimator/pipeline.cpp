@@ -128,6 +128,10 @@ std::vector<PoseEstimate> OdometryPipeline::feed_radar(const RadarScan& scan) {
   return drain(false);
 }
 
+std::vector<PoseEstimate> OdometryPipeline::ready() {
+  return drain(false);
+}
+
 std::vector<PoseEstimate> OdometryPipeline::flush() {
   return drain(true);
 }
@@ -253,6 +257,8 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   propagator_.trim_before(last_time_ - kNsPerSecond);
   est.T_world_body = ukf_.state().T_world_body();
   est.covariance = ukf_.covariance().topLeftCorner<6, 6>();
+  est.v_world = ukf_.state().v_world;
+  est.gyro_bias = ukf_.state().b_g;
   est.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return est;
 }

@@ -60,6 +60,8 @@ struct PoseEstimate {
   TimeNs stamp = 0;   ///< the scan's own stamp [ns]
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   Matrix6d covariance = Matrix6d::Identity();  ///< of [position, body rotation]
+  Eigen::Vector3d v_world = Eigen::Vector3d::Zero();    ///< the body's velocity in the world frame [m/s]
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  ///< the filter's gyro bias, body frame [rad/s]
   bool matched = false;                        ///< registration converged and its update passed the gate
   bool standstill = false;                     ///< the scan showed standstill and the update passed its gate
   double mahalanobis2 = 0.0;                   ///< registration's NIS (0 when none was formed)
@@ -89,6 +91,9 @@ class OdometryPipeline {
   /// Radar scan in the radar frame; returns the poses of the scans that became processable (those whose
   /// IMU coverage has arrived), in time order.
   std::vector<PoseEstimate> feed_radar(const RadarScan& scan);
+  /// The poses of the buffered scans whose IMU coverage has arrived since (what feed_radar returns, without a
+  /// scan): a live caller asks after each IMU sample, so a scan's pose comes when its IMU does, not a frame later.
+  std::vector<PoseEstimate> ready();
   /// Processes whatever is still buffered (end of a recording).
   std::vector<PoseEstimate> flush();
 

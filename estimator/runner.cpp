@@ -23,6 +23,14 @@ PipelineConfig dataset_config(const Dataset& ds, const PipelineConfig& defaults)
   return c;
 }
 
+PipelineConfig run_base_config(const Dataset& ds, const std::string& calibration_file,
+                               const std::string& config_file) {
+  PipelineConfig c = dataset_config(ds);
+  if (!calibration_file.empty()) c = apply_calibration(read_calibration(calibration_file), c);
+  if (!config_file.empty()) c = read_pipeline_config(config_file, c);
+  return c;
+}
+
 PipelineConfig config_for(const Dataset& ds, const std::string& variant) {
   return variant_config(variant, dataset_config(ds));
 }

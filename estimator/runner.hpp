@@ -48,6 +48,11 @@ RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, cons
 /// The defaults a dataset implies: its rig and its IMU noise (dataset.yaml) on top of `defaults`. A user's
 /// --config goes on top of this, and the variant last: variant_config(v, read_pipeline_config(f, dataset_config(ds))).
 PipelineConfig dataset_config(const Dataset& dataset, const PipelineConfig& defaults = {});
+/// `mrio run`'s configuration before its variant: dataset_config(), then the calibration file (mrio calibrate's
+/// calibration.yaml), then the user's config file; an empty name skips that step. Every front end (the CLI, the
+/// Python module, the ROS node) resolves its configuration here, so they run the same filter on the same data.
+PipelineConfig run_base_config(const Dataset& dataset, const std::string& calibration_file,
+                               const std::string& config_file);
 /// The configuration of a variant on a dataset with no user config: variant_config(variant, dataset_config(ds)).
 PipelineConfig config_for(const Dataset& dataset, const std::string& variant);
 

@@ -10,6 +10,7 @@ add_library(hardware STATIC
   platform_calib.cpp
   rosbag_import.cpp
   rosbag_export.cpp
+  ros_odometry.cpp
 )
 target_link_libraries(hardware PUBLIC estimator PRIVATE util yaml-cpp $<BUILD_INTERFACE:mrio_warnings>)
 

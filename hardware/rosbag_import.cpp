@@ -136,6 +136,24 @@ std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std
   return {};
 }
 
+bool keep_header_stamps(bool radar_header, std::int64_t radar_offset_ns, bool imu_header, std::int64_t imu_offset_ns) {
+  const auto near = [](std::int64_t off) { return std::abs(ns_to_seconds(off)) <= kSameClockTolerance_s; };
+  return radar_header && imu_header && near(radar_offset_ns) && near(imu_offset_ns);
+}
+
+DatasetInfo recording_info(const std::optional<PlatformCalibration>& calib, double radar_rate_hz,
+                           double imu_rate_hz) {
+  DatasetInfo info;
+  info.source = "recording";
+  info.radar.model = "TI mmWave (ti_mmwave_rospkg)";
+  info.radar.frame_rate_hz = calib && calib->radar_rate_hz > 0.0 ? calib->radar_rate_hz : radar_rate_hz;
+  if (!(info.radar.frame_rate_hz > 0.0)) info.radar.frame_rate_hz = 10.0;  // a single scan: the usual rate
+  info.imu = {0.0, 0.0, 0.0, 0.0, 0.0};
+  info.imu.update_rate_hz = imu_rate_hz;
+  if (calib) info.rig.T_body_radar = calib->T_body_radar;  // the IMU frame is the body frame
+  return info;
+}
+
 Dataset import_rosbag(const RosbagImportOptions& o, RosbagImportReport* report) {
   if (o.radar_topic.empty()) throw Error(o.bag + ": no radar topic given");
   rosbag_raw::Contents contents;
@@ -168,7 +186,18 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
   std::size_t non_finite_points = 0;
 
   rep.radar.topic = o.radar_topic;
-  const std::vector<TimeNs> radar_t = choose_clock(in.clouds, rep.radar);
+  rep.imu.topic = o.imu_topic;
+  std::vector<TimeNs> radar_t = choose_clock(in.clouds, rep.radar);
+  std::vector<TimeNs> imu_t = choose_clock(in.imu, rep.imu);
+  auto ns = [](double s) { return static_cast<TimeNs>(std::llround(s * 1e9)); };
+  if (keep_header_stamps(rep.radar.header_stamps, ns(rep.radar.header_to_bag_s), rep.imu.header_stamps,
+                         ns(rep.imu.header_to_bag_s))) {
+    for (auto [clock, t] : {std::pair{&rep.radar, &radar_t}, std::pair{&rep.imu, &imu_t}}) {
+      for (TimeNs& x : *t) x -= ns(clock->header_to_bag_s);
+      clock->header_to_bag_s = 0.0;
+      clock->stamps_kept = true;
+    }
+  }
   TimeNs last = std::numeric_limits<TimeNs>::min();
   for (std::size_t i = 0; i < in.clouds.size(); ++i) {
     RadarScan s;
@@ -195,8 +224,6 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
   if (non_finite_points > 0)
     rep.problems.push_back(o.radar_topic + ": " + std::to_string(non_finite_points) + " non-finite points dropped");
 
-  rep.imu.topic = o.imu_topic;
-  const std::vector<TimeNs> imu_t = choose_clock(in.imu, rep.imu);
   last = std::numeric_limits<TimeNs>::min();
   for (std::size_t i = 0; i < in.imu.size(); ++i) {
     const rosbag_raw::Imu& m = in.imu[i];
@@ -234,20 +261,15 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
     const double m = median_of(dt);
     return m > 0.0 ? 1.0 / m : 0.0;
   };
-  ds.info.source = "recording";
-  ds.info.radar.model = "TI mmWave (ti_mmwave_rospkg)";
-  ds.info.radar.frame_rate_hz =
-      o.calib && o.calib->radar_rate_hz > 0.0 ? o.calib->radar_rate_hz : median_rate(ds.radar);
-  if (!(ds.info.radar.frame_rate_hz > 0.0)) ds.info.radar.frame_rate_hz = 10.0;  // a single scan: the usual rate
-  ds.info.imu = {0.0, 0.0, 0.0, 0.0, 0.0};
-  ds.info.imu.update_rate_hz = median_rate(ds.imu);
-  if (o.calib) ds.info.rig.T_body_radar = o.calib->T_body_radar;  // the IMU frame is the body frame
+  ds.info = recording_info(o.calib, median_rate(ds.radar), median_rate(ds.imu));
   ds.info.provenance = {
       {"tool", "mrio import-rosbag 0.1.0"},
       {"source_file", o.bag},
       {"radar_topic", o.radar_topic},
       {"imu_topic", o.imu_topic},
-      {"time", "bag receive time; a topic with header stamps keeps their spacing, moved by its median offset"}};
+      {"time", rep.radar.stamps_kept ? "header stamps (both topics on the bag clock already)"
+                                     : "bag receive time; a topic with header stamps keeps their spacing, moved by its "
+                                       "median offset"}};
   if (report) *report = std::move(rep);
   return ds;
 }

@@ -52,6 +52,7 @@ struct TopicClock {
   std::size_t reordered = 0;     ///< dropped because their time did not increase
   bool header_stamps = false;    ///< true: header stamps moved onto the bag clock; false: bag receive time
   double header_to_bag_s = 0.0;  ///< median (bag time - header stamp) [s] when header stamps are used
+  bool stamps_kept = false;      ///< header stamps used as they are (see keep_header_stamps())
   double jitter_s = 0.0;         ///< std of (bag time - stamp used) [s]
 };
 
@@ -64,16 +65,30 @@ struct RosbagImportReport {
   std::vector<std::string> problems;  ///< "topic #index (t=...): what", one per skipped message
 };
 
+/// Header stamps this close to the receive clock are on it already: the difference is transport latency [s].
+constexpr double kSameClockTolerance_s = 0.02;
+
+/// The rule for a pair of topics: when both carry header stamps whose median offset to the receive clock
+/// (receive time - stamp [ns]) is within kSameClockTolerance_s, both are on one clock already and keep
+/// their stamps as they are; otherwise each is moved onto the receive clock by its own offset.
+bool keep_header_stamps(bool radar_header, std::int64_t radar_offset_ns, bool imu_header, std::int64_t imu_offset_ns);
+
 /// Reads the bag. Both topics go onto one clock, the bag's receive time: a topic whose header stamps are
 /// all set keeps their spacing and is moved by its median offset to the receive time (its sensor clock may
 /// run on another epoch); a topic with unset stamps (ti_mmwave_rospkg leaves them 0) takes the receive
-/// time. A malformed message is skipped and reported; the rest is kept. Throws Error on an unreadable bag,
+/// time. Both topics stamped on the receive clock already keep their stamps (keep_header_stamps()). A malformed message is skipped and reported; the rest is kept. Throws Error on an unreadable bag,
 /// a missing topic, or a topic of the wrong type.
 Dataset import_rosbag(const RosbagImportOptions& options, RosbagImportReport* report = nullptr);
 
 /// The same on contents already read (what import_rosbag() does after reading; tests feed it directly).
 Dataset import_rosbag_contents(const rosbag_raw::Contents& contents, const RosbagImportOptions& options,
                                RosbagImportReport* report = nullptr);
+
+/// The dataset.yaml fields of a ROS recording (a bag imported, or a stream the ROS node recorded): the radar's
+/// rate is the calibration's where it gives one, else `radar_rate_hz` (10 Hz when that is not positive), the
+/// IMU's `imu_rate_hz`, the rig the calibration's (identity without one), the IMU noise unknown (zeros, so the
+/// pipeline keeps its defaults). Provenance is left to the caller.
+DatasetInfo recording_info(const std::optional<PlatformCalibration>& calib, double radar_rate_hz, double imu_rate_hz);
 
 /// Decodes one PointCloud2 into `scan`'s detections: ti_mmwave_rospkg's layout (float32 x, y, z, velocity
 /// and, optionally, intensity as SNR [dB]) or reve's rio layout (x, y, z, v_doppler_mps, optionally snr_db

@@ -1,5 +1,6 @@
 // The only translation unit that includes ROS headers; compiled as C++17 (see rosbag_reader.hpp).
 #include "hardware/rosbag_reader.hpp"
+#include "hardware/detail/ros_messages.hpp"
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -21,17 +22,6 @@ bool rosbag_support() {
 namespace rosbag_raw {
 
 namespace {
-
-std::int64_t to_ns(const ros::Time& t) {
-  return static_cast<std::int64_t>(t.sec) * 1000000000LL + static_cast<std::int64_t>(t.nsec);
-}
-
-template <class Vector3>
-void set_xyz(Vector3& v, const double* a) {
-  v.x = a[0];
-  v.y = a[1];
-  v.z = a[2];
-}
 
 void set_header(std_msgs::Header& h, std::uint32_t seq, const ros::Time& stamp, const std::string& frame_id) {
   h.seq = seq;
@@ -84,15 +74,7 @@ Contents read(const std::string& path, const std::string& radar_topic, const std
         c.bag_t = bag_t;
         try {
           if (auto pc = m.instantiate<sensor_msgs::PointCloud2>()) {
-            c.header_t = to_ns(pc->header.stamp);
-            c.seq = pc->header.seq;
-            c.height = pc->height;
-            c.width = pc->width;
-            c.point_step = pc->point_step;
-            c.row_step = pc->row_step;
-            c.big_endian = pc->is_bigendian != 0;
-            for (const auto& f : pc->fields) c.fields.push_back({f.name, f.offset, f.datatype, f.count});
-            c.data = pc->data;
+            c = to_cloud(*pc, bag_t);
           } else {
             c.error = "not a sensor_msgs/PointCloud2";
           }
@@ -105,13 +87,7 @@ Contents read(const std::string& path, const std::string& radar_topic, const std
         s.bag_t = bag_t;
         try {
           if (auto im = m.instantiate<sensor_msgs::Imu>()) {
-            s.header_t = to_ns(im->header.stamp);
-            s.accel[0] = im->linear_acceleration.x;
-            s.accel[1] = im->linear_acceleration.y;
-            s.accel[2] = im->linear_acceleration.z;
-            s.gyro[0] = im->angular_velocity.x;
-            s.gyro[1] = im->angular_velocity.y;
-            s.gyro[2] = im->angular_velocity.z;
+            s = to_imu(*im, bag_t);
           } else {
             s.error = "not a sensor_msgs/Imu";
           }

@@ -39,6 +39,7 @@ mrio_test(test_awr_cli LIBS hardware)
 mrio_test(test_xsens LIBS hardware)
 mrio_test(test_live LIBS hardware sim)
 mrio_test(test_rosbag LIBS hardware)
+mrio_test(test_ros_odometry LIBS hardware sim)
 mrio_test(test_sweep LIBS sweep)
 mrio_test(test_plot LIBS plot sim opencv_core opencv_imgcodecs)
 mrio_test(test_calibrate LIBS calibrate)
@@ -96,6 +97,12 @@ if(MRIO_HAVE_ROSBAG)
   add_test(NAME cli.rosbag_export COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_rosbag_export_test.py
                                           $<TARGET_FILE:mrio> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rosbag_export_work)
   set_tests_properties(cli.rosbag_export PROPERTIES LABELS "unit;cli")
+endif()
+# The ROS node on a ROS master on localhost, fed by rosbag play (the exported simulated bag and the real one).
+if(MRIO_HAVE_ROS)
+  add_test(NAME ros.node COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros_node_test.py $<TARGET_FILE:mrio>
+                                 $<TARGET_FILE:mrio_ros> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros_node_work)
+  set_tests_properties(ros.node PROPERTIES LABELS "cli;ros" TIMEOUT 600)
 endif()
 
 # Benchmarks (Google Benchmark): speed is measured here, never asserted in tests.

@@ -53,3 +53,22 @@ else()
   message(STATUS "Python module: disabled (install pybind11-dev)")
   set(MRIO_HAVE_PYTHON OFF CACHE INTERNAL "Python module")
 endif()
+
+# The ROS1 node `mrio_ros` (docs/ros.md), where Debian's roscpp and message packages are found. Its one
+# source includes ROS headers, so it is C++17 (as hardware/rosbag_reader.cpp) and sees milli-rio only through
+# the C++17 header hardware/ros_odometry.hpp.
+find_package(roscpp QUIET)
+find_package(nav_msgs QUIET)
+find_package(tf2_msgs QUIET)
+if(roscpp_FOUND AND nav_msgs_FOUND AND tf2_msgs_FOUND AND MRIO_HAVE_ROSBAG)
+  message(STATUS "ROS node: enabled")
+  add_executable(mrio_ros ros/mrio_node.cpp)
+  set_source_files_properties(ros/mrio_node.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_include_directories(mrio_ros SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS} ${nav_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
+  target_link_libraries(mrio_ros PRIVATE hardware ${roscpp_LIBRARIES} ${nav_msgs_LIBRARIES} ${tf2_msgs_LIBRARIES} mrio_warnings)
+  install(TARGETS mrio_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(MRIO_HAVE_ROS ON CACHE INTERNAL "ROS node")
+else()
+  message(STATUS "ROS node: disabled (install libroscpp-dev libnav-msgs-dev libtf2-msgs-dev)")
+  set(MRIO_HAVE_ROS OFF CACHE INTERNAL "ROS node")
+endif()

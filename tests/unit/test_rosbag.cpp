@@ -162,6 +162,35 @@ TEST(RosbagImport, PutsBothTopicsOnTheBagClockAndLosesOnlyBadMessages) {
   EXPECT_EQ(read_dataset(dir).radar.size(), 4u);
 }
 
+TEST(RosbagImport, StampsOnTheBagClockAlreadyAreKeptAsTheyAre) {
+  // GIVEN both topics stamped by the recording host, received 0.5-3 ms later (transport latency)
+  rosbag_raw::Contents in;
+  const std::int64_t s = 1000000000LL;
+  for (int k = 0; k < 5; ++k) {
+    auto c = make_cloud({{1.0f + k, 0, 0, 20, 0}});
+    c.header_t = 50 * s + k * s / 10;
+    c.bag_t = c.header_t + 3000000;
+    in.clouds.push_back(c);
+  }
+  for (int i = 0; i < 40; ++i) in.imu.push_back(make_imu(50 * s + i * s / 200 + 500000, 50 * s + i * s / 200));
+  RosbagImportOptions o;
+  o.bag = "test.bag";
+  o.radar_topic = "/radar";
+  o.imu_topic = "/imu";
+  RosbagImportReport rep;
+  const Dataset ds = import_rosbag_contents(in, o, &rep);
+  // THEN the stamps stay as they are: moving each topic by its own latency would misalign them by 2.5 ms
+  EXPECT_TRUE(rep.radar.stamps_kept && rep.imu.stamps_kept);
+  EXPECT_EQ(ds.radar[3].t, in.clouds[3].header_t);
+  EXPECT_EQ(ds.imu[7].t, in.imu[7].header_t);
+  // AND a topic further off than the tolerance is moved, and so is the other
+  for (auto& c : in.clouds) c.bag_t = c.header_t + static_cast<std::int64_t>((kSameClockTolerance_s + 0.01) * 1e9);
+  const Dataset moved = import_rosbag_contents(in, o, &rep);
+  EXPECT_FALSE(rep.radar.stamps_kept || rep.imu.stamps_kept);
+  EXPECT_EQ(moved.radar[3].t, in.clouds[3].bag_t);
+  EXPECT_EQ(moved.imu[7].t, in.imu[7].header_t + 500000);
+}
+
 TEST(RosbagImport, ReadsThePlatformCalibration) {
   const PlatformCalibration c = read_platform_calibration(kCalib);
   EXPECT_EQ(c.imu_topic, "/sensor_platform/imu");

@@ -16,7 +16,10 @@ void print_clock(const hw::TopicClock& c) {
   if (c.topic.empty()) return;
   std::printf("  %-36s %zu messages, %zu imported, %zu rejected, %zu out of order; ", c.topic.c_str(), c.messages,
               c.imported, c.rejected, c.reordered);
-  if (c.header_stamps) {
+  if (c.stamps_kept) {
+    std::printf("header stamps as they are, on the bag clock within %.0f ms already (jitter %.2f ms)\n",
+                1e3 * hw::kSameClockTolerance_s, 1e3 * c.jitter_s);
+  } else if (c.header_stamps) {
     std::printf("header stamps + %.6f s onto the bag clock (jitter %.2f ms)\n", c.header_to_bag_s, 1e3 * c.jitter_s);
   } else {
     std::printf("bag receive time (header stamps unset)\n");

@@ -253,9 +253,7 @@ Runner register_run(CLI::App& app) {
     }
     // Defaults, then what the dataset says (rig, IMU noise), then the calibration, then the user's config;
     // the variant last.
-    PipelineConfig base = dataset_config(ds);
-    if (!opt->calibration.empty()) base = apply_calibration(read_calibration(opt->calibration), base);
-    if (!opt->config.empty()) base = read_pipeline_config(opt->config, base);
+    const PipelineConfig base = run_base_config(ds, opt->calibration, opt->config);
     EvalConfig eval;
     eval.alignment = *parse_alignment(opt->align);
     fs::create_directories(opt->out);

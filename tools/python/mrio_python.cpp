@@ -214,9 +214,7 @@ F64 imu_column(const std::vector<ImuSample>& imu, Get get) {
 // ---- configuration and evaluation ----
 
 PipelineConfig make_config(const Dataset* ds, const std::string& variant, const std::optional<std::string>& config) {
-  PipelineConfig base = ds ? dataset_config(*ds) : PipelineConfig{};
-  if (config) base = read_pipeline_config(*config, base);
-  return variant_config(variant, base);
+  return variant_config(variant, run_base_config(ds ? *ds : Dataset{}, "", config.value_or("")));
 }
 
 py::dict stats_dict(const ErrorStats& s) {

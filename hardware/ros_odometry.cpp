@@ -1,0 +1,350 @@
+// The ROS node's estimator side: one clock per topic chosen on the stream's first messages, the messages put
+// in time order until both clocks are chosen, then the same pipeline mrio run drives, fed as they come.
+#include "hardware/ros_odometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <tuple>
+
+#include "estimator/error.hpp"
+#include "estimator/pipeline.hpp"
+#include "estimator/runner.hpp"
+#include "estimator/time.hpp"
+#include "estimator/trajectory.hpp"
+#include "hardware/live.hpp"
+#include "hardware/rosbag_import.hpp"
+
+namespace mrio::hw {
+
+namespace {
+
+/// One topic's clock: undecided while its first messages arrive, then header stamps moved by an offset, or
+/// the receive time.
+struct StreamClock {
+  std::string topic;
+  bool decided = false;
+  bool header_stamps = false;
+  TimeNs header_to_receive = 0;  // median (receive - stamp) over the window [ns]
+  bool kept = false;             // header stamps used as they are (keep_header_stamps())
+  TimeNs last = std::numeric_limits<TimeNs>::min();
+  std::size_t messages = 0, fed = 0, dropped = 0;
+
+  /// The rule of import-rosbag's choose_clock() on the window's (receive, stamp) pairs. A receive time of 0
+  /// (a ROS clock not started yet: use_sim_time before the first /clock) says nothing and is left out.
+  void decide(const std::vector<std::pair<TimeNs, TimeNs>>& receive_stamp) {
+    decided = true;
+    header_stamps = !receive_stamp.empty() && std::all_of(receive_stamp.begin(), receive_stamp.end(),
+                                                          [](const auto& m) { return m.second > 0; });
+    if (!header_stamps) return;
+    std::vector<double> offsets;
+    for (const auto& [r, s] : receive_stamp)
+      if (r > 0) offsets.push_back(static_cast<double>(r - s));
+    header_to_receive = static_cast<TimeNs>(std::llround(median_of(offsets)));
+  }
+  /// The message's time, or nothing (with the reason) when it has none under the chosen rule.
+  std::optional<TimeNs> time_of(TimeNs receive, TimeNs stamp, std::string& why) const {
+    if (!header_stamps) {
+      if (receive > 0) return receive;
+      why = "it has neither a header stamp nor a receive time (the ROS clock had not started)";
+      return std::nullopt;
+    }
+    if (stamp <= 0) {
+      why = "its header stamp is unset where the topic's first messages had stamps";
+      return std::nullopt;
+    }
+    return stamp + header_to_receive;
+  }
+  std::string describe() const {
+    if (!decided) return topic + ": clock not chosen yet";
+    if (!header_stamps) return topic + ": receive time";
+    if (kept) return topic + ": header stamps as they are (on the receive clock already)";
+    return topic + ": header stamps + " + format_seconds(header_to_receive) + " s";
+  }
+};
+
+/// True once the waiting messages with a receive time span the window.
+template <class Msg>
+bool window_full(const std::vector<Msg>& waiting, double window_s) {
+  auto first = std::find_if(waiting.begin(), waiting.end(), [](const Msg& m) { return m.bag_t > 0; });
+  return first != waiting.end() && ns_to_seconds(waiting.back().bag_t - first->bag_t) >= window_s;
+}
+
+template <class Msg>
+std::vector<std::pair<TimeNs, TimeNs>> receive_stamps(const std::vector<Msg>& msgs) {
+  std::vector<std::pair<TimeNs, TimeNs>> out;
+  for (const auto& m : msgs) out.emplace_back(m.bag_t, m.header_t);
+  return out;
+}
+
+double median_rate(const std::vector<TimeNs>& t) {
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < t.size(); ++i) dt.push_back(ns_to_seconds(t[i] - t[i - 1]));
+  const double m = median_of(dt);
+  return m > 0.0 ? 1.0 / m : 0.0;
+}
+
+}  // namespace
+
+struct RosOdometry::Impl {
+  RosOdometryOptions options;
+  std::optional<PlatformCalibration> calib;
+  PipelineConfig config;
+  std::unique_ptr<OdometryPipeline> pipeline;
+  std::unique_ptr<DatasetRecorder> recorder;
+  StreamClock radar, imu;
+  std::vector<rosbag_raw::Cloud> radar_waiting;
+  std::vector<rosbag_raw::Imu> imu_waiting;
+  std::deque<BodyImu> recent_imu;  // for the angular rate at a pose's time, in the body frame
+  std::optional<std::uint64_t> last_frame;
+  std::vector<std::string> problems;
+  std::size_t non_finite_points = 0, poses = 0;
+  bool warned_no_imu = false;
+
+  bool started() const { return radar.decided && imu.decided; }
+
+  std::string where(const StreamClock& c, std::size_t index, TimeNs receive) const {
+    return c.topic + " message " + std::to_string(index) + " (received " + format_seconds(receive) + " s)";
+  }
+  void drop(StreamClock& c, std::size_t index, TimeNs receive, const std::string& why) {
+    ++c.dropped;
+    problems.push_back(where(c, index, receive) + ": " + why + ", dropped");
+  }
+
+  RosPose to_ros(const PoseEstimate& e) const {
+    RosPose r;
+    // The pose as mrio run writes it into estimate.tum: the same conversion into a trajectory (which
+    // normalises the quaternion once more), so the same numbers to the last bit.
+    Trajectory one;
+    one.push_back(StampedPose::from_isometry(e.t, e.T_world_body));
+    const StampedPose& sp = *one.begin();
+    const Eigen::Vector3d& p = sp.p_world;
+    const Eigen::Quaterniond& q = sp.q_world_body;
+    const Eigen::Matrix3d R = e.T_world_body.linear();
+    r.t_ns = e.t;
+    r.p = {p.x(), p.y(), p.z()};
+    r.q = {q.x(), q.y(), q.z(), q.w()};
+    // The filter's attitude error is a body-frame rotation; nav_msgs/Odometry's is about the header frame's axes.
+    Matrix6d J = Matrix6d::Identity();
+    J.bottomRightCorner<3, 3>() = R;
+    const Matrix6d C = J * e.covariance * J.transpose();
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) r.pose_covariance[static_cast<std::size_t>(6 * i + j)] = C(i, j);
+    const Eigen::Vector3d v = R.transpose() * e.v_world;
+    r.v_body = {v.x(), v.y(), v.z()};
+    // The rate of the newest IMU sample at or before the pose's time (the propagator's zero-order hold).
+    const BodyImu* at = nullptr;
+    for (const auto& s : recent_imu) {
+      if (s.t > e.t) break;
+      at = &s;
+    }
+    if (at) {
+      const Eigen::Vector3d w = at->gyro - e.gyro_bias;
+      r.omega_body = {w.x(), w.y(), w.z()};
+    }
+    r.matched = e.matched;
+    return r;
+  }
+
+  std::vector<RosPose> convert(std::vector<PoseEstimate>&& out) {
+    std::vector<RosPose> r;
+    for (const auto& e : out) r.push_back(to_ros(e));
+    poses += r.size();
+    return r;
+  }
+
+  /// True when the message goes on: it has a time, no problem, and comes after the topic's last; otherwise
+  /// it is dropped and named.
+  bool admit(StreamClock& c, std::size_t index, TimeNs receive, const std::optional<TimeNs>& t, std::string why) {
+    if (why.empty() && t && *t <= c.last) why = "its time does not increase";
+    if (!t || !why.empty()) {
+      drop(c, index, receive, why);
+      return false;
+    }
+    c.last = *t;
+    ++c.fed;
+    return true;
+  }
+
+  std::vector<RosPose> feed_cloud(const rosbag_raw::Cloud& c, std::size_t index) {
+    std::string why;
+    const std::optional<TimeNs> t = radar.time_of(c.bag_t, c.header_t, why);
+    RadarScan s;
+    if (t) why = decode_point_cloud(c, s, non_finite_points);
+    if (!admit(radar, index, c.bag_t, t, why)) return {};
+    s.t = *t;
+    // Frame numbers must increase: the header's seq where it does, the next number otherwise (as imported).
+    s.frame = last_frame && c.seq <= *last_frame ? *last_frame + 1 : c.seq;
+    last_frame = s.frame;
+    if (recorder) recorder->add_scan(s);
+    return convert(pipeline->feed_radar(s));
+  }
+
+  std::vector<RosPose> feed_imu(const rosbag_raw::Imu& m, std::size_t index) {
+    std::string why = m.error;
+    std::optional<TimeNs> t;
+    if (why.empty()) t = imu.time_of(m.bag_t, m.header_t, why);
+    ImuSample s;
+    s.accel = Eigen::Vector3d(m.accel[0], m.accel[1], m.accel[2]);
+    s.gyro = Eigen::Vector3d(m.gyro[0], m.gyro[1], m.gyro[2]);
+    if (t && why.empty() && (!s.accel.allFinite() || !s.gyro.allFinite()))
+      why = "non-finite acceleration or angular velocity";
+    if (!admit(imu, index, m.bag_t, t, why)) return {};
+    s.t = *t;
+    if (recorder) recorder->add_imu(s);
+    pipeline->feed_imu(s);
+    BodyImu b = s;
+    b.gyro = config.rig.T_body_imu.linear() * s.gyro;
+    recent_imu.push_back(b);
+    if (recent_imu.size() > 1024) recent_imu.pop_front();
+    return convert(pipeline->ready());
+  }
+
+  /// Both clocks chosen: the recording begins, and the waiting messages go in time order.
+  std::vector<RosPose> start() {
+    if (keep_header_stamps(radar.header_stamps, radar.header_to_receive, imu.header_stamps, imu.header_to_receive)) {
+      for (StreamClock* c : {&radar, &imu}) {
+        c->header_to_receive = 0;
+        c->kept = true;
+      }
+    }
+    std::vector<TimeNs> radar_t, imu_t;
+    std::string why;
+    for (const auto& c : radar_waiting)
+      if (auto t = radar.time_of(c.bag_t, c.header_t, why)) radar_t.push_back(*t);
+    for (const auto& m : imu_waiting)
+      if (auto t = imu.time_of(m.bag_t, m.header_t, why)) imu_t.push_back(*t);
+    if (!options.record_dir.empty()) {
+      DatasetInfo info = recording_info(calib, median_rate(radar_t), median_rate(imu_t));
+      info.provenance = {{"tool", "mrio ROS node 0.1.0"},
+                         {"radar_topic", options.radar_topic},
+                         {"imu_topic", options.imu_topic},
+                         {"time", radar.describe() + "; " + imu.describe()}};
+      recorder = std::make_unique<DatasetRecorder>(options.record_dir, info);
+    }
+    // Each message's sort time; one without a time keeps its place (it is dropped with its reason when fed).
+    struct Item {
+      TimeNs t;
+      int kind;  // 0 IMU, 1 radar: an IMU sample first at equal times
+      std::size_t index;
+    };
+    std::vector<Item> order;
+    auto add = [&](const auto& msgs, const StreamClock& c, int kind) {
+      TimeNs prev = std::numeric_limits<TimeNs>::min();
+      for (std::size_t i = 0; i < msgs.size(); ++i) {
+        std::string w;
+        const auto t = c.time_of(msgs[i].bag_t, msgs[i].header_t, w);
+        prev = t ? *t : prev;
+        order.push_back({prev, kind, i});
+      }
+    };
+    add(imu_waiting, imu, 0);
+    add(radar_waiting, radar, 1);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const Item& a, const Item& b) { return std::tie(a.t, a.kind) < std::tie(b.t, b.kind); });
+    std::vector<RosPose> out;
+    for (const Item& it : order) {
+      std::vector<RosPose> r = it.kind == 0 ? feed_imu(imu_waiting[it.index], it.index)
+                                            : feed_cloud(radar_waiting[it.index], it.index);
+      out.insert(out.end(), r.begin(), r.end());
+    }
+    radar_waiting.clear();
+    imu_waiting.clear();
+    return out;
+  }
+
+  std::vector<RosPose> maybe_start() {
+    if (!radar.decided && window_full(radar_waiting, options.clock_window_s)) radar.decide(receive_stamps(radar_waiting));
+    if (!imu.decided && window_full(imu_waiting, options.clock_window_s)) imu.decide(receive_stamps(imu_waiting));
+    if (!imu.decided && imu_waiting.empty() && !warned_no_imu && radar_waiting.size() >= 100) {
+      warned_no_imu = true;
+      problems.push_back(imu.topic + ": no message after " + std::to_string(radar_waiting.size()) +
+                         " radar scans; scans wait for the IMU");
+    }
+    return started() ? start() : std::vector<RosPose>{};
+  }
+};
+
+std::array<std::string, 2> calibration_topics(const std::string& platform_calib_file) {
+  const PlatformCalibration c = read_platform_calibration(platform_calib_file);
+  return {c.radar_topic, c.imu_topic};
+}
+
+RosOdometry::RosOdometry(const RosOdometryOptions& o) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.options = o;
+  if (!o.platform_calib_file.empty()) m.calib = read_platform_calibration(o.platform_calib_file);
+  // mrio run's resolution on a dataset like the one import-rosbag makes of the same stream.
+  Dataset like_imported;
+  like_imported.info = recording_info(m.calib, 0.0, 0.0);
+  m.config = variant_config(o.variant, run_base_config(like_imported, o.calibration_file, o.config_file));
+  m.pipeline = std::make_unique<OdometryPipeline>(m.config);
+  m.radar.topic = o.radar_topic.empty() ? "radar" : o.radar_topic;
+  m.imu.topic = o.imu_topic.empty() ? "imu" : o.imu_topic;
+  if (o.imu_topic.empty()) m.imu.decided = true;  // radar only
+  if (!(o.clock_window_s >= 0.0)) throw Error("clock_window_s must be >= 0, not " + std::to_string(o.clock_window_s));
+}
+
+RosOdometry::~RosOdometry() = default;
+
+std::vector<RosPose> RosOdometry::add_cloud(const rosbag_raw::Cloud& c) {
+  Impl& m = *impl_;
+  const std::size_t index = m.radar.messages++;
+  if (m.started()) return m.feed_cloud(c, index);
+  m.radar_waiting.push_back(c);
+  return m.maybe_start();
+}
+
+std::vector<RosPose> RosOdometry::add_imu(const rosbag_raw::Imu& s) {
+  Impl& m = *impl_;
+  const std::size_t index = m.imu.messages++;
+  if (m.started()) return m.feed_imu(s, index);
+  m.imu_waiting.push_back(s);
+  return m.maybe_start();
+}
+
+std::vector<RosPose> RosOdometry::finish() {
+  Impl& m = *impl_;
+  std::vector<RosPose> out;
+  if (!m.started()) {
+    // A stream shorter than the window: choose on what came.
+    if (!m.radar.decided) m.radar.decide(receive_stamps(m.radar_waiting));
+    if (!m.imu.decided) m.imu.decide(receive_stamps(m.imu_waiting));
+    out = m.start();
+  }
+  std::vector<RosPose> rest = m.convert(m.pipeline->flush());
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
+std::vector<float> RosOdometry::map_xyz() const {
+  std::vector<float> out;
+  for (const Eigen::Vector3d& p : impl_->pipeline->map_points())
+    for (int k = 0; k < 3; ++k) out.push_back(static_cast<float>(p[k]));
+  return out;
+}
+
+std::vector<std::string> RosOdometry::take_problems() {
+  std::vector<std::string> out;
+  out.swap(impl_->problems);
+  return out;
+}
+
+std::string RosOdometry::config_yaml() const {
+  return pipeline_config_yaml(impl_->config);
+}
+
+std::string RosOdometry::summary() const {
+  const Impl& m = *impl_;
+  std::ostringstream s;
+  s << m.radar.messages << " radar messages (" << m.radar.fed << " fed, " << m.radar.dropped << " dropped), "
+    << m.imu.messages << " IMU messages (" << m.imu.fed << " fed, " << m.imu.dropped << " dropped), " << m.poses
+    << " poses, " << m.non_finite_points << " non-finite points dropped; " << m.radar.describe() << "; "
+    << m.imu.describe();
+  return s.str();
+}
+
+}  // namespace mrio::hw
