@@ -60,7 +60,9 @@ endif()
 find_package(roscpp QUIET)
 find_package(nav_msgs QUIET)
 find_package(tf2_msgs QUIET)
-if(roscpp_FOUND AND nav_msgs_FOUND AND tf2_msgs_FOUND AND MRIO_HAVE_ROSBAG)
+# Not under the sanitizers: its one file is ROS glue; the logic behind it (hardware/ros_odometry.cpp) is unit
+# tested there.
+if(roscpp_FOUND AND nav_msgs_FOUND AND tf2_msgs_FOUND AND MRIO_HAVE_ROSBAG AND NOT MRIO_SANITIZE)
   message(STATUS "ROS node: enabled")
   add_executable(mrio_ros ros/mrio_node.cpp)
   set_source_files_properties(ros/mrio_node.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
