@@ -1,5 +1,5 @@
 # The simulator: scenes, motion, IMU and radar simulation, scenarios. Embree and tinyobjloader stay in
-# their .cpp files; OpenCV only in the top-view drawing.
+# their .cpp files. It draws nothing: `mrio simulate`'s top view is tools/plot's.
 add_library(sim STATIC
   scene.cpp
   raycaster.cpp
@@ -8,8 +8,6 @@ add_library(sim STATIC
   radar_sim.cpp
   phase_calibration.cpp
   scenario.cpp
-  topview.cpp
 )
 target_link_libraries(sim PUBLIC estimator
-                          PRIVATE embree tinyobjloader::tinyobjloader yaml-cpp opencv_core opencv_imgproc
-                                  opencv_imgcodecs $<BUILD_INTERFACE:mrio_warnings>)
+                          PRIVATE embree tinyobjloader::tinyobjloader yaml-cpp $<BUILD_INTERFACE:mrio_warnings>)

@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -298,6 +299,20 @@ class SceneLoader {
 };
 
 }  // namespace
+
+std::vector<std::array<Eigen::Vector2d, 2>> outline_edges(const Scene& scene, float max_z) {
+  std::vector<std::array<Eigen::Vector2d, 2>> out;
+  for (const auto& t : scene.triangles) {
+    const Eigen::Vector3f a = scene.vertices[t[0]], b = scene.vertices[t[1]], c = scene.vertices[t[2]];
+    const Eigen::Vector3f n = (b - a).cross(c - a);
+    if (n.norm() < 1e-9f || std::fabs(n.normalized().z()) > 0.9f) continue;  // floors, ceilings, table tops
+    if (std::min({a.z(), b.z(), c.z()}) > max_z) continue;
+    const Eigen::Vector3f* v[3] = {&a, &b, &c};
+    for (int k = 0; k < 3; ++k)
+      out.push_back({v[k]->head<2>().cast<double>(), v[(k + 1) % 3]->head<2>().cast<double>()});
+  }
+  return out;
+}
 
 Scene load_scene(const std::string& path) {
   return SceneLoader(path).load();

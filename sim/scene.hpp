@@ -3,6 +3,7 @@
 /// ceiling) turned into one triangle soup with a surface id per triangle. No Embree here.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ struct Scene {
   /// Appends a triangle of object `object` (vertices in world frame).
   void add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, int object);
 };
+
+/// The scene seen from above: the edges of every non-horizontal triangle that reaches below `max_z` [m],
+/// projected onto the ground (for top-view figures).
+std::vector<std::array<Eigen::Vector2d, 2>> outline_edges(const Scene& scene, float max_z = 2.0f);
 
 /// Loads a scene YAML file (format in docs/scene-format.md). Mesh files are resolved relative to it.
 /// Point scatterers are placed by a generator seeded with the scene's `scatterer_seed` (default 1).

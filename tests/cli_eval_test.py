@@ -143,11 +143,11 @@ out_dir = os.path.join(WORK, "sim")
 rc, out, err = run("simulate", short, "--out", out_dir, "--threads", "2")
 check(rc == 0 and "points per frame" in out, "simulate runs and reports (%s)" % err.strip())
 for f in ("dataset.yaml", "imu.csv", "radar_frames.csv", "radar.csv", "groundtruth.tum", "scenario.yaml", "topview.png",
-          "imu.yaml"):
+          "topview.svg", "topview.pdf", "imu.yaml"):
     check(os.path.exists(os.path.join(out_dir, f)), "simulate writes " + f)
 # A progress line on stderr (MRIO_PROGRESS_AFTER_S=0 shows it for a run this short), none with --quiet.
 env = dict(os.environ, MRIO_PROGRESS_AFTER_S="0")
-p = subprocess.run([MRIO, "simulate", short, "--out", os.path.join(WORK, "sim_progress"), "--no-png"], env=env,
+p = subprocess.run([MRIO, "simulate", short, "--out", os.path.join(WORK, "sim_progress"), "--no-figures"], env=env,
                    capture_output=True, text=True, timeout=300)
 check(p.returncode == 0 and "frames 41/41 (100%) elapsed" in p.stderr, "simulate shows its progress (%s)" % p.stderr[-200:])
 p = subprocess.run([MRIO, "simulate", short, "--out", os.path.join(WORK, "sim_quiet"), "--no-png", "--quiet"], env=env,

@@ -34,6 +34,29 @@ std::pair<double, double> coverage(const std::string& path, const Color& c) {
   return {hit / n, ink / n};
 }
 
+TEST(Figures, SimulationTopViewShowsTheSceneTheTruthAndThePointsBySource) {
+  // GIVEN a short simulated run in the lab
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 5.0;
+  const sim::SimulationResult r = sim::simulate(s, 2);
+  const fs::path dir = fs::path(MRIO_BINARY_DIR) / "test_plot_sim";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // WHEN mrio simulate's top view is drawn on five frames
+  const std::vector<std::array<Eigen::Vector2d, 2>> outline = sim::outline_edges(r.scene);
+  ASSERT_GT(outline.size(), 12u);  // the lab's walls at least
+  const int n = static_cast<int>(r.dataset.radar.size());
+  const auto files =
+      write_simulation_topview((dir / "topview").string(), r.scene.name, outline, r.dataset, {n / 6, n / 2, 5 * n / 6});
+  // THEN it exists in the three formats, with the scene (grey), the truth (black) and direct points (green)
+  ASSERT_EQ(files.size(), 3u);
+  for (const auto& f : files) EXPECT_GT(fs::file_size(f), 1000u) << f;
+  const std::string png = (dir / "topview.png").string();
+  EXPECT_GT(coverage(png, kGray).first, 0.002);
+  EXPECT_GT(coverage(png, kBlack).first, 0.001);
+  EXPECT_GT(coverage(png, palette(2)).first, 0.0005);
+}
+
 TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {
   // GIVEN a short simulated run scored for two variants, written as mrio run writes it
   sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");

@@ -10,7 +10,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "sim/scenario.hpp"
-#include "sim/topview.hpp"
+#include "tools/plot/figures.hpp"
 #include "tools/mrio/commands.hpp"
 #include "tools/progress/progress.hpp"
 
@@ -31,7 +31,7 @@ Runner register_simulate(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Seed replacing the scenario's (0: keep the scenario's)");
   cmd->add_option("--threads", opt->threads,
                   "Threads rendering radar frames (0: all cores); output does not depend on it");
-  cmd->add_flag("!--no-png", opt->png, "Skip the top-view PNG");
+  cmd->add_flag("!--no-figures,!--no-png", opt->png, "Skip the top-view figure (topview.png, .svg, .pdf)");
   cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");
   return [opt]() {
     const sim::Scenario scenario = sim::load_scenario(opt->scenario);
@@ -67,7 +67,8 @@ Runner register_simulate(CLI::App& app) {
       std::vector<int> frames;
       const int n = static_cast<int>(r.dataset.radar.size());
       for (int k = 1; k <= 5; ++k) frames.push_back(k * n / 6);
-      sim::write_topview_png((std::filesystem::path(opt->out) / "topview.png").string(), r.scene, r.dataset, frames);
+      plot::write_simulation_topview((std::filesystem::path(opt->out) / "topview").string(), r.scene.name,
+                                     sim::outline_edges(r.scene), r.dataset, frames);
     }
     const double n_frames = static_cast<double>(r.dataset.radar.size());
     std::printf("%s: %zu radar frames, %zu IMU samples, %.1f s, path %.2f m\n", scenario.name.c_str(),

@@ -48,6 +48,15 @@ double num(const std::string& s, const fs::path& p) {
   return v;
 }
 
+/// Draws a figure once per format (figure_paths(base)) and lists the files written.
+template <class Draw>
+void in_every_format(const std::string& base, std::vector<std::string>& written, Draw draw) {
+  for (const auto& p : figure_paths(base)) {
+    draw(p);
+    written.push_back(p);
+  }
+}
+
 std::vector<std::string> variants_in(const fs::path& dir) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
@@ -205,10 +214,7 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
   }
   // Frame the trajectories (with 2 m around them), not the far ghosts of the map.
   if (std::isfinite(lo.x())) top.x_range(lo.x() - 2.0, hi.x() + 2.0).y_range(lo.y() - 2.0, hi.y() + 2.0);
-  for (const auto& p : figure_paths((dir / "topview").string())) {
-    top.save(p, 900, 800);
-    written.push_back(p);
-  }
+  in_every_format((dir / "topview").string(), written, [&](const std::string& p) { top.save(p, 900, 800); });
   // A curve far above the others (over 4x the median of the others' maxima: IMU only, typically) would
   // flatten them onto the bottom of the axis; it is left out and named instead.
   std::string left_out;
@@ -225,10 +231,8 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
   }
   if (!left_out.empty()) et.subtitle("left out, its error would flatten the others: " + left_out);
   if (!errors.empty()) {
-    for (const auto& p : figure_paths((dir / "errors").string())) {
-      save_stacked({&et, &er}, p, 1000, 380);
-      written.push_back(p);
-    }
+    in_every_format((dir / "errors").string(), written,
+                    [&](const std::string& p) { save_stacked({&et, &er}, p, 1000, 380); });
   }
 
   // Association picture of one frame, radar frame seen from above.
@@ -271,12 +275,72 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
       cs.label += " (" + std::to_string(matches) + " matches)";
       c.add(std::move(ps)).add(std::move(cs)).add(std::move(ms));
       if (!gs.x.empty()) c.add(std::move(gs));
-      for (const auto& p : figure_paths((dir / "association").string())) {
-        c.save(p, 900, 800);
-        written.push_back(p);
-      }
+      in_every_format((dir / "association").string(), written, [&](const std::string& p) { c.save(p, 900, 800); });
     }
   }
+  return written;
+}
+
+std::vector<std::string> write_simulation_topview(const std::string& base, const std::string& scene_name,
+                                                  const std::vector<std::array<Eigen::Vector2d, 2>>& outline,
+                                                  const Dataset& ds, const std::vector<int>& frames) {
+  Chart top(scene_name + ": top view", "x [m]", "y [m]");
+  top.equal_aspect().subtitle("scene below 2 m (grey), ground truth (black), " + std::to_string(frames.size()) +
+                              " radar frames: the radar (black) and its points by their true source");
+  for (const auto& e : outline) top.add(Segment{e[0].x(), e[0].y(), e[1].x(), e[1].y(), kGray, 1});
+  if (ds.groundtruth) {
+    Series g;
+    g.label = "ground truth";
+    g.color = kBlack;
+    g.line_width = 3;
+    for (const auto& p : *ds.groundtruth) g.x.push_back(p.p_world.x()), g.y.push_back(p.p_world.y());
+    top.add(std::move(g));
+  }
+  // One series per source kind (the legend's markers are the points'), and the radar's positions.
+  const char* kinds[4] = {"direct", "multipath", "sidelobe", "noise"};
+  std::array<Series, 4> points;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    points[k].label = kinds[k];
+    points[k].color = palette(k == 0 ? 2 : k == 1 ? 3 : k == 2 ? 1 : 0);  // green, red, orange, blue
+    points[k].line = false;
+    points[k].marker = Marker::kDot;
+    points[k].marker_radius = 2.5;
+  }
+  Series radar;
+  radar.label = "radar";
+  radar.line = false;
+  radar.marker = Marker::kCircle;
+  radar.marker_radius = 5.0;
+  for (int f : frames) {
+    if (f < 0 || f >= static_cast<int>(ds.radar.size()) || !ds.groundtruth) continue;
+    const RadarScan& scan = ds.radar[static_cast<std::size_t>(f)];
+    const auto pose = ds.groundtruth->interpolate(scan.t);
+    if (!pose) continue;
+    const Eigen::Isometry3d T_wr = pose->T_world_body() * ds.info.rig.T_body_radar;
+    radar.x.push_back(T_wr.translation().x());
+    radar.y.push_back(T_wr.translation().y());
+    for (const auto& d : scan.detections) {
+      const Eigen::Vector3d p = T_wr * d.p_radar;
+      Series& s = points[d.truth ? static_cast<std::size_t>(d.truth->source) : 0];
+      s.x.push_back(p.x());
+      s.y.push_back(p.y());
+    }
+  }
+  // Framed on the scene and every point drawn (ghosts lie behind walls), with a margin.
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  auto grow = [&](double x, double y) {
+    lo = lo.cwiseMin(Eigen::Vector2d(x, y));
+    hi = hi.cwiseMax(Eigen::Vector2d(x, y));
+  };
+  for (const auto& e : outline) grow(e[0].x(), e[0].y()), grow(e[1].x(), e[1].y());
+  for (const auto& s : points)
+    for (std::size_t i = 0; i < s.x.size(); ++i) grow(s.x[i], s.y[i]);
+  if (std::isfinite(lo.x())) top.x_range(lo.x() - 0.5, hi.x() + 0.5).y_range(lo.y() - 0.5, hi.y() + 0.5);
+  for (auto& s : points)
+    if (!s.x.empty()) top.add(std::move(s));
+  if (!radar.x.empty()) top.add(std::move(radar));
+  std::vector<std::string> written;
+  in_every_format(base, written, [&](const std::string& p) { top.save(p, 900, 800); });
   return written;
 }
 
@@ -389,16 +453,13 @@ std::vector<std::string> write_sweep_figures(const std::string& dir, const sweep
   if (rows.empty()) return out;
   if (spec.parameters.size() >= 2) {
     for (const char* m : {"ghost_fraction", "matches_per_frame", "f1", "ate_trans_rmse_m"}) {
-      for (const auto& p : figure_paths((fs::path(dir) / (std::string("heatmap_") + m)).string())) {
+      in_every_format((fs::path(dir) / (std::string("heatmap_") + m)).string(), out, [&](const std::string& p) {
         write_sweep_heatmap(p, spec, sets, rows, spec.parameters[0].path, spec.parameters[1].path, m);
-        out.push_back(p);
-      }
+      });
     }
   }
-  for (const auto& p : figure_paths((fs::path(dir) / "pareto").string())) {
-    write_sweep_pareto(p, spec, sets, rows);
-    out.push_back(p);
-  }
+  in_every_format((fs::path(dir) / "pareto").string(), out,
+                  [&](const std::string& p) { write_sweep_pareto(p, spec, sets, rows); });
   return out;
 }
 

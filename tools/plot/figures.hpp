@@ -2,6 +2,7 @@
 /// The figures of a run folder (written by `mrio run`) and of a sweep folder (written by `mrio sweep`):
 /// what `mrio plot`, `mrio sweep-plot` and the reports draw.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,13 @@ void write_run_extras(const std::string& variant_dir, const Dataset& dataset, co
 /// of RUN_DIR holding an estimate.tum. Returns the files written. Throws Error when the folder holds no
 /// estimate.
 std::vector<std::string> write_run_figures(const std::string& run_dir, const std::string& main_variant = "milli-rio");
+
+/// The top view of a simulated run, as `mrio simulate` draws it (BASE.png, .svg, .pdf): the scene's outline
+/// (sim::outline_edges), the ground truth, and the points of `frames` (indices into ds.radar) placed by the
+/// true pose and coloured by their true source. Returns the files written.
+std::vector<std::string> write_simulation_topview(const std::string& base, const std::string& scene_name,
+                                                  const std::vector<std::array<Eigen::Vector2d, 2>>& outline,
+                                                  const Dataset& dataset, const std::vector<int>& frames);
 
 /// Heatmap of a metric (a cells.csv column: precision, recall, f1, ghost_fraction, matches_per_frame,
 /// ate_trans_rmse_m, ate_rot_rmse_deg, drift_pct, runtime_s) over two swept parameters, each cell the mean
