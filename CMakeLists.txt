@@ -103,6 +103,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mrioConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mrioConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mrioConfigVersion.cmake
         DESTINATION ${MRIO_INSTALL_CMAKEDIR})
 install(DIRECTORY models scenes scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/mrio)
+install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/mrio)
 install(DIRECTORY hardware/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/mrio/hardware)
 
 if(MRIO_BUILD_TESTS)
