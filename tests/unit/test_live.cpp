@@ -129,7 +129,11 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // GIVEN the whole default scenario, served in real time by the emulated devices
   const sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
   const Dataset sent = sim::simulate(s, 2).dataset;
-  const PipelineConfig pc = config_for(sent, "milli-rio");
+  // Scans wait up to 250 ms for their IMU (the default 30 ms is a frame at most): on a slow host (a sanitizer
+  // build under load) the IMU reader can lag the radar reader by a few frames, and a scan processed before
+  // its IMU has arrived is no longer the offline computation.
+  PipelineConfig pc = config_for(sent, "milli-rio");
+  pc.reorder_window = 250'000'000;
   EvalConfig eval;
   eval.alignment = Alignment::kOrigin;
   const RunResult offline = run_dataset(sent, pc, eval);
