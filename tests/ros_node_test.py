@@ -187,7 +187,7 @@ try:
     check(rc == 0, f"import-rosbag: {se}")
     est = mrio_run(imported, os.path.join(WORK, "sim_run"))
     recorded = os.path.join(WORK, "sim_recorded")
-    rc, text, out = play("sim", bag, {"platform_calib": calib, "record_dir": recorded}, "/imu", rate=2)
+    rc, text, out = play("sim", bag, {"platform_calib": calib, "record_dir": recorded}, "/imu", rate=1)
     check(rc == 0, f"sim: the node exited {rc}: {text}")
     odom, tf, last_map = published(out)
     check_poses_equal("sim", odom, est)
