@@ -10,17 +10,17 @@ namespace mrio {
 
 namespace {
 
+constexpr double kMaxQuaternionNormError = 1e-2;
+
+}  // namespace
+
 // A unit quaternion stored as given stays bit-identical (so files round-trip); anything further from
 // unit length than rounding explains is normalised.
-Eigen::Quaterniond normalised(const Eigen::Quaterniond& q) {
+Eigen::Quaterniond normalised_quaternion(const Eigen::Quaterniond& q) {
   const double n2 = q.squaredNorm();
   if (std::fabs(n2 - 1.0) <= 4e-16) return q;
   return Eigen::Quaterniond(q.coeffs() / std::sqrt(n2));
 }
-
-constexpr double kMaxQuaternionNormError = 1e-2;
-
-}  // namespace
 
 Eigen::Isometry3d StampedPose::T_world_body() const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -52,7 +52,7 @@ void Trajectory::push_back(const StampedPose& pose) {
     throw Error("trajectory: pose at t=" + format_seconds(pose.t) + " s is not finite or has a non-unit quaternion");
   }
   StampedPose p = pose;
-  p.q_world_body = normalised(pose.q_world_body);
+  p.q_world_body = normalised_quaternion(pose.q_world_body);
   poses_.push_back(p);
 }
 

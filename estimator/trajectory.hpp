@@ -26,6 +26,10 @@ struct StampedPose {
   static StampedPose from_isometry(TimeNs t, const Eigen::Isometry3d& T_world_body);
 };
 
+/// `q` normalised as a Trajectory stores it: unchanged when within rounding of unit length, divided by its
+/// norm otherwise.
+Eigen::Quaterniond normalised_quaternion(const Eigen::Quaterniond& q);
+
 /// A time-ordered sequence of poses (strictly increasing time).
 class Trajectory {
  public:

@@ -22,47 +22,38 @@ namespace mrio::hw {
 
 namespace {
 
-/// One topic's clock: undecided while its first messages arrive, then header stamps moved by an offset, or
-/// the receive time.
+/// One topic's clock: undecided while its first messages arrive, then import-rosbag's rule (ClockRule).
 struct StreamClock {
   std::string topic;
   bool decided = false;
-  bool header_stamps = false;
-  TimeNs header_to_receive = 0;  // median (receive - stamp) over the window [ns]
-  bool kept = false;             // header stamps used as they are (keep_header_stamps())
+  ClockRule rule;
   TimeNs last = std::numeric_limits<TimeNs>::min();
   std::size_t messages = 0, fed = 0, dropped = 0;
 
-  /// The rule of import-rosbag's choose_clock() on the window's (receive, stamp) pairs. A receive time of 0
-  /// (a ROS clock not started yet: use_sim_time before the first /clock) says nothing and is left out.
-  void decide(const std::vector<std::pair<TimeNs, TimeNs>>& receive_stamp) {
+  template <class Msg>
+  void decide(const std::vector<Msg>& waiting) {
+    std::vector<std::pair<TimeNs, TimeNs>> receive_stamp;
+    for (const auto& m : waiting) receive_stamp.emplace_back(m.bag_t, m.header_t);
+    rule = choose_clock_rule(receive_stamp);
     decided = true;
-    header_stamps = !receive_stamp.empty() && std::all_of(receive_stamp.begin(), receive_stamp.end(),
-                                                          [](const auto& m) { return m.second > 0; });
-    if (!header_stamps) return;
-    std::vector<double> offsets;
-    for (const auto& [r, s] : receive_stamp)
-      if (r > 0) offsets.push_back(static_cast<double>(r - s));
-    header_to_receive = static_cast<TimeNs>(std::llround(median_of(offsets)));
   }
   /// The message's time, or nothing (with the reason) when it has none under the chosen rule.
   std::optional<TimeNs> time_of(TimeNs receive, TimeNs stamp, std::string& why) const {
-    if (!header_stamps) {
-      if (receive > 0) return receive;
+    if (!rule.header_stamps && receive <= 0) {
       why = "it has neither a header stamp nor a receive time (the ROS clock had not started)";
       return std::nullopt;
     }
-    if (stamp <= 0) {
+    if (rule.header_stamps && stamp <= 0) {
       why = "its header stamp is unset where the topic's first messages had stamps";
       return std::nullopt;
     }
-    return stamp + header_to_receive;
+    return rule.time(receive, stamp);
   }
   std::string describe() const {
     if (!decided) return topic + ": clock not chosen yet";
-    if (!header_stamps) return topic + ": receive time";
-    if (kept) return topic + ": header stamps as they are (on the receive clock already)";
-    return topic + ": header stamps + " + format_seconds(header_to_receive) + " s";
+    if (!rule.header_stamps) return topic + ": receive time";
+    if (rule.kept) return topic + ": header stamps as they are (on the receive clock already)";
+    return topic + ": header stamps + " + format_seconds(rule.header_to_receive) + " s";
   }
 };
 
@@ -71,13 +62,6 @@ template <class Msg>
 bool window_full(const std::vector<Msg>& waiting, double window_s) {
   auto first = std::find_if(waiting.begin(), waiting.end(), [](const Msg& m) { return m.bag_t > 0; });
   return first != waiting.end() && ns_to_seconds(waiting.back().bag_t - first->bag_t) >= window_s;
-}
-
-template <class Msg>
-std::vector<std::pair<TimeNs, TimeNs>> receive_stamps(const std::vector<Msg>& msgs) {
-  std::vector<std::pair<TimeNs, TimeNs>> out;
-  for (const auto& m : msgs) out.emplace_back(m.bag_t, m.header_t);
-  return out;
 }
 
 double median_rate(const std::vector<TimeNs>& t) {
@@ -116,11 +100,10 @@ struct RosOdometry::Impl {
 
   RosPose to_ros(const PoseEstimate& e) const {
     RosPose r;
-    // The pose as mrio run writes it into estimate.tum: the same conversion into a trajectory (which
-    // normalises the quaternion once more), so the same numbers to the last bit.
-    Trajectory one;
-    one.push_back(StampedPose::from_isometry(e.t, e.T_world_body));
-    const StampedPose& sp = *one.begin();
+    // The pose as mrio run writes it into estimate.tum: the same conversion, and the same second
+    // normalisation a Trajectory applies, so the same numbers to the last bit.
+    StampedPose sp = StampedPose::from_isometry(e.t, e.T_world_body);
+    sp.q_world_body = normalised_quaternion(sp.q_world_body);
     const Eigen::Vector3d& p = sp.p_world;
     const Eigen::Quaterniond& q = sp.q_world_body;
     const Eigen::Matrix3d R = e.T_world_body.linear();
@@ -136,12 +119,8 @@ struct RosOdometry::Impl {
     const Eigen::Vector3d v = R.transpose() * e.v_world;
     r.v_body = {v.x(), v.y(), v.z()};
     // The rate of the newest IMU sample at or before the pose's time (the propagator's zero-order hold).
-    const BodyImu* at = nullptr;
-    for (const auto& s : recent_imu) {
-      if (s.t > e.t) break;
-      at = &s;
-    }
-    if (at) {
+    const auto at = std::find_if(recent_imu.rbegin(), recent_imu.rend(), [&](const BodyImu& s) { return s.t <= e.t; });
+    if (at != recent_imu.rend()) {
       const Eigen::Vector3d w = at->gyro - e.gyro_bias;
       r.omega_body = {w.x(), w.y(), w.z()};
     }
@@ -205,39 +184,24 @@ struct RosOdometry::Impl {
 
   /// Both clocks chosen: the recording begins, and the waiting messages go in time order.
   std::vector<RosPose> start() {
-    if (keep_header_stamps(radar.header_stamps, radar.header_to_receive, imu.header_stamps, imu.header_to_receive)) {
-      for (StreamClock* c : {&radar, &imu}) {
-        c->header_to_receive = 0;
-        c->kept = true;
-      }
-    }
-    std::vector<TimeNs> radar_t, imu_t;
-    std::string why;
-    for (const auto& c : radar_waiting)
-      if (auto t = radar.time_of(c.bag_t, c.header_t, why)) radar_t.push_back(*t);
-    for (const auto& m : imu_waiting)
-      if (auto t = imu.time_of(m.bag_t, m.header_t, why)) imu_t.push_back(*t);
-    if (!options.record_dir.empty()) {
-      DatasetInfo info = recording_info(calib, median_rate(radar_t), median_rate(imu_t));
-      info.provenance = {{"tool", "mrio ROS node 0.1.0"},
-                         {"radar_topic", options.radar_topic},
-                         {"imu_topic", options.imu_topic},
-                         {"time", radar.describe() + "; " + imu.describe()}};
-      recorder = std::make_unique<DatasetRecorder>(options.record_dir, info);
-    }
-    // Each message's sort time; one without a time keeps its place (it is dropped with its reason when fed).
+    apply_same_clock_rule(radar.rule, imu.rule);
+    // Each message's sort time (one without a time keeps its place: it is dropped with its reason when fed),
+    // and the topics' rates for the recording.
     struct Item {
       TimeNs t;
       int kind;  // 0 IMU, 1 radar: an IMU sample first at equal times
       std::size_t index;
     };
     std::vector<Item> order;
+    std::vector<TimeNs> times[2];
     auto add = [&](const auto& msgs, const StreamClock& c, int kind) {
       TimeNs prev = std::numeric_limits<TimeNs>::min();
       for (std::size_t i = 0; i < msgs.size(); ++i) {
-        std::string w;
-        const auto t = c.time_of(msgs[i].bag_t, msgs[i].header_t, w);
-        prev = t ? *t : prev;
+        std::string why;
+        if (const auto t = c.time_of(msgs[i].bag_t, msgs[i].header_t, why)) {
+          prev = *t;
+          times[kind].push_back(*t);
+        }
         order.push_back({prev, kind, i});
       }
     };
@@ -245,6 +209,14 @@ struct RosOdometry::Impl {
     add(radar_waiting, radar, 1);
     std::stable_sort(order.begin(), order.end(),
                      [](const Item& a, const Item& b) { return std::tie(a.t, a.kind) < std::tie(b.t, b.kind); });
+    if (!options.record_dir.empty()) {
+      DatasetInfo info = recording_info(calib, median_rate(times[1]), median_rate(times[0]));
+      info.provenance = {{"tool", "mrio ROS node 0.1.0"},
+                         {"radar_topic", options.radar_topic},
+                         {"imu_topic", options.imu_topic},
+                         {"time", radar.describe() + "; " + imu.describe()}};
+      recorder = std::make_unique<DatasetRecorder>(options.record_dir, info);
+    }
     std::vector<RosPose> out;
     for (const Item& it : order) {
       std::vector<RosPose> r = it.kind == 0 ? feed_imu(imu_waiting[it.index], it.index)
@@ -257,8 +229,8 @@ struct RosOdometry::Impl {
   }
 
   std::vector<RosPose> maybe_start() {
-    if (!radar.decided && window_full(radar_waiting, options.clock_window_s)) radar.decide(receive_stamps(radar_waiting));
-    if (!imu.decided && window_full(imu_waiting, options.clock_window_s)) imu.decide(receive_stamps(imu_waiting));
+    if (!radar.decided && window_full(radar_waiting, options.clock_window_s)) radar.decide(radar_waiting);
+    if (!imu.decided && window_full(imu_waiting, options.clock_window_s)) imu.decide(imu_waiting);
     if (!imu.decided && imu_waiting.empty() && !warned_no_imu && radar_waiting.size() >= 100) {
       warned_no_imu = true;
       problems.push_back(imu.topic + ": no message after " + std::to_string(radar_waiting.size()) +
@@ -311,8 +283,8 @@ std::vector<RosPose> RosOdometry::finish() {
   std::vector<RosPose> out;
   if (!m.started()) {
     // A stream shorter than the window: choose on what came.
-    if (!m.radar.decided) m.radar.decide(receive_stamps(m.radar_waiting));
-    if (!m.imu.decided) m.imu.decide(receive_stamps(m.imu_waiting));
+    if (!m.radar.decided) m.radar.decide(m.radar_waiting);
+    if (!m.imu.decided) m.imu.decide(m.imu_waiting);
     out = m.start();
   }
   std::vector<RosPose> rest = m.convert(m.pipeline->flush());

@@ -16,25 +16,25 @@ namespace mrio::hw {
 namespace {
 
 
-/// Decides a topic's clock and returns the dataset time of each message (see import_rosbag()).
 template <class Msg>
-std::vector<TimeNs> choose_clock(const std::vector<Msg>& msgs, TopicClock& clock) {
+std::vector<std::pair<TimeNs, TimeNs>> receive_stamp_pairs(const std::vector<Msg>& msgs) {
+  std::vector<std::pair<TimeNs, TimeNs>> out;
+  out.reserve(msgs.size());
+  for (const auto& m : msgs) out.emplace_back(m.bag_t, m.header_t);
+  return out;
+}
+
+/// The dataset time of each message under `rule`, and the topic's clock report.
+template <class Msg>
+std::vector<TimeNs> apply_clock(const std::vector<Msg>& msgs, const ClockRule& rule, TopicClock& clock) {
   clock.messages = msgs.size();
-  clock.header_stamps =
-      !msgs.empty() && std::all_of(msgs.begin(), msgs.end(), [](const Msg& m) { return m.header_t > 0; });
+  clock.header_stamps = rule.header_stamps;
+  clock.header_to_bag_s = ns_to_seconds(rule.header_to_receive);
+  clock.stamps_kept = rule.kept;
   std::vector<TimeNs> t(msgs.size());
-  if (clock.header_stamps) {
-    std::vector<double> offsets;
-    offsets.reserve(msgs.size());
-    for (const auto& m : msgs) offsets.push_back(static_cast<double>(m.bag_t - m.header_t));
-    const auto off = static_cast<TimeNs>(std::llround(median_of(offsets)));
-    clock.header_to_bag_s = ns_to_seconds(off);
-    for (std::size_t i = 0; i < msgs.size(); ++i) t[i] = msgs[i].header_t + off;
-  } else {
-    for (std::size_t i = 0; i < msgs.size(); ++i) t[i] = msgs[i].bag_t;
-  }
   double s = 0.0, s2 = 0.0;
   for (std::size_t i = 0; i < msgs.size(); ++i) {
+    t[i] = rule.time(msgs[i].bag_t, msgs[i].header_t);
     const double d = ns_to_seconds(msgs[i].bag_t - t[i]);
     s += d;
     s2 += d * d;
@@ -136,9 +136,28 @@ std::string decode_point_cloud(const rosbag_raw::Cloud& pc, RadarScan& scan, std
   return {};
 }
 
-bool keep_header_stamps(bool radar_header, std::int64_t radar_offset_ns, bool imu_header, std::int64_t imu_offset_ns) {
-  const auto near = [](std::int64_t off) { return std::abs(ns_to_seconds(off)) <= kSameClockTolerance_s; };
-  return radar_header && imu_header && near(radar_offset_ns) && near(imu_offset_ns);
+ClockRule choose_clock_rule(const std::vector<std::pair<std::int64_t, std::int64_t>>& receive_stamp) {
+  ClockRule rule;
+  rule.header_stamps = !receive_stamp.empty() && std::all_of(receive_stamp.begin(), receive_stamp.end(),
+                                                             [](const auto& m) { return m.second > 0; });
+  if (!rule.header_stamps) return rule;
+  std::vector<double> offsets;
+  offsets.reserve(receive_stamp.size());
+  for (const auto& [receive, stamp] : receive_stamp)
+    if (receive > 0) offsets.push_back(static_cast<double>(receive - stamp));
+  rule.header_to_receive = static_cast<TimeNs>(std::llround(median_of(offsets)));
+  return rule;
+}
+
+void apply_same_clock_rule(ClockRule& radar, ClockRule& imu) {
+  const auto near = [](const ClockRule& r) {
+    return r.header_stamps && std::abs(ns_to_seconds(r.header_to_receive)) <= kSameClockTolerance_s;
+  };
+  if (!near(radar) || !near(imu)) return;
+  for (ClockRule* r : {&radar, &imu}) {
+    r->header_to_receive = 0;
+    r->kept = true;
+  }
 }
 
 DatasetInfo recording_info(const std::optional<PlatformCalibration>& calib, double radar_rate_hz,
@@ -187,17 +206,11 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
 
   rep.radar.topic = o.radar_topic;
   rep.imu.topic = o.imu_topic;
-  std::vector<TimeNs> radar_t = choose_clock(in.clouds, rep.radar);
-  std::vector<TimeNs> imu_t = choose_clock(in.imu, rep.imu);
-  auto ns = [](double s) { return static_cast<TimeNs>(std::llround(s * 1e9)); };
-  if (keep_header_stamps(rep.radar.header_stamps, ns(rep.radar.header_to_bag_s), rep.imu.header_stamps,
-                         ns(rep.imu.header_to_bag_s))) {
-    for (auto [clock, t] : {std::pair{&rep.radar, &radar_t}, std::pair{&rep.imu, &imu_t}}) {
-      for (TimeNs& x : *t) x -= ns(clock->header_to_bag_s);
-      clock->header_to_bag_s = 0.0;
-      clock->stamps_kept = true;
-    }
-  }
+  ClockRule radar_rule = choose_clock_rule(receive_stamp_pairs(in.clouds));
+  ClockRule imu_rule = choose_clock_rule(receive_stamp_pairs(in.imu));
+  apply_same_clock_rule(radar_rule, imu_rule);
+  const std::vector<TimeNs> radar_t = apply_clock(in.clouds, radar_rule, rep.radar);
+  const std::vector<TimeNs> imu_t = apply_clock(in.imu, imu_rule, rep.imu);
   TimeNs last = std::numeric_limits<TimeNs>::min();
   for (std::size_t i = 0; i < in.clouds.size(); ++i) {
     RadarScan s;

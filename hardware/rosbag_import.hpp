@@ -52,7 +52,7 @@ struct TopicClock {
   std::size_t reordered = 0;     ///< dropped because their time did not increase
   bool header_stamps = false;    ///< true: header stamps moved onto the bag clock; false: bag receive time
   double header_to_bag_s = 0.0;  ///< median (bag time - header stamp) [s] when header stamps are used
-  bool stamps_kept = false;      ///< header stamps used as they are (see keep_header_stamps())
+  bool stamps_kept = false;      ///< header stamps used as they are (see apply_same_clock_rule())
   double jitter_s = 0.0;         ///< std of (bag time - stamp used) [s]
 };
 
@@ -68,16 +68,34 @@ struct RosbagImportReport {
 /// Header stamps this close to the receive clock are on it already: the difference is transport latency [s].
 constexpr double kSameClockTolerance_s = 0.02;
 
-/// The rule for a pair of topics: when both carry header stamps whose median offset to the receive clock
-/// (receive time - stamp [ns]) is within kSameClockTolerance_s, both are on one clock already and keep
-/// their stamps as they are; otherwise each is moved onto the receive clock by its own offset.
-bool keep_header_stamps(bool radar_header, std::int64_t radar_offset_ns, bool imu_header, std::int64_t imu_offset_ns);
+/// How one topic's messages are put on the receive clock: the rule import_rosbag() applies to a whole bag and
+/// the ROS node (hardware/ros_odometry) to a stream's first messages.
+struct ClockRule {
+  bool header_stamps = false;          ///< every message had a stamp: stamps moved by `header_to_receive`
+  std::int64_t header_to_receive = 0;  ///< median (receive time - stamp) [ns]
+  bool kept = false;                   ///< both topics on one clock already: stamps used as they are
+  /// A message's time: its stamp moved by the offset, or its receive time.
+  std::int64_t time(std::int64_t receive, std::int64_t stamp) const {
+    return header_stamps ? stamp + header_to_receive : receive;
+  }
+};
+
+/// A topic's rule from its (receive time, header stamp) pairs [ns]: header stamps when every message has one,
+/// moved by the median offset; the receive time otherwise. A receive time of 0 (a ROS clock that had not
+/// started) says nothing about the offset and is left out of the median.
+ClockRule choose_clock_rule(const std::vector<std::pair<std::int64_t, std::int64_t>>& receive_stamp);
+
+/// The rule for the pair: when both topics carry header stamps within kSameClockTolerance_s of the receive
+/// clock, both are on one clock already and keep their stamps as they are (offsets 0, `kept`); otherwise
+/// each stays moved onto the receive clock by its own offset.
+void apply_same_clock_rule(ClockRule& radar, ClockRule& imu);
 
 /// Reads the bag. Both topics go onto one clock, the bag's receive time: a topic whose header stamps are
 /// all set keeps their spacing and is moved by its median offset to the receive time (its sensor clock may
 /// run on another epoch); a topic with unset stamps (ti_mmwave_rospkg leaves them 0) takes the receive
-/// time. Both topics stamped on the receive clock already keep their stamps (keep_header_stamps()). A malformed message is skipped and reported; the rest is kept. Throws Error on an unreadable bag,
-/// a missing topic, or a topic of the wrong type.
+/// time (choose_clock_rule()). Both topics stamped on the receive clock already keep their stamps
+/// (apply_same_clock_rule()). A malformed message is skipped and reported; the rest is kept. Throws Error on
+/// an unreadable bag, a missing topic, or a topic of the wrong type.
 Dataset import_rosbag(const RosbagImportOptions& options, RosbagImportReport* report = nullptr);
 
 /// The same on contents already read (what import_rosbag() does after reading; tests feed it directly).

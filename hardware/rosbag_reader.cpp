@@ -34,10 +34,7 @@ ros::Time to_ros(std::int64_t ns, const char* what) {
     throw std::runtime_error(std::string(what) + " at " + std::to_string(ns) +
                              " ns is not a ROS time (bags need times after 1970-01-01)");
   }
-  ros::Time t;
-  t.sec = static_cast<std::uint32_t>(ns / 1000000000LL);
-  t.nsec = static_cast<std::uint32_t>(ns % 1000000000LL);
-  return t;
+  return from_ns(ns);
 }
 
 void open(rosbag::Bag& bag, const std::string& path) {

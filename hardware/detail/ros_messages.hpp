@@ -16,6 +16,14 @@ inline std::int64_t to_ns(const ros::Time& t) {
   return static_cast<std::int64_t>(t.sec) * 1000000000LL + static_cast<std::int64_t>(t.nsec);
 }
 
+/// Nanoseconds since the epoch (>= 0) as a ROS time.
+inline ros::Time from_ns(std::int64_t ns) {
+  ros::Time t;
+  t.sec = static_cast<std::uint32_t>(ns / 1000000000LL);
+  t.nsec = static_cast<std::uint32_t>(ns % 1000000000LL);
+  return t;
+}
+
 /// x, y, z of any ROS vector-like message (Point, Vector3, Quaternion's first three) from three doubles.
 template <class Vector3>
 void set_xyz(Vector3& v, const double* a) {

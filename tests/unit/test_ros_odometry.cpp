@@ -226,22 +226,22 @@ TEST(RosOdometry, ARadarOnlyStreamAndAStreamShorterThanTheWindowAreStillPosed) {
 }
 
 TEST(RosOdometry, BadConfigurationNamesTheFileOrTheVariant) {
+  auto error_of = [](const RosOdometryOptions& o) -> std::string {
+    try {
+      RosOdometry node(o);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
   RosOdometryOptions o;
   o.config_file = "/no/such/config.yaml";
-  try {
-    RosOdometry node(o);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/no/such/config.yaml"), std::string::npos) << e.what();
-  }
+  const std::string config = error_of(o);
+  EXPECT_NE(config.find("/no/such/config.yaml"), std::string::npos) << config;
   o = {};
   o.variant = "bogus";
-  try {
-    RosOdometry node(o);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("milli-rio-doppler"), std::string::npos) << e.what();
-  }
+  const std::string variant = error_of(o);
+  EXPECT_NE(variant.find("milli-rio-doppler"), std::string::npos) << variant;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 
 namespace {
 
+using mrio::hw::rosbag_raw::from_ns;
 using mrio::hw::rosbag_raw::set_xyz;
 using mrio::hw::rosbag_raw::to_ns;
 
@@ -27,13 +28,6 @@ std::atomic<bool> g_stop{false};
 
 void on_signal(int) {
   g_stop = true;
-}
-
-ros::Time from_ns(std::int64_t ns) {
-  ros::Time t;
-  t.sec = static_cast<std::uint32_t>(ns / 1000000000LL);
-  t.nsec = static_cast<std::uint32_t>(ns % 1000000000LL);
-  return t;
 }
 
 class Node {
