@@ -2,6 +2,8 @@
 // session configures the radar with the shipped .cfg and records what arrives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <condition_variable>
 #include <cstdlib>
 #include <memory>
@@ -165,7 +167,11 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // the IMU stream lag by a frame; the pipeline counts those scans and the poses then differ slightly).
   const RunResult rerun = run_dataset(got, pc, eval);
   ASSERT_EQ(rerun.estimate.size(), live.size());
-  EXPECT_LE(rerun.stats.scans_ahead_of_imu, 1);  // the last scan, when the recording ends before its IMU
+  // Only the scans recorded after the last IMU sample (the session ended between the two streams; under
+  // load the IMU reader stops a frame or two early) can have no IMU to cover them.
+  const int tail = static_cast<int>(std::count_if(got.radar.begin(), got.radar.end(),
+                                                  [&](const RadarScan& scan) { return scan.t > got.imu.back().t; }));
+  EXPECT_LE(rerun.stats.scans_ahead_of_imu, std::max(1, tail));
   const double exact = pipe.stats().scans_ahead_of_imu == 0 ? 1e-9 : 0.01;
   for (std::size_t k = 0; k < live.size(); ++k) {
     ASSERT_EQ(live[k].t, rerun.estimate[k].t);
@@ -174,8 +180,8 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   }
   const EvalResult online = evaluate(*sent.groundtruth, shifted(live, offset), eval);
   // Every live pose is matched to truth, but on a slow host (a sanitizer build) the arrival jitter can move
-  // the first or last one just outside the truth's span.
-  EXPECT_GE(online.matched + 1, offline.eval.matched);
+  // the first one, or the scans of that disturbed end, just outside the truth's span.
+  EXPECT_GE(online.matched + 1 + tail, offline.eval.matched);
   EXPECT_LE(online.matched, offline.eval.matched);
   // The host clock adds about a millisecond of arrival jitter, and the estimator is that sensitive: moving
   // the simulated scans by U(0, 1 ms) alone spreads its offline ATE over 20-28 cm on this scenario (22 cm
