@@ -278,6 +278,10 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
     double s2 = 0.0;
     for (double d : host_minus_sensor) s2 += (d - out.imu_host_minus_sensor_s) * (d - out.imu_host_minus_sensor_s);
     out.imu_arrival_jitter_s = std::sqrt(s2 / static_cast<double>(host_minus_sensor.size()));
+    std::vector<double> deviation;
+    deviation.reserve(host_minus_sensor.size());
+    for (double d : host_minus_sensor) deviation.push_back(std::abs(d - out.imu_host_minus_sensor_s));
+    out.imu_arrival_jitter_robust_s = 1.4826 * median_of(deviation);
   }
   try {
     send_command(cli, "sensorStop", 500);

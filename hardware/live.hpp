@@ -95,8 +95,10 @@ struct LiveResult {
   /// Radar-IMU alignment as measured on the host clock: distance from each scan to the IMU sample nearest
   /// to it (the paper's pairing) [s].
   double radar_to_nearest_imu_median_s = 0.0, radar_to_nearest_imu_max_s = 0.0;
-  /// Host arrival time minus the IMU's own clock (SampleTimeFine) [s]: median and spread (arrival jitter).
-  double imu_host_minus_sensor_s = 0.0, imu_arrival_jitter_s = 0.0;
+  /// Host arrival time minus the IMU's own clock (SampleTimeFine) [s]: median and spread (arrival jitter),
+  /// as RMS about the median (counts every scheduling stall) and as 1.4826 x the median absolute deviation
+  /// (the typical sample's jitter, which stalls of a busy host barely move but a reader batching samples does).
+  double imu_host_minus_sensor_s = 0.0, imu_arrival_jitter_s = 0.0, imu_arrival_jitter_robust_s = 0.0;
 };
 LiveResult run_live(const LiveConfig& config, const RadarConfig& cfg, const std::atomic<bool>& stop,
                     const std::function<void(const RadarScan&)>& on_scan = {},

@@ -190,12 +190,16 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   EXPECT_LT(online.ate_rot_deg.rmse, 0.5 + 2.0 * offline.eval.ate_rot_deg.rmse);
   // AND the radar-IMU pairing on the host clock is within half an IMU period (200 Hz) plus jitter
   EXPECT_LT(r.radar_to_nearest_imu_median_s, 3e-3);
-  // (Arrival jitter is the host's scheduling: 0.8 ms on an idle 2-core machine, 6 ms seen with both cores
-  // busy. The bound catches a reader that batches samples, not a busy machine.)
-  EXPECT_LT(r.imu_arrival_jitter_s, 20e-3);
-  std::printf("offline ATE %.2f cm / %.2f deg, live %.2f cm / %.2f deg; scan->IMU %.2f ms, IMU jitter %.3f ms\n",
+  // AND the typical IMU sample arrives within 20 ms of its place: a reader that batched samples (a frame's
+  // worth and more) would spread every sample's delay over the batch. The RMS is not bounded: it is the
+  // host's scheduling (0.8 ms on an idle 2-core machine, 6 ms with both cores busy, 36 ms once under a
+  // sanitizer build beside the CI suite), which a few stalls decide.
+  EXPECT_LT(r.imu_arrival_jitter_robust_s, 20e-3);
+  std::printf("offline ATE %.2f cm / %.2f deg, live %.2f cm / %.2f deg; scan->IMU %.2f ms, IMU jitter %.3f ms "
+              "RMS, %.3f ms typical\n",
               100 * offline.eval.ate_trans_m.rmse, offline.eval.ate_rot_deg.rmse, 100 * online.ate_trans_m.rmse,
-              online.ate_rot_deg.rmse, 1e3 * r.radar_to_nearest_imu_median_s, 1e3 * r.imu_arrival_jitter_s);
+              online.ate_rot_deg.rmse, 1e3 * r.radar_to_nearest_imu_median_s, 1e3 * r.imu_arrival_jitter_s,
+              1e3 * r.imu_arrival_jitter_robust_s);
 }
 
 }  // namespace

@@ -108,9 +108,9 @@ Runner register_live(CLI::App& app) {
     if (r.imu_samples > 0) {
       std::printf(
           "radar-IMU alignment (host clock): nearest IMU sample %.2f ms from a scan (median), %.2f ms at "
-          "most; IMU arrival = its clock + %.6f s, jitter %.3f ms\n",
+          "most; IMU arrival = its clock + %.6f s, jitter %.3f ms RMS, %.3f ms typical\n",
           1e3 * r.radar_to_nearest_imu_median_s, 1e3 * r.radar_to_nearest_imu_max_s, r.imu_host_minus_sensor_s,
-          1e3 * r.imu_arrival_jitter_s);
+          1e3 * r.imu_arrival_jitter_s, 1e3 * r.imu_arrival_jitter_robust_s);
     }
     std::printf("poses: %s/estimate.tum\n", opt->live.out_dir.c_str());
     return 0;
