@@ -41,6 +41,10 @@ mrio_test(test_live LIBS hardware sim)
 mrio_test(test_rosbag LIBS hardware)
 mrio_test(test_ros_odometry LIBS hardware sim)
 mrio_test(test_sweep LIBS sweep)
+# The Slurm scripts run one task for real: the test needs the mrio executable built.
+mrio_test(test_sweep_slurm LIBS sweep)
+target_compile_definitions(test_sweep_slurm PRIVATE MRIO_EXECUTABLE="$<TARGET_FILE:mrio>")
+add_dependencies(test_sweep_slurm mrio)
 mrio_test(test_plot LIBS plot sim opencv_core opencv_imgcodecs)
 mrio_test(test_calibrate LIBS calibrate)
 mrio_test(test_lstm_motion)
@@ -73,6 +77,11 @@ set_tests_properties(cli.eval cli.evo_reference PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.sweep COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.py $<TARGET_FILE:mrio>
                                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
 set_tests_properties(cli.sweep PROPERTIES LABELS "unit;cli")
+# The same on a real single-node Slurm started by the test (munged, slurmctld, slurmd on localhost, as root):
+# the job array merged equals the unsharded sweep, a cancelled task resumes alone. Skipped without Slurm.
+add_test(NAME cli.slurm COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.py $<TARGET_FILE:mrio>
+                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
+set_tests_properties(cli.slurm PROPERTIES LABELS "cli;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The recorder under kill -9: mrio live against the emulator, killed mid-run, repaired, read back.
 add_test(NAME cli.live_kill COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_live_kill_test.py $<TARGET_FILE:mrio>
                                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/live_kill_work)

@@ -1,6 +1,8 @@
 """Shared scaffolding of the CLI tests: run `mrio`, collect failed checks, exit non-zero at the end."""
+import socket
 import subprocess
 import sys
+import time
 
 
 class CliTest:
@@ -33,3 +35,23 @@ def from_argv(timeout=300):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     return mrio, src, work, CliTest(mrio, timeout=timeout)
+
+
+def free_port():
+    """A TCP port on localhost nothing listens on now (for a daemon the test starts)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for(what, cond, timeout=30.0, period=0.1):
+    """Polls cond() until it is true; a daemon not up yet (connection refused) counts as false."""
+    end = time.time() + timeout
+    while time.time() < end:
+        try:
+            if cond():
+                return True
+        except (ConnectionRefusedError, OSError):
+            pass
+        time.sleep(period)
+    raise RuntimeError(f"timed out waiting for {what}")

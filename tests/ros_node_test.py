@@ -15,7 +15,6 @@ usage: ros_node_test.py MRIO MRIO_ROS SOURCE_DIR WORK_DIR
 """
 import os
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 MRIO_ROS = sys.argv.pop(2)
-from cli_util import from_argv  # noqa: E402
+from cli_util import free_port, from_argv, wait_for  # noqa: E402
 
 import rosbag  # noqa: E402
 
@@ -34,30 +33,12 @@ REAL = os.path.join(SRC, "..", "shared", "data", "real")
 RADAR = "/ti_mmwave/radar_scan_pcl"
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 PORT = free_port()
 MASTER = f"http://127.0.0.1:{PORT}"
 ENV = dict(os.environ, ROS_MASTER_URI=MASTER, ROS_HOSTNAME="127.0.0.1", ROS_HOME=os.path.join(WORK, "ros_home"),
            ROS_LOG_DIR=os.path.join(WORK, "ros_log"), ROSCONSOLE_STDOUT_LINE_BUFFERED="1")
 ENV.pop("ROS_IP", None)
 master = xmlrpc.client.ServerProxy(MASTER)
-
-
-def wait_for(what, cond, timeout=30.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        try:
-            if cond():
-                return True
-        except (ConnectionRefusedError, OSError):
-            pass
-        time.sleep(0.1)
-    raise RuntimeError(f"timed out waiting for {what}")
 
 
 def subscribers(topic):

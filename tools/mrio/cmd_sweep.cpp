@@ -1,4 +1,5 @@
 // mrio sweep / mrio sweep-merge: association (and any pipeline) parameter sweeps over scenarios and seeds.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "estimator/error.hpp"
 #include "tools/mrio/commands.hpp"
 #include "tools/plot/figures.hpp"
+#include "tools/sweep/slurm.hpp"
 #include "tools/sweep/sweep.hpp"
 
 namespace mrio::cli {
@@ -34,11 +36,47 @@ void write_outputs(const std::string& dir, const sweep::Spec& spec, const std::v
 }
 }  // namespace
 
+namespace {
+/// `mrio sweep --slurm`: write the job array and merge scripts, submit them (or print them with --dry-run).
+int submit_to_slurm(const sweep::Spec& spec, const std::string& out, const sweep::slurm::Options& so, bool dry_run) {
+  const sweep::slurm::Plan plan = sweep::slurm::prepare(spec, out, so);
+  std::printf("%s: %zu of %zu cells done; %zu of %d shards to run\n", plan.dir.c_str(), plan.done, plan.cells,
+              plan.tasks.size(), plan.shards);
+  std::printf("wrote %s and %s\n", plan.sweep_script.c_str(), plan.merge_script.c_str());
+  if (dry_run) {
+    std::printf("would run:\n");
+    for (const auto& cmd : sweep::slurm::sbatch_commands(plan)) {
+      std::string line;
+      for (const auto& a : cmd) line += (line.empty() ? "" : " ") + a;
+      std::printf("  %s\n", line.c_str());
+    }
+    std::printf("\n%s", sweep::slurm::array_script(plan, so).c_str());
+    return 0;
+  }
+  const auto [array_job, merge_job] = sweep::slurm::submit(plan);
+  if (!array_job.empty())
+    std::printf("submitted job array %s (%zu tasks) and merge job %s after it\n", array_job.c_str(), plan.tasks.size(),
+                merge_job.c_str());
+  else
+    std::printf("every shard is complete: submitted merge job %s\n", merge_job.c_str());
+  std::printf("watch it: mrio sweep-status %s\n", plan.dir.c_str());
+  return 0;
+}
+
+std::string this_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("--slurm: cannot find this mrio's path (/proc/self/exe: " + ec.message() + ")");
+  return p.string();
+}
+}  // namespace
+
 Runner register_sweep(CLI::App& app) {
   struct Options {
     std::string spec, out, shard = "1/1";
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    bool quiet = false, no_figures = false;
+    bool quiet = false, no_figures = false, slurm = false, dry_run = false;
+    sweep::slurm::Options so;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("sweep", "Sweep pipeline parameters over scenarios and seeds (resumable)");
@@ -49,21 +87,75 @@ Runner register_sweep(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures");
+  CLI::App* s = cmd;
+  CLI::Option* slurm = s->add_flag("--slurm", opt->slurm,
+                            "Run as a Slurm job array (a task per shard) and a merge job after it; rerun to resume "
+                            "only the missing cells. Watch with `mrio sweep-status DIR`");
+  s->add_option("--array-size", opt->so.array_size, "Array tasks (shards); default one per cell up to 16")
+      ->check(CLI::PositiveNumber)
+      ->needs(slurm);
+  s->add_option("--partition", opt->so.partition, "Slurm partition")->needs(slurm);
+  s->add_option("--time", opt->so.time, "Time limit per task (Slurm's format, e.g. 1:00:00)")->needs(slurm);
+  s->add_option("--mem", opt->so.mem, "Memory per task (Slurm's format, e.g. 4G)")->needs(slurm);
+  s->add_option("--cpus-per-task", opt->so.cpus_per_task, "CPUs per task (its cells run on as many threads)")
+      ->check(CLI::PositiveNumber)
+      ->needs(slurm);
+  s->add_flag("--dry-run", opt->dry_run, "Write the scripts and print the sbatch commands without submitting")
+      ->needs(slurm);
   return [opt]() {
+    const sweep::Spec spec = sweep::read_spec(opt->spec);
+    if (opt->slurm) {
+      if (opt->shard != "1/1") throw Error("--shard and --slurm: the job array picks each task's shard");
+      opt->so.mrio = this_executable();
+      return submit_to_slurm(spec, opt->out, opt->so, opt->dry_run);
+    }
     int k = 0, n = 0;
     char tail = 0;
     if (std::sscanf(opt->shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
       throw Error("--shard '" + opt->shard + "': expected K/N with 1 <= K <= N");
-    const sweep::Spec spec = sweep::read_spec(opt->spec);
     sweep::RunOptions ro;
     ro.jobs = opt->jobs;
     ro.shard_index = k - 1;
     ro.shard_count = n;
     ro.progress = !opt->quiet;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cells_path = (fs::path(opt->out) / "cells.csv").string();
+    const std::size_t before = fs::exists(cells_path) ? sweep::read_cells(cells_path).rows.size() : 0;
     const auto rows = sweep::run(spec, opt->out, ro);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_outputs(opt->out, spec, sweep::settings(spec), rows, !opt->no_figures);
-    std::printf("wrote %s/cells.csv (%zu cells), summary.md, report.md\n", opt->out.c_str(), rows.size());
+    const std::size_t ran = rows.size() - std::min(rows.size(), before);
+    std::printf("wrote %s/cells.csv (%zu cells), summary.md, report.md; ran %zu cells in %.1f s (%.2f cells/s on %d "
+                "jobs)\n",
+                opt->out.c_str(), rows.size(), ran, wall, wall > 0 ? static_cast<double>(ran) / wall : 0.0, ro.jobs);
     return 0;
+  };
+}
+
+Runner register_sweep_status(CLI::App& app) {
+  struct Options {
+    std::string dir;
+    bool wait = false;
+    double interval_s = 10.0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd =
+      app.add_subcommand("sweep-status", "Progress of a sweep submitted with --slurm: cells done, shards, ETA, failures");
+  cmd->add_option("DIR", opt->dir, "The sweep's --out folder")->required()->check(CLI::ExistingDirectory);
+  cmd->add_flag("--wait", opt->wait, "Print the status until no job of the sweep is queued or running; exit 1 "
+                                     "if cells are then missing or unmerged");
+  cmd->add_option("--interval", opt->interval_s, "Seconds between two prints with --wait")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return [opt]() {
+    while (true) {
+      const sweep::slurm::Status st = sweep::slurm::status(opt->dir);
+      std::fputs(sweep::slurm::format_status(st).c_str(), stdout);
+      std::fflush(stdout);
+      if (!opt->wait) return 0;
+      if (!st.active()) return st.merged ? 0 : 1;
+      std::this_thread::sleep_for(std::chrono::duration<double>(opt->interval_s));
+    }
   };
 }
 

@@ -27,6 +27,7 @@ Runner register_import_rosbag(CLI::App& app);
 Runner register_export_rosbag(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 Runner register_sweep_merge(CLI::App& app);
+Runner register_sweep_status(CLI::App& app);
 Runner register_sweep_plot(CLI::App& app);
 Runner register_plot(CLI::App& app);
 Runner register_calibrate(CLI::App& app);

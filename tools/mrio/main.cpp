@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   runners["export-rosbag"] = mrio::cli::register_export_rosbag(app);
   runners["sweep"] = mrio::cli::register_sweep(app);
   runners["sweep-merge"] = mrio::cli::register_sweep_merge(app);
+  runners["sweep-status"] = mrio::cli::register_sweep_status(app);
   runners["sweep-plot"] = mrio::cli::register_sweep_plot(app);
   runners["plot"] = mrio::cli::register_plot(app);
   runners["calibrate"] = mrio::cli::register_calibrate(app);
