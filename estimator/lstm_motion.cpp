@@ -35,6 +35,22 @@ Eigen::VectorXd run_direction(const LstmDirection& d, const std::vector<Eigen::V
   return h;
 }
 
+/// The batch-normalised final states of both directions and the normalised velocity input through the linear
+/// head, de-normalised.
+Eigen::VectorXd head_output(const LstmMotionNet& m, const Eigen::VectorXd& h_forward, const Eigen::VectorXd& h_backward,
+                            const Eigen::VectorXd& extra) {
+  Eigen::VectorXd feat(2 * m.hidden + m.extra_dim);
+  feat.head(m.hidden) = h_forward;
+  feat.segment(m.hidden, m.hidden) = h_backward;
+  feat.head(2 * m.hidden) = (feat.head(2 * m.hidden) - m.bn_mean)
+                                .cwiseQuotient((m.bn_var.array() + m.bn_eps).sqrt().matrix())
+                                .cwiseProduct(m.bn_gamma) +
+                            m.bn_beta;
+  feat.tail(m.extra_dim) = (extra - m.extra_mean).cwiseQuotient(m.extra_std);
+  const Eigen::VectorXd y = m.head_w * feat + m.head_b;
+  return y.cwiseProduct(m.out_std) + m.out_mean;
+}
+
 /// Little-endian writer/reader of the blocks, with an FNV-1a checksum over every byte.
 struct Writer {
   std::string bytes;
@@ -108,16 +124,42 @@ Eigen::VectorXd LstmMotionNet::predict(const std::vector<Eigen::VectorXd>& xs, c
   std::vector<Eigen::VectorXd> nx;
   nx.reserve(xs.size());
   for (const auto& x : xs) nx.push_back((x - in_mean).cwiseQuotient(in_std));
-  Eigen::VectorXd feat(2 * hidden + extra_dim);
-  feat.head(hidden) = run_direction(forward, nx, hidden, false);
-  feat.segment(hidden, hidden) = run_direction(backward, nx, hidden, true);
-  feat.head(2 * hidden) = (feat.head(2 * hidden) - bn_mean)
-                              .cwiseQuotient((bn_var.array() + bn_eps).sqrt().matrix())
-                              .cwiseProduct(bn_gamma) +
-                          bn_beta;
-  feat.tail(extra_dim) = (extra - extra_mean).cwiseQuotient(extra_std);
-  const Eigen::VectorXd y = head_w * feat + head_b;
-  return y.cwiseProduct(out_std) + out_mean;
+  return head_output(*this, run_direction(forward, nx, hidden, false), run_direction(backward, nx, hidden, true),
+                     extra);
+}
+
+LstmInference::LstmInference(LstmMotionNet net) : net_(std::move(net)) {
+  auto compile = [](const LstmDirection& d) {
+    return Direction{d.w_ih.cast<float>(), d.w_hh.cast<float>(), d.b.cast<float>()};
+  };
+  forward_ = compile(net_.forward);
+  backward_ = compile(net_.backward);
+  in_mean_ = net_.in_mean.cast<float>();
+  in_std_inv_ = net_.in_std.cwiseInverse().cast<float>();
+}
+
+Eigen::VectorXf LstmInference::run(const Direction& d, const Eigen::MatrixXf& x, bool reverse) const {
+  const Eigen::Index H = net_.hidden, n = x.cols();
+  const Eigen::MatrixXf input_terms = (d.w_ih * x).colwise() + d.b;  // 4H x n: every step's at once
+  Eigen::VectorXf h = Eigen::VectorXf::Zero(H), z(4 * H);
+  Eigen::ArrayXf c = Eigen::ArrayXf::Zero(H), gates(4 * H), g(H);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    z.noalias() = d.w_hh * h;
+    z += input_terms.col(reverse ? n - 1 - k : k);
+    gates = z.array().logistic();  // i, f, (g's slot unused), o
+    g = z.segment(2 * H, H).array().tanh();
+    c = gates.segment(H, H) * c + gates.head(H) * g;
+    h = (gates.tail(H) * c.tanh()).matrix();
+  }
+  return h;
+}
+
+Eigen::VectorXd LstmInference::predict(const std::vector<Eigen::VectorXd>& xs, const Eigen::VectorXd& extra) const {
+  const LstmMotionNet& m = net_;
+  Eigen::MatrixXf x(m.input_dim, static_cast<Eigen::Index>(xs.size()));
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    x.col(static_cast<Eigen::Index>(k)) = (xs[k].cast<float>() - in_mean_).cwiseProduct(in_std_inv_);
+  return head_output(m, run(forward_, x, false).cast<double>(), run(backward_, x, true).cast<double>(), extra);
 }
 
 std::size_t LstmMotionNet::parameters() const {
@@ -252,14 +294,21 @@ std::vector<Eigen::VectorXd> imu_window(const std::vector<BodyImu>& imu, TimeNs 
   return out;
 }
 
-LstmMotionModel::LstmMotionModel(LstmMotionNet net) : net_(std::move(net)) {
-  net_.validate("motion model");
-  if (net_.input_dim != 6 || net_.extra_dim != 3)
+namespace {
+LstmMotionNet validated(LstmMotionNet net) {
+  net.validate("motion model");
+  return net;
+}
+}  // namespace
+
+LstmMotionModel::LstmMotionModel(LstmMotionNet net) : inference_(validated(std::move(net))) {
+  const LstmMotionNet& n = inference_.net();
+  if (n.input_dim != 6 || n.extra_dim != 3)
     throw Error("motion model: expects 6 IMU inputs and 3 velocity inputs, the file has " +
-                std::to_string(net_.input_dim) + " and " + std::to_string(net_.extra_dim));
+                std::to_string(n.input_dim) + " and " + std::to_string(n.extra_dim));
   // The velocity input enters the linear head only: y = W (v - mean) / std + ..., de-normalised by out_std.
-  sensitivity_ = net_.out_std.head<3>().asDiagonal() * net_.head_w.block(0, 2 * net_.hidden, 3, 3) *
-                 net_.extra_std.cwiseInverse().asDiagonal() / net_.interval_s;
+  sensitivity_ = n.out_std.head<3>().asDiagonal() * n.head_w.block(0, 2 * n.hidden, 3, 3) *
+                 n.extra_std.cwiseInverse().asDiagonal() / n.interval_s;
   for (int i = 0; i < 3; ++i)
     independent_[static_cast<std::size_t>(i)] = sensitivity_.row(i).norm() < kIndependentSensitivity;
 }
@@ -278,12 +327,12 @@ void LstmMotionModel::begin_step(const NavState& mean, const std::vector<BodyImu
   v_mean_body_ = mean.q_world_body.conjugate() * mean.v_world;
   // A velocity outside what the network was trained on (a diverging filter) is clamped to 4 sigma of the
   // training distribution: the network extrapolates badly, and feeding it back makes the divergence worse.
-  const Eigen::VectorXd lo = net_.extra_mean - 4.0 * net_.extra_std, hi = net_.extra_mean + 4.0 * net_.extra_std;
+  const Eigen::VectorXd lo = net().extra_mean - 4.0 * net().extra_std, hi = net().extra_mean + 4.0 * net().extra_std;
   const Eigen::VectorXd v_in = v_mean_body_.cwiseMax(lo).cwiseMin(hi);
-  const Eigen::VectorXd y = net_.predict(imu_window(imu, t1, net_.window), v_in);
+  const Eigen::VectorXd y = inference_.predict(imu_window(imu, t1, net().window), v_in);
   // The network predicts over its training interval; scale to this one (frames can be missing).
   dt_ = ns_to_seconds(t1 - t0);
-  dp_body_ = y.head<3>() * (dt_ / net_.interval_s);
+  dp_body_ = y.head<3>() * (dt_ / net().interval_s);
   ready_ = dp_body_.allFinite();
 }
 

@@ -44,6 +44,27 @@ struct LstmMotionNet {
   void validate(const std::string& name) const;
 };
 
+/// The network compiled for inference: weights in float (the precision the file stores and the network was
+/// trained in), a window's input terms as one matrix product, the gates as Eigen's vectorised logistic and
+/// tanh. Agrees with LstmMotionNet::predict (the double reference) to float precision, 3x faster (bench_pipeline).
+class LstmInference {
+ public:
+  explicit LstmInference(LstmMotionNet net);
+  /// As LstmMotionNet::predict.
+  Eigen::VectorXd predict(const std::vector<Eigen::VectorXd>& window, const Eigen::VectorXd& extra) const;
+  const LstmMotionNet& net() const { return net_; }
+
+ private:
+  struct Direction {
+    Eigen::MatrixXf w_ih, w_hh;
+    Eigen::VectorXf b;
+  };
+  Eigen::VectorXf run(const Direction& d, const Eigen::MatrixXf& x, bool reverse) const;
+  LstmMotionNet net_;
+  Direction forward_, backward_;
+  Eigen::VectorXf in_mean_, in_std_inv_;
+};
+
 /// Reads a model file; a wrong magic word, version, shape, non-finite value, truncation or checksum is an
 /// Error naming the file and what is wrong.
 LstmMotionNet read_lstm_model(const std::string& path);
@@ -64,13 +85,13 @@ class LstmMotionModel : public MotionModel {
   /// kIndependentSensitivity): trained on ground vehicles, the network predicts their lateral and vertical
   /// motion from the IMU alone, which no other measurement of the pipeline observes.
   std::optional<BodyVelocityObservation> velocity_observation() const override;
-  const LstmMotionNet& net() const { return net_; }
+  const LstmMotionNet& net() const { return inference_.net(); }
   /// d(predicted body translation / interval) / d(velocity input): exact, the head is linear in the input.
   const Eigen::Matrix3d& input_sensitivity() const { return sensitivity_; }
   static constexpr double kIndependentSensitivity = 0.1;
 
  private:
-  LstmMotionNet net_;
+  LstmInference inference_;  // the network, compiled
   bool ready_ = false;  // a prediction for the current step exists
   Eigen::Vector3d dp_body_ = Eigen::Vector3d::Zero(), v_mean_body_ = Eigen::Vector3d::Zero();
   double dt_ = 0.0;  // this step's interval [s]

@@ -47,9 +47,9 @@ void BM_PipelineLatency(benchmark::State& state) {
 BENCHMARK(BM_PipelineLatency)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // One prediction of the learned motion model (bi-LSTM over 20 IMU samples) at a given size, Eigen on one
-// core. The weights are random: the cost does not depend on their values.
-void BM_LstmPredict(benchmark::State& state) {
-  const int H = static_cast<int>(state.range(0));
+// core: the double reference (LstmMotionNet::predict) and the float inference the pipeline runs
+// (LstmInference). The weights are random: the cost does not depend on their values.
+LstmMotionNet random_net(int H) {
   LstmMotionNet n;
   n.hidden = H;
   for (auto* d : {&n.forward, &n.backward}) {
@@ -63,12 +63,27 @@ void BM_LstmPredict(benchmark::State& state) {
   n.in_mean = Eigen::VectorXd::Zero(6), n.in_std = Eigen::VectorXd::Ones(6);
   n.extra_mean = Eigen::VectorXd::Zero(3), n.extra_std = Eigen::VectorXd::Ones(3);
   n.out_mean = Eigen::VectorXd::Zero(6), n.out_std = Eigen::VectorXd::Ones(6);
+  return n;
+}
+
+void BM_LstmPredict(benchmark::State& state) {
+  const LstmMotionNet n = random_net(static_cast<int>(state.range(0)));
   std::vector<Eigen::VectorXd> w(20, Eigen::VectorXd::Random(6));
   const Eigen::VectorXd v = Eigen::Vector3d(0.5, 0, 0);
   for (auto _ : state) benchmark::DoNotOptimize(n.predict(w, v));
   state.counters["parameters"] = static_cast<double>(n.parameters());
 }
 BENCHMARK(BM_LstmPredict)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+void BM_LstmInference(benchmark::State& state) {
+  const LstmMotionNet n = random_net(static_cast<int>(state.range(0)));
+  const LstmInference inference(n);
+  std::vector<Eigen::VectorXd> w(20, Eigen::VectorXd::Random(6));
+  const Eigen::VectorXd v = Eigen::Vector3d(0.5, 0, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(inference.predict(w, v));
+  state.counters["parameters"] = static_cast<double>(n.parameters());
+}
+BENCHMARK(BM_LstmInference)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

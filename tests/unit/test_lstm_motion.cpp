@@ -155,7 +155,7 @@ TEST(LstmMotion, TransitionMovesEachSigmaPointByItsVelocity) {
   // The network's step at the mean, and for the other sigma point that step plus dv * dt
   const double dt = ns_to_seconds(t1 - t0);
   EXPECT_NEAR((b.p_world - a.p_world).x(), 0.2 * dt, 1e-12);
-  const Eigen::VectorXd y = model.net().predict(imu_window(imu, t1, 20), Eigen::Vector3d(0.5, 0, 0));
+  const Eigen::VectorXd y = LstmInference(model.net()).predict(imu_window(imu, t1, 20), Eigen::Vector3d(0.5, 0, 0));
   EXPECT_LT((a.p_world - y.head<3>() * (dt / model.net().interval_s)).norm(), 1e-12);
 }
 
@@ -193,7 +193,7 @@ TEST(LstmMotion, InputSensitivityIsTheNetworksOwnAndPicksTheAxesItPredictsFromTh
   EXPECT_FALSE(o->axes[0]);
   EXPECT_TRUE(o->axes[1]);
   EXPECT_FALSE(o->axes[2]);
-  const Eigen::VectorXd y = net.predict(imu_window(imu, t1, net.window), v0);
+  const Eigen::VectorXd y = LstmInference(net).predict(imu_window(imu, t1, net.window), v0);
   EXPECT_NEAR(o->v_body.y(), y[1] / net.interval_s, 1e-12);
 }
 
@@ -203,6 +203,30 @@ TEST(LstmMotion, ShippedModelPredictsLateralAndVerticalVelocityFromTheImuAlone) 
   EXPECT_GT(J(0, 0), 0.5);  // forward: carried from the filter's velocity
   EXPECT_LT(J.row(1).norm(), LstmMotionModel::kIndependentSensitivity);
   EXPECT_LT(J.row(2).norm(), LstmMotionModel::kIndependentSensitivity);
+}
+
+TEST(LstmMotion, FloatInferenceAgreesWithTheDoubleReferenceOnTheShippedModel) {
+  // GIVEN the shipped model and IMU windows from gentle to saturating (gates at their limits)
+  const LstmMotionNet net = read_lstm_model(default_motion_model_file());
+  const LstmInference inference(net);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (const double scale : {0.1, 1.0, 10.0, 1000.0}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<Eigen::VectorXd> window;
+      for (int k = 0; k < net.window; ++k) {
+        Eigen::VectorXd x(6);
+        for (int i = 0; i < 6; ++i) x[i] = net.in_mean[i] + scale * net.in_std[i] * unit(rng);
+        window.push_back(x);
+      }
+      const Eigen::Vector3d v(0.8 * unit(rng), 0.1 * unit(rng), 0.0);
+      // WHEN both evaluate it
+      const Eigen::VectorXd ref = net.predict(window, v), got = inference.predict(window, v);
+      // THEN they agree to float precision, in units of the output's own spread
+      ASSERT_TRUE(got.allFinite()) << "scale " << scale;
+      EXPECT_LT(((got - ref).cwiseQuotient(net.out_std)).cwiseAbs().maxCoeff(), 1e-4) << "scale " << scale;
+    }
+  }
 }
 
 TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedNotExtrapolated) {
