@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""`mrio sweep` as a user runs it: a sweep killed midway resumes with only the missing cells; two shards
-merged equal the unsharded sweep (every column but the runtime); a spec change is refused on resume.
+"""`mrio sweep` as a user runs it: a sweep killed midway resumes with only the missing cells, its datasets
+read from the cache; two shards (simulating afresh, --no-cache) merged equal the unsharded sweep (every
+column but the runtime); a spec change is refused on resume.
 
 usage: cli_sweep_test.py MRIO SOURCE_DIR WORK_DIR
 """
@@ -59,13 +60,17 @@ with open(os.path.join(cut, "cells.csv"), "w") as f:
 rc, so, se = run("sweep", spec, "--out", cut, "--jobs", "2")
 check(rc == 0, f"resume exit {rc}: {se}")
 check("9/9 cells (5 done before)" in se, f"resume did not run exactly the 9 missing cells: {se[-200:]}")
+check("datasets: 0 simulated, 2 from the cache" in so, f"the resume simulated again: {so}")
 _, resumed = rows(cut)
 check(resumed == ref, "resumed sweep differs from the uninterrupted one")
 
 # Two shards merged equal the unsharded sweep.
 for k in (1, 2):
-    rc, so, se = run("sweep", spec, "--out", os.path.join(WORK, f"shard{k}"), "--shard", f"{k}/2", "--quiet")
+    rc, so, se = run("sweep", spec, "--out", os.path.join(WORK, f"shard{k}"), "--shard", f"{k}/2", "--quiet",
+                     "--no-cache")
     check(rc == 0, f"shard {k} exit {rc}: {se}")
+    check("datasets: 1 simulated, 0 from the cache" in so, f"--no-cache shard {k} (one seed each): {so}")
+    check(not os.path.exists(os.path.join(WORK, f"shard{k}", "datasets")), "--no-cache wrote a cache")
     _, part = rows(os.path.join(WORK, f"shard{k}"))
     check(len(part) == 7, f"shard {k} ran {len(part)} cells, expected 7")
 merged = os.path.join(WORK, "merged")

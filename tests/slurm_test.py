@@ -216,6 +216,9 @@ try:
     check(rc == 0 and "1 of 4 shards to run" in so and "(1 tasks)" in so, f"resume submission: exit {rc}: {so} {se}")
     rc, so, se = cluster.mrio("sweep-status", cut, "--wait", "--interval", "1")
     check(rc == 0, f"sweep-status --wait after the resume: exit {rc}: {so[-600:]}")
+    with open(os.path.join(cut, "slurm", "task-2.log")) as f:
+        log = f.read()
+    check("datasets: 0 simulated" in log, f"the resumed task simulated again instead of reading the cache: {log}")
     after = runtimes(os.path.join(cut, "shard-3"))
     check(all(after[i] == before[i] for i in before), "the resume reran cells the cancelled task had finished")
     check(rows(cut) == ref, "the resumed array's merge differs from the unsharded sweep")

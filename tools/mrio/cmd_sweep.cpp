@@ -75,7 +75,8 @@ Runner register_sweep(CLI::App& app) {
   struct Options {
     std::string spec, out, shard = "1/1";
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    bool quiet = false, no_figures = false, slurm = false, dry_run = false;
+    bool quiet = false, no_figures = false, slurm = false, dry_run = false, no_cache = false;
+    std::string cache;
     sweep::slurm::Options so;
   };
   auto opt = std::make_shared<Options>();
@@ -87,6 +88,10 @@ Runner register_sweep(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures");
+  cmd->add_option("--cache", opt->cache,
+                  "Dataset cache folder: simulations kept by content (scenario files, seed, program) and reused "
+                  "across sweeps, shards and resumes [default: OUT/datasets]");
+  cmd->add_flag("--no-cache", opt->no_cache, "Simulate every (scenario, seed) again; store nothing")->excludes("--cache");
   CLI::App* s = cmd;
   CLI::Option* slurm = s->add_flag("--slurm", opt->slurm,
                             "Run as a Slurm job array (a task per shard) and a merge job after it; rerun to resume "
@@ -104,9 +109,14 @@ Runner register_sweep(CLI::App& app) {
       ->needs(slurm);
   return [opt]() {
     const sweep::Spec spec = sweep::read_spec(opt->spec);
+    const std::string cache =
+        opt->no_cache ? "" : fs::absolute(opt->cache.empty() ? (fs::path(opt->out) / "datasets") : fs::path(opt->cache))
+                                 .lexically_normal()
+                                 .string();
     if (opt->slurm) {
       if (opt->shard != "1/1") throw Error("--shard and --slurm: the job array picks each task's shard");
       opt->so.mrio = this_executable();
+      opt->so.cache_dir = cache;  // one cache for every task: each (scenario, seed) is simulated once
       return submit_to_slurm(spec, opt->out, opt->so, opt->dry_run);
     }
     int k = 0, n = 0;
@@ -118,16 +128,19 @@ Runner register_sweep(CLI::App& app) {
     ro.shard_index = k - 1;
     ro.shard_count = n;
     ro.progress = !opt->quiet;
+    ro.cache_dir = cache;
     const auto t0 = std::chrono::steady_clock::now();
     const std::string cells_path = (fs::path(opt->out) / "cells.csv").string();
     const std::size_t before = fs::exists(cells_path) ? sweep::read_cells(cells_path).rows.size() : 0;
-    const auto rows = sweep::run(spec, opt->out, ro);
+    sweep::DatasetCounts datasets;
+    const auto rows = sweep::run(spec, opt->out, ro, &datasets);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_outputs(opt->out, spec, sweep::settings(spec), rows, !opt->no_figures);
     const std::size_t ran = rows.size() - std::min(rows.size(), before);
     std::printf("wrote %s/cells.csv (%zu cells), summary.md, report.md; ran %zu cells in %.1f s (%.2f cells/s on %d "
-                "jobs)\n",
-                opt->out.c_str(), rows.size(), ran, wall, wall > 0 ? static_cast<double>(ran) / wall : 0.0, ro.jobs);
+                "jobs); datasets: %zu simulated, %zu from the cache%s%s\n",
+                opt->out.c_str(), rows.size(), ran, wall, wall > 0 ? static_cast<double>(ran) / wall : 0.0, ro.jobs,
+                datasets.simulated, datasets.from_cache, cache.empty() ? "" : " ", cache.c_str());
     return 0;
   };
 }

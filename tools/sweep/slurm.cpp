@@ -318,7 +318,8 @@ std::string array_script(const Plan& p, const Options& o) {
     << "dir=" << shell_quote(p.dir) << "/shard-$k\n"
     << "mkdir -p \"$dir\" && rm -f \"$dir/exit_status\"\n"
     << shell_quote(o.mrio) << " sweep " << shell_quote(p.spec) << " --out \"$dir\" --shard \"$k/" << n
-    << "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\" --quiet --no-figures\n"
+    << "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\" --quiet --no-figures "
+    << (o.cache_dir.empty() ? std::string("--no-cache") : "--cache " + shell_quote(o.cache_dir)) << "\n"
     << "rc=$?\necho \"$rc\" > \"$dir/exit_status\"\nexit \"$rc\"\n";
   return s.str();
 }

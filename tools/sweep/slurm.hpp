@@ -26,6 +26,7 @@ struct Options {
   std::string partition, time, mem;
   int cpus_per_task = 1;  ///< each task runs its cells on this many threads
   std::string mrio;       ///< absolute path of the mrio the tasks run (this one)
+  std::string cache_dir;  ///< the dataset cache every task shares (absolute); empty: none
 };
 
 /// One shard as the folder and the queue show it.

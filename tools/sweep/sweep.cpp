@@ -22,6 +22,7 @@
 #include "estimator/runner.hpp"
 #include "estimator/text_io.hpp"
 #include "tools/progress/progress.hpp"
+#include "tools/sweep/dataset_cache.hpp"
 #include "sim/rng.hpp"
 #include "sim/scenario.hpp"
 
@@ -254,10 +255,8 @@ std::string spec_fingerprint(const Spec& spec, const std::vector<Setting>& sets)
     for (const auto& [p, v] : st) text += p + "=" + v + ";";
     text += "\n";
   }
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ULL;
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(text)));
   return buf;
 }
 
@@ -390,7 +389,8 @@ CellsFile merge(const std::vector<std::string>& files) {
   return out;
 }
 
-std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const RunOptions& opt) {
+std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const RunOptions& opt,
+                            DatasetCounts* counts) {
   if (opt.shard_count < 1 || opt.shard_index < 0 || opt.shard_index >= opt.shard_count)
     throw Error("sweep: shard " + std::to_string(opt.shard_index + 1) + "/" + std::to_string(opt.shard_count) +
                 " is not one of 1/N..N/N");
@@ -420,8 +420,11 @@ std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const 
   std::vector<sim::Scenario> scenarios;
   for (const auto& s : spec.scenarios) scenarios.push_back(sim::load_scenario(s));
 
-  // Each (scenario, seed) is simulated once and shared by every setting.
+  // Each (scenario, seed) is simulated once (or read from the cache) and shared by every setting.
   std::mutex mu;
+  std::optional<DatasetCache> cache;
+  if (!opt.cache_dir.empty()) cache.emplace(opt.cache_dir);
+  DatasetCounts dataset_counts;
   std::map<std::pair<std::size_t, std::uint64_t>, std::shared_future<std::shared_ptr<const Dataset>>> datasets;
   auto dataset = [&](const Cell& c) {
     std::promise<std::shared_ptr<const Dataset>> p;
@@ -440,7 +443,22 @@ std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const 
     }
     if (mine) {
       try {
-        p.set_value(std::make_shared<const Dataset>(sim::simulate(scenarios[c.scenario], 1, c.seed).dataset));
+        std::optional<Dataset> ds;
+        std::string key;
+        if (cache) {
+          key = DatasetCache::key(spec.scenarios[c.scenario], c.seed);
+          ds = cache->load(key);
+        }
+        const bool hit = ds.has_value();
+        if (!hit) {
+          ds = sim::simulate(scenarios[c.scenario], 1, c.seed).dataset;
+          if (cache) cache->store(key, *ds);
+        }
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          ++(hit ? dataset_counts.from_cache : dataset_counts.simulated);
+        }
+        p.set_value(std::make_shared<const Dataset>(std::move(*ds)));
       } catch (...) {
         p.set_exception(std::current_exception());
       }
@@ -516,6 +534,7 @@ std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const 
   std::fclose(out);
   if (opt.progress) progress(true);
   if (failure) std::rethrow_exception(failure);
+  if (counts) *counts = dataset_counts;
   return file.rows;
 }
 

@@ -82,11 +82,20 @@ struct RunOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;  ///< run the cells with id % count == index
   bool progress = true;                  ///< a progress bar with ETA on stderr
+  /// Folder of the dataset cache (tools/sweep/dataset_cache.hpp) the cells' datasets are read from and
+  /// stored in; empty: simulate every (scenario, seed) again.
+  std::string cache_dir;
+};
+
+/// How a run's datasets were obtained.
+struct DatasetCounts {
+  std::size_t simulated = 0, from_cache = 0;
 };
 
 /// Runs the spec's cells that `out_dir/cells.csv` does not hold yet (resume), appending a row per finished
 /// cell (flushed, so a kill loses only the cells in flight). Returns every row of the file afterwards.
-std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const RunOptions& options);
+std::vector<CellResult> run(const Spec& spec, const std::string& out_dir, const RunOptions& options,
+                            DatasetCounts* datasets = nullptr);
 
 /// A cells.csv: its fingerprint, column header and rows.
 struct CellsFile {
