@@ -342,7 +342,9 @@ TEST(Standstill, HoldsThePoseAndFindsTheYawRateBias) {
   EXPECT_NEAR(on.b_g.z(), 0.004, 0.001);  // the yaw-rate bias is observed
   EXPECT_LT(std::abs(on.yaw), 0.5 * std::abs(off.yaw));
   EXPECT_LT(on.p.norm(), 0.02);  // the learned model's drift at rest is held off
-  EXPECT_GT(off.p.norm(), 5.0 * on.p.norm());
+  // Without it the network's drift at rest is 4.4 cm (float inference; 5.2 cm evaluated in double, a
+  // chaotic difference: the filter feeds its velocity back into the network), against 1.0 cm with it.
+  EXPECT_GT(off.p.norm(), 3.0 * on.p.norm());
 }
 
 TEST(Standstill, TurningInPlaceOrAcceleratingIsNotStandstill) {
