@@ -39,5 +39,6 @@ target_include_directories(estimator PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_D
 target_link_libraries(estimator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${PCL_LIBRARIES} $<BUILD_INTERFACE:mrio_warnings>)
 target_include_directories(estimator SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(estimator PRIVATE ${PCL_DEFINITIONS})
-# PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen; the warning is theirs, not ours.
-set_source_files_properties(scan_matcher.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+# PCL's registration templates, instantiated in scan_matcher.cpp (see there why), trip GCC 12's
+# -Warray-bounds and -Wmaybe-uninitialized inside Eigen; the warnings are theirs, not ours.
+set_source_files_properties(scan_matcher.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds;-Wno-maybe-uninitialized")

@@ -1,5 +1,10 @@
 #include "estimator/scan_matcher.hpp"
 
+// PCL's templates are instantiated in this file for a point type of ours rather than taken precompiled for
+// pcl::PointXYZ from libpcl_*: those were built with OpenMP, and FLANN opens an OpenMP parallel region for
+// every one-point radius search (NDT's inner loop), which costs a futex syscall each time (1.8 million in
+// a 17-cell sweep, 22% of its time). Compiled here without OpenMP, the same code runs inline.
+#define PCL_NO_PRECOMPILE
 #include <pcl/console/print.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
@@ -13,28 +18,46 @@
 
 #include "estimator/geometry.hpp"
 
+namespace mrio::detail {
+/// A map or scan point: pcl::PointXYZ's layout under our own name (see the note at the includes).
+struct EIGEN_ALIGN16 MapPoint {
+  PCL_ADD_POINT4D;
+  MapPoint() : MapPoint(0.0f, 0.0f, 0.0f) {}
+  MapPoint(float px, float py, float pz) {
+    x = px;
+    y = py;
+    z = pz;
+    data[3] = 1.0f;
+  }
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+}  // namespace mrio::detail
+
+POINT_CLOUD_REGISTER_POINT_STRUCT(mrio::detail::MapPoint, (float, x, x)(float, y, y)(float, z, z))
+
 namespace mrio {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using detail::MapPoint;
+using Cloud = pcl::PointCloud<MapPoint>;
 
 struct ScanMatcher::Impl {
   MatcherConfig config;
   std::deque<std::pair<Eigen::Isometry3d, std::vector<Eigen::Vector3d>>> keyframes;  // pose, world points
   Cloud::Ptr map{new Cloud};
-  pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ> ndt;
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-  pcl::KdTreeFLANN<pcl::PointXYZ> kdtree;
+  pcl::NormalDistributionsTransform<MapPoint, MapPoint> ndt;
+  pcl::IterativeClosestPoint<MapPoint, MapPoint> icp;
+  pcl::KdTreeFLANN<MapPoint> kdtree;
   double last_keyframe_s = -1e300;
 
   void rebuild() {
     Cloud::Ptr raw(new Cloud);
     for (const auto& kf : keyframes) {
       for (const auto& p : kf.second)
-        raw->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+        raw->push_back(MapPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
     }
     map.reset(new Cloud);
     if (raw->empty()) return;
-    pcl::VoxelGrid<pcl::PointXYZ> vg;
+    pcl::VoxelGrid<MapPoint> vg;
     vg.setInputCloud(raw);
     const float leaf = static_cast<float>(config.map_voxel_m);
     vg.setLeafSize(leaf, leaf, leaf);
@@ -101,7 +124,7 @@ ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_bo
   if (!has_map() || r.points < impl_->config.min_points) return r;
   Cloud::Ptr src(new Cloud);
   for (const auto& p : points_body)
-    src->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    src->push_back(MapPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   Cloud aligned;
   const Eigen::Matrix4f g = guess.matrix().cast<float>();
   Eigen::Matrix4f T;
@@ -145,7 +168,7 @@ ScanMatchResult ScanMatcher::match(const std::vector<Eigen::Vector3d>& points_bo
   for (std::size_t i = 0; i < points_body.size(); ++i) {
     const Eigen::Vector3d& p = points_body[i];
     const Eigen::Vector3d pw = Td * p;
-    const pcl::PointXYZ q(static_cast<float>(pw.x()), static_cast<float>(pw.y()), static_cast<float>(pw.z()));
+    const MapPoint q(static_cast<float>(pw.x()), static_cast<float>(pw.y()), static_cast<float>(pw.z()));
     // The distribution is that of the map within the radius (the scale NDT sees), nearest first.
     const int found = distribution
                           ? impl_->kdtree.radiusSearch(q, c.covariance_radius_m, idx, d2, static_cast<unsigned int>(k))
