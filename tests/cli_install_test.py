@@ -45,6 +45,14 @@ for rel in ["bin/mrio", "lib/libmrio_estimator.a", "lib/libmrio_sim.a", "lib/lib
             "share/mrio/models/motion_lstm.mrio", "share/mrio/scenarios/default_fast.yaml",
             "share/mrio/scenes/mocap_lab.yaml", "share/mrio/hardware/configs/awr1843_milli_rio_20fps.cfg"]:
     check(os.path.isfile(os.path.join(prefix, rel)), f"installed {rel}")
+# `mrio train-motion` runs the installed mrio-train-motion beside it (where libtorch was built), after the move
+# too; mrio itself does not load libtorch (a second at every start).
+if os.path.exists(os.path.join(BUILD, "bin", "mrio-train-motion")):
+    check(os.path.isfile(os.path.join(prefix, "bin/mrio-train-motion")), "installed bin/mrio-train-motion")
+    p = sh(T.mrio, "train-motion", "--help", must=False)
+    check(p.returncode == 0 and "--scenarios" in p.stdout, f"installed mrio train-motion --help: {p.stdout[:200]}")
+needed = subprocess.run(["readelf", "-d", os.path.join(prefix, "bin/mrio")], capture_output=True, text=True).stdout
+check("libtorch" not in needed, "the installed mrio links libtorch")
 # Private headers (yaml-cpp inside) and the source tree's data folders stay out of include/.
 check(not os.path.exists(os.path.join(prefix, "include/mrio/estimator/detail")), "no detail/ headers installed")
 check(not os.path.exists(os.path.join(prefix, "include/mrio/hardware/configs")), "no .cfg files under include/")

@@ -5,6 +5,7 @@ add_subdirectory(calibrate)
 add_subdirectory(motion_train)
 add_executable(mrio
   mrio/main.cpp
+  mrio/dispatch.cpp
   mrio/cmd_eval.cpp
   mrio/cmd_check.cpp
   mrio/cmd_simulate.cpp
@@ -27,10 +28,13 @@ add_custom_target(mrio_build_info
   BYPRODUCTS ${MRIO_BUILD_INFO} COMMENT "" VERBATIM)
 target_sources(mrio PRIVATE ${MRIO_BUILD_INFO})
 add_dependencies(mrio mrio_build_info)
+# `mrio train-motion` is this second executable (mrio execs it): libtorch takes about a second to load,
+# which every other command, and every CLI test, would pay.
 if(MRIO_HAVE_TORCH)
-  target_sources(mrio PRIVATE mrio/cmd_train_motion.cpp)
-  target_link_libraries(mrio PRIVATE motion_train)
-  target_compile_definitions(mrio PRIVATE MRIO_HAVE_TORCH)
+  add_executable(mrio-train-motion mrio/train_motion_main.cpp mrio/dispatch.cpp mrio/cmd_train_motion.cpp)
+  target_link_libraries(mrio-train-motion PRIVATE estimator sim motion_train CLI11::CLI11 mrio_warnings)
+  add_dependencies(mrio mrio-train-motion)
+  install(TARGETS mrio-train-motion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 # The Python module `mrio` (pybind11 from Debian; docs/python.md) into build/python. Not under the

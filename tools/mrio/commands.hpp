@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
 #include <string>
 
 namespace mrio::cli {
@@ -15,6 +16,11 @@ extern const char* const kBuildCommit;
 /// The command line as given (set by main), for the records that runs keep.
 const std::string& command_line();
 void set_command_line(int argc, char** argv);
+
+/// Records the command line, parses it and runs the chosen subcommand: exit 0 on success (and --help), 1 on
+/// a milli-rio Error (printed as "mrio NAME: error: ..."), 2 on a usage error or an unknown command (named
+/// with the ones it resembles), 3 on any other exception.
+int run_commands(CLI::App& app, const std::map<std::string, Runner>& runners, int argc, char** argv);
 
 Runner register_eval(CLI::App& app);
 Runner register_check(CLI::App& app);
@@ -33,8 +39,6 @@ Runner register_plot(CLI::App& app);
 Runner register_calibrate(CLI::App& app);
 Runner register_phase_calibrate(CLI::App& app);
 Runner register_config(CLI::App& app);
-#ifdef MRIO_HAVE_TORCH
-Runner register_train_motion(CLI::App& app);
-#endif
+Runner register_train_motion(CLI::App& app);  ///< in mrio-train-motion only (libtorch)
 
 }  // namespace mrio::cli
