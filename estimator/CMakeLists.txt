@@ -29,6 +29,7 @@ add_library(estimator STATIC
   pipeline.cpp
   runner.cpp
   doppler.cpp
+  cloud_stats.cpp
   point_cloud_io.cpp
   data_files.cpp
   evo_archive.cpp

@@ -44,6 +44,7 @@ mrio_test(test_sweep LIBS sweep)
 # The Slurm scripts run one task for real: the test needs the mrio executable built.
 mrio_test(test_sweep_slurm LIBS sweep)
 mrio_test(test_dataset_cache LIBS sweep sim)
+mrio_test(test_cloud_stats)
 target_compile_definitions(test_sweep_slurm PRIVATE MRIO_EXECUTABLE="$<TARGET_FILE:mrio>")
 add_dependencies(test_sweep_slurm mrio)
 mrio_test(test_plot LIBS plot sim opencv_core opencv_imgcodecs)

@@ -69,6 +69,22 @@ dev = max(max(abs(r[4] - a.x), abs(r[5] - a.y), abs(r[6] - a.z), abs(r[1] - w.x)
           for r, (a, w) in zip(imu, ref_imu))
 check(dev == 0.0, f"IMU values differ from the bag's by up to {dev}")
 
+# mrio stats on the real chip: the figures an independent reading of the bag gives (near-field share,
+# detection floor), and the ones issue 16 measured that tell it from the simulator (persistence standing
+# still 0.74, no point more than 2 Doppler bins off zero standing still, 49.4 points a moving frame).
+rc, so, se = run("stats", out)
+check(rc == 0, f"stats exit {rc}: {se}")
+stat = {l.split("|")[1].strip(): l.split("|")[2].strip() for l in so.splitlines() if l.startswith("| ") and "---" not in l}
+all_pts = [p for _, pts in ref_scans for p in pts]
+near = sum(1 for p in all_pts if (p[0] ** 2 + p[1] ** 2 + p[2] ** 2) ** 0.5 < 1.0) / len(all_pts)
+check(abs(float(stat["points under the near range [share]"]) - near) < 5e-5, f"near share {stat} vs {near:.4f}")
+snrs = sorted(p[4] for p in all_pts)
+check(float(stat["detection floor [dB SNR]"]) == snrs[int(0.005 * (len(snrs) - 1))], f"floor {stat}")
+check(abs(float(stat["persistence, still"]) - 0.74) <= 0.02, f"persistence still: {stat}")
+check(stat["points off zero Doppler, still [share]"] == "0.0000", f"off zero: {stat}")
+check(abs(float(stat["points per frame, moving"]) - 49.4) <= 1.0, f"points per moving frame: {stat}")
+check(stat["Doppler bin [m/s]"].startswith("0.1249 (from the data)"), f"Doppler bin: {stat}")
+
 # mrio run completes on the real data with finite poses for every scan.
 run_dir = os.path.join(WORK, "bag_run")
 rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp")

@@ -18,6 +18,7 @@ add_executable(mrio
   mrio/cmd_plot.cpp
   mrio/cmd_calibrate.cpp
   mrio/cmd_config.cpp
+  mrio/cmd_stats.cpp
   mrio/report.cpp
 )
 target_link_libraries(mrio PRIVATE estimator sim hardware sweep plot calibrate progress CLI11::CLI11 nlohmann_json::nlohmann_json mrio_warnings)

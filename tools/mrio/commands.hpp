@@ -39,6 +39,7 @@ Runner register_plot(CLI::App& app);
 Runner register_calibrate(CLI::App& app);
 Runner register_phase_calibrate(CLI::App& app);
 Runner register_config(CLI::App& app);
+Runner register_stats(CLI::App& app);
 Runner register_train_motion(CLI::App& app);  ///< in mrio-train-motion only (libtorch)
 
 }  // namespace mrio::cli

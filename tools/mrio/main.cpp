@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   runners["calibrate"] = mrio::cli::register_calibrate(app);
   runners["phase-calibrate"] = mrio::cli::register_phase_calibrate(app);
   runners["config"] = mrio::cli::register_config(app);
+  runners["stats"] = mrio::cli::register_stats(app);
   // Listed in the help; run by mrio-train-motion (above, before parsing, so that its own help is shown).
   app.add_subcommand("train-motion", "Train the learned motion model (bi-LSTM) on simulated runs (mrio-train-motion)")
       ->allow_extras();
