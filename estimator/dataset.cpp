@@ -156,7 +156,8 @@ std::vector<RadarScan> read_radar(const std::string& frames_path, const std::str
       DetectionTruth truth;
       const auto kind = parse_source_kind(trim(f[8]));
       if (!kind) {
-        r.fail("column 'source': '" + std::string(trim(f[8])) + "' is not one of direct, multipath, sidelobe, noise");
+        r.fail("column 'source': '" + std::string(trim(f[8])) +
+               "' is not one of direct, multipath, sidelobe, noise, near_field");
       }
       truth.source = *kind;
       const std::int64_t surface = r.parse_int(f[9], "surface");

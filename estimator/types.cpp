@@ -8,12 +8,14 @@ std::string_view to_string(SourceKind kind) {
     case SourceKind::kMultipath: return "multipath";
     case SourceKind::kSidelobe: return "sidelobe";
     case SourceKind::kNoise: return "noise";
+    case SourceKind::kNearField: return "near_field";
   }
   return "unknown";
 }
 
 std::optional<SourceKind> parse_source_kind(std::string_view name) {
-  for (SourceKind k : {SourceKind::kDirect, SourceKind::kMultipath, SourceKind::kSidelobe, SourceKind::kNoise}) {
+  for (SourceKind k : {SourceKind::kDirect, SourceKind::kMultipath, SourceKind::kSidelobe, SourceKind::kNoise,
+                       SourceKind::kNearField}) {
     if (name == to_string(k)) return k;
   }
   return std::nullopt;

@@ -28,9 +28,10 @@ enum class SourceKind : std::uint8_t {
   kMultipath,  ///< a specular bounce ghost (appears at half the total path length)
   kSidelobe,   ///< an angle-sidelobe ghost of a strong reflector
   kNoise,      ///< a CFAR false alarm
+  kNearField,  ///< TX-RX leakage or a mount/radome return: fixed to the radar, zero Doppler, under 0.5 m
 };
 
-/// Canonical lower-case name ("direct", "multipath", "sidelobe", "noise").
+/// Canonical lower-case name ("direct", "multipath", "sidelobe", "noise", "near_field").
 std::string_view to_string(SourceKind kind);
 /// Parses a canonical name; nullopt if it is none of them.
 std::optional<SourceKind> parse_source_kind(std::string_view name);

@@ -110,6 +110,19 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
     // differs from scaling signal and noise alike only by the coefficients' departure from unit magnitude.
     calibration_[n] = mismatch_[n] * cf(cfg_.range_phase_comp.coefficients[static_cast<std::size_t>(n)]);
   }
+  // The near-field returns belong to the device too (its leakage, its mount): drawn from its seed, half of
+  // them within 10 deg of boresight (leakage), the rest across the field of view (mount edges, radome).
+  Rng near(derive_seed(device_seed_of(config_, seed_), 202));
+  for (int i = 0; i < config_.near_field_returns; ++i) {
+    const double az = (i % 2 ? near.uniform(az_lo, az_hi) : near.uniform(-10.0, 10.0)) * kPi / 180;
+    const double el = near.uniform(el_lo, el_hi) * kPi / 180;
+    NearFieldReturn r;
+    r.u = Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)), static_cast<float>(std::cos(el) * std::sin(az)),
+                          static_cast<float>(std::sin(el)));
+    r.range_m = near.uniform(config_.near_field_min_m, config_.near_field_max_m);
+    r.snr = std::pow(10.0, (config_.near_field_snr_db + near.uniform(-6.0, 6.0)) / 10.0);
+    near_field_.push_back(r);
+  }
 }
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
@@ -165,7 +178,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
                                static_cast<float>(m.specular) * std::exp(-theta * theta * lobe) * lobe);
   };
 
-  auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind) {
+  // `radar_fixed`: the scatterer moves with the radar (near field): zero Doppler whatever the motion.
+  auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind,
+                 bool radar_fixed = false) {
     if (range <= 0.05 || range > max_range) return;
     const double snr = k_snr * gain_sigma / (range * range);
     if (snr < 1e-3) return;  // far below the noise: cannot matter
@@ -182,7 +197,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     double phase = 2.0 * kPi * (cycles - std::floor(cycles));
     if (ph.fluctuation) phase += 2.0 * kPi * rng.uniform();
     // Static scatterer seen from the moving radar: v_r = -v . u; quantised and wrapped at +-v_max.
-    const double v_rad = -static_cast<double>(v_r.dot(u_radar));
+    const double v_rad = radar_fixed ? 0.0 : -static_cast<double>(v_r.dot(u_radar));
     int db = static_cast<int>(std::lround(v_rad / v_res));
     db = ((db % n_dop) + n_dop + n_dop / 2) % n_dop;  // index 0..n-1 holds -n/2..n/2-1
     // Range: split between the two nearest bins (power preserving), as the windowed FFT spreads a tone.
@@ -294,6 +309,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(u.z()) * 180 / kPi;
     const double gain = std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
     add(dist, u, gain * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect);
+  }
+
+  if (ph.near_field) {
+    // snr = k_snr * gain / range^2 in add(): the gain that gives each its SNR at its range.
+    for (const auto& r : near_field_)
+      add(r.range_m, r.u, r.snr * r.range_m * r.range_m / k_snr, -1, SourceKind::kNearField, true);
   }
 
   // Receiver noise: unit power per antenna (complex Gaussian), so cell power reads directly as SNR.

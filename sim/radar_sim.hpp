@@ -29,6 +29,10 @@ struct RadarPhenomena {
   bool sidelobes = true;     ///< angle-sidelobe peaks of strong reflectors (else a Hann taper and no sidelobe peaks)
   bool false_alarms = true;  ///< CFAR false alarms / interference points
   bool fluctuation = true;   ///< random scatterer phase per frame (Swerling II): weak points come and go
+  /// TX-RX leakage and mount/radome returns: scatterers fixed in the radar frame under 0.5 m, so zero
+  /// Doppler whatever the motion, as the chip shows them; the .cfg's cfarFovCfg range limit removes them
+  /// as it does on the chip. Off by default (the shipped scenarios and results predate it).
+  bool near_field = false;
 };
 
 /// Simulator parameters beyond the .cfg.
@@ -49,6 +53,9 @@ struct RadarSimConfig {
   double noise_floor_db = 55.0;        ///< reported noise level [dB]
   double stamp_jitter_s = 0.0005;      ///< std of the host timestamp error of a frame [s]
   double time_offset_s = 0.0;          ///< constant radar stamp - true time (a radar-IMU clock offset) [s]
+  int near_field_returns = 6;                  ///< fixed near-field scatterers (the device's, from its seed)
+  double near_field_min_m = 0.06, near_field_max_m = 0.5;  ///< their ranges [m]
+  double near_field_snr_db = 25.0;             ///< their mean SNR, each within +-6 dB of it [dB]
   RadarPhenomena phenomena;
 };
 
@@ -103,6 +110,11 @@ class RadarSimulator {
   std::vector<Eigen::Vector3f> directions_;       // unit rays in the radar frame
   std::vector<float> ray_gain_;                   // two-way antenna gain x solid angle of each ray (linear)
   std::array<std::complex<float>, 12> mismatch_;  // the device's per-antenna phase mismatch
+  struct NearFieldReturn {
+    Eigen::Vector3f u;  // direction, radar frame
+    double range_m, snr;
+  };
+  std::vector<NearFieldReturn> near_field_;  // the device's, from its seed
   std::complex<float> calibration_[12];           // mismatch times the .cfg's compensation coefficient
   std::complex<float> twiddle_[64][8];            // azimuth DFT twiddles
   double max_backscatter_ = 0.0;                  // brightest backscatter of any scene material (bounds multipath)

@@ -186,7 +186,8 @@ Scenario load_scenario(const std::string& path) {
         n, p,
         {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
          "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
-         "array_phase_error_deg", "device_seed", "noise_floor_db", "stamp_jitter", "time_offset"});
+         "array_phase_error_deg", "device_seed", "noise_floor_db", "stamp_jitter", "time_offset", "near_field_returns",
+         "near_field_min", "near_field_max", "near_field_snr_db"});
     r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
     r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
     r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
@@ -207,6 +208,15 @@ Scenario load_scenario(const std::string& path) {
     r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
     r.stamp_jitter_s = y.get_double(n, "stamp_jitter", p, r.stamp_jitter_s);
     r.time_offset_s = y.get_double(n, "time_offset", p, r.time_offset_s);
+    r.near_field_returns = static_cast<int>(y.get_int(n, "near_field_returns", p, r.near_field_returns));
+    r.near_field_min_m = y.get_double(n, "near_field_min", p, r.near_field_min_m);
+    r.near_field_max_m = y.get_double(n, "near_field_max", p, r.near_field_max_m);
+    r.near_field_snr_db = y.get_double(n, "near_field_snr_db", p, r.near_field_snr_db);
+    if (r.near_field_returns < 0 || r.near_field_returns > 100)
+      y.error(YamlReader::at(n, "near_field_returns"), p + ".near_field_returns", "must be in 0..100");
+    if (!(r.near_field_min_m > 0.05 && r.near_field_min_m <= r.near_field_max_m))
+      y.error(YamlReader::at(n, YamlReader::at(n, "near_field_min") ? "near_field_min" : "near_field_max"),
+              p + ".near_field_min", "must be over 0.05 m and at most near_field_max");
     for (const char* k :
          {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg"}) {
       if (YamlReader::at(n, k) && y.get_double(n, k, p, 1.0) <= 0.0) y.error(YamlReader::at(n, k), p + "." + k, "must be > 0");
@@ -215,11 +225,12 @@ Scenario load_scenario(const std::string& path) {
       y.error(YamlReader::at(n, "max_points"), "radar.max_points", "must be in 1..500 (the DSP's bound)");
   }
   if (YAML::Node n = y.child(root, "phenomena", "", false)) {
-    y.check_keys(n, "phenomena", {"multipath", "sidelobes", "false_alarms", "fluctuation"});
+    y.check_keys(n, "phenomena", {"multipath", "sidelobes", "false_alarms", "fluctuation", "near_field"});
     r.phenomena.multipath = y.get_bool(n, "multipath", "phenomena", true);
     r.phenomena.sidelobes = y.get_bool(n, "sidelobes", "phenomena", true);
     r.phenomena.false_alarms = y.get_bool(n, "false_alarms", "phenomena", true);
     r.phenomena.fluctuation = y.get_bool(n, "fluctuation", "phenomena", true);
+    r.phenomena.near_field = y.get_bool(n, "near_field", "phenomena", false);
   }
   if (YAML::Node n = y.child(root, "thresholds", "", false)) {
     const std::string p = "thresholds";
@@ -342,12 +353,17 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "noise_floor_db" << YAML::Value << num(r.noise_floor_db);
   e << YAML::Key << "stamp_jitter" << YAML::Value << num(r.stamp_jitter_s);
   e << YAML::Key << "time_offset" << YAML::Value << num(r.time_offset_s);
+  e << YAML::Key << "near_field_returns" << YAML::Value << r.near_field_returns;
+  e << YAML::Key << "near_field_min" << YAML::Value << num(r.near_field_min_m);
+  e << YAML::Key << "near_field_max" << YAML::Value << num(r.near_field_max_m);
+  e << YAML::Key << "near_field_snr_db" << YAML::Value << num(r.near_field_snr_db);
   e << YAML::EndMap;
   e << YAML::Key << "phenomena" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "multipath" << YAML::Value << (r.phenomena.multipath ? "true" : "false");
   e << YAML::Key << "sidelobes" << YAML::Value << (r.phenomena.sidelobes ? "true" : "false");
   e << YAML::Key << "false_alarms" << YAML::Value << (r.phenomena.false_alarms ? "true" : "false");
   e << YAML::Key << "fluctuation" << YAML::Value << (r.phenomena.fluctuation ? "true" : "false");
+  e << YAML::Key << "near_field" << YAML::Value << (r.phenomena.near_field ? "true" : "false");
   e << YAML::EndMap;
   if (s.thresholds.present) {
     e << YAML::Key << "thresholds" << YAML::Value << YAML::BeginMap;

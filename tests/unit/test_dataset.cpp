@@ -222,7 +222,7 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"radar_extra", "radar.csv", 1, "t_ns,frame,x,y,z,doppler,snr_db,noise_db,source,surface,more",
                    ":1: header has unexpected extra column 'more'"},
         Corruption{"radar_source", "radar.csv", 2, "1000000017,100,1,2,3,0,10,60,ghost,3",
-                   ":2: column 'source': 'ghost' is not one of direct, multipath, sidelobe, noise"},
+                   ":2: column 'source': 'ghost' is not one of direct, multipath, sidelobe, noise, near_field"},
         Corruption{"radar_inf", "radar.csv", 2, "1000000017,100,1,inf,3,0,10,60,direct,3",
                    ":2: column 'y': non-finite value 'inf'"},
         Corruption{"radar_frame_order", "radar.csv", 2, "1000000017,101,1,2,3,0,10,60,direct,3",

@@ -183,6 +183,42 @@ TEST(RadarPhenomena, NoGhostsOrNoiseWhenSwitchedOff) {
   EXPECT_GT(points, 1000u);
 }
 
+TEST(RadarPhenomena, NearFieldReturnsSitUnderHalfAMetreAtZeroDopplerWhateverTheMotion) {
+  // GIVEN the lab circle (always moving) with the near field on, and the same run with it off
+  const SimRun on = simulate_head("t1_lab_circle", 6.0, [](Scenario& s) { s.radar.phenomena.near_field = true; });
+  const SimRun off = simulate_head("t1_lab_circle", 6.0);
+  const RadarConfig cfg = read_radar_cfg(on.scenario.radar_config_file);
+  std::size_t near = 0, moving_frames = 0;
+  for (std::size_t k = 0; k < on.result.dataset.radar.size(); ++k) {
+    const auto& scan = on.result.dataset.radar[k];
+    bool moving = false;
+    for (const auto& d : scan.detections) {
+      moving = moving || std::abs(d.doppler_mps) > 0.2;
+      if (d.truth->source != SourceKind::kNearField) continue;
+      ++near;
+      // THEN every near-field point is fixed to the radar: zero Doppler while the platform moves, under
+      // half a metre (plus a range bin), and not inside the .cfg's cfarFovCfg range limit (0.25 m)
+      EXPECT_EQ(d.doppler_mps, 0.0);
+      EXPECT_LT(d.p_radar.norm(), 0.5 + on.radar.range_resolution_m);
+      EXPECT_GE(d.p_radar.norm(), cfg.cfar_range_min_m - 1e-9);
+      EXPECT_EQ(d.truth->surface_id, -1);
+    }
+    moving_frames += moving;
+  }
+  EXPECT_GT(moving_frames, on.result.dataset.radar.size() / 2);
+  EXPECT_GT(near, on.result.dataset.radar.size() / 2) << "the near field shows in most frames";
+  for (const auto& scan : off.result.dataset.radar)
+    for (const auto& d : scan.detections) EXPECT_NE(d.truth->source, SourceKind::kNearField);
+  // AND the label survives the dataset files
+  const std::string dir = std::string(MRIO_BINARY_DIR) + "/near_field_dataset";
+  fs::remove_all(dir);
+  write_dataset(dir, on.result.dataset);
+  std::size_t back = 0;
+  for (const auto& scan : read_dataset(dir).radar)
+    for (const auto& d : scan.detections) back += d.truth->source == SourceKind::kNearField;
+  EXPECT_EQ(back, near);
+}
+
 TEST(RadarPhenomena, WeakPointsComeAndGoOnlyWithFluctuation) {
   // A radar at rest sees the same cloud every frame without fluctuation, and a changing one with it.
   auto still = [](Scenario& s) {

@@ -54,13 +54,14 @@ Runner register_simulate(CLI::App& app) {
         << sim::resolved_yaml(resolved);
       if (!f) throw Error(opt->out + "/scenario.yaml: write failed");
     }
-    std::size_t points = 0, ghosts = 0, noise = 0;
+    std::size_t points = 0, ghosts = 0, noise = 0, near = 0;
     for (const auto& s : r.dataset.radar) {
       points += s.detections.size();
       for (const auto& d : s.detections) {
         if (d.truth && (d.truth->source == SourceKind::kMultipath || d.truth->source == SourceKind::kSidelobe))
           ++ghosts;
         if (d.truth && d.truth->source == SourceKind::kNoise) ++noise;
+        if (d.truth && d.truth->source == SourceKind::kNearField) ++near;
       }
     }
     if (opt->png) {
@@ -75,9 +76,11 @@ Runner register_simulate(CLI::App& app) {
                 r.dataset.radar.size(), r.dataset.imu.size(),
                 ns_to_seconds(r.dataset.radar.back().t - r.dataset.radar.front().t),
                 r.dataset.groundtruth->path_length());
-    std::printf("  points per frame %.1f, ghosts %.1f%%, noise %.1f%%\n", static_cast<double>(points) / n_frames,
-                points ? 100.0 * static_cast<double>(ghosts) / static_cast<double>(points) : 0.0,
-                points ? 100.0 * static_cast<double>(noise) / static_cast<double>(points) : 0.0);
+    auto pct = [&](std::size_t k) { return points ? 100.0 * static_cast<double>(k) / static_cast<double>(points) : 0.0; };
+    std::printf("  points per frame %.1f, ghosts %.1f%%, noise %.1f%%", static_cast<double>(points) / n_frames,
+                pct(ghosts), pct(noise));
+    if (scenario.radar.phenomena.near_field) std::printf(", near field %.1f%%", pct(near));
+    std::printf("\n");
     std::printf("  radar: %d rays per frame, %.0f frames/s on %d threads\n", r.rays_per_frame, n_frames / r.seconds,
                 threads);
     std::printf("  wrote %s\n", opt->out.c_str());
