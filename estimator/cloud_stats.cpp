@@ -79,8 +79,9 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
     const auto n = static_cast<int>(scan.detections.size());
     const auto zero = std::count_if(scan.detections.begin(), scan.detections.end(),
                                     [&](const RadarDetection& d) { return std::abs(d.doppler_mps) <= c.still_doppler_mps; });
-    const EgoVelocityResult fit = estimate_ego_velocity(scan, c.doppler, c.seed + k);
     const bool zero_doppler = n >= c.still_min_points && static_cast<double>(zero) >= c.still_fraction * n;
+    // The fit only for frames the Doppler alone does not call still.
+    const EgoVelocityResult fit = zero_doppler ? EgoVelocityResult{} : estimate_ego_velocity(scan, c.doppler, c.seed + k);
     if (zero_doppler || (fit.valid && fit.v_radar.norm() <= c.still_speed_mps)) {
       kind[k] = FrameKind::kStill;
       ++s.frames_still;

@@ -113,7 +113,7 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
   // The near-field returns belong to the device too (its leakage, its mount): drawn from its seed, half of
   // them within 10 deg of boresight (leakage), the rest across the field of view (mount edges, radome).
   Rng near(derive_seed(device_seed_of(config_, seed_), 202));
-  for (int i = 0; i < config_.near_field_returns; ++i) {
+  for (int i = 0; config_.phenomena.near_field && i < config_.near_field_returns; ++i) {
     const double az = (i % 2 ? near.uniform(az_lo, az_hi) : near.uniform(-10.0, 10.0)) * kPi / 180;
     const double el = near.uniform(el_lo, el_hi) * kPi / 180;
     NearFieldReturn r;

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <vector>
 
@@ -30,14 +29,8 @@ std::string hex64(std::uint64_t h) {
   return buf;
 }
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path + ": cannot read (for the dataset cache's key)");
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
 std::string file_line(const std::string& what, const std::string& path) {
-  return what + " " + path + " " + hex64(fnv1a64(file_bytes(path))) + "\n";
+  return what + " " + path + " " + hex64(fnv1a64(read_text_file(path))) + "\n";
 }
 
 /// Every `file:` scalar of a scene YAML (its meshes), resolved as load_scene resolves them.
@@ -112,7 +105,7 @@ std::string program_id() {
   static const std::string id = [] {
     const std::string b = build_id();
     if (!b.empty()) return "build-id " + b;
-    return "exe " + hex64(fnv1a64(file_bytes("/proc/self/exe")));
+    return "exe " + hex64(fnv1a64(read_text_file("/proc/self/exe")));
   }();
   return id;
 }
@@ -160,10 +153,7 @@ void DatasetCache::store(const std::string& key, const Dataset& dataset) const {
   try {
     fs::create_directories(dir_);
     write_dataset(tmp, dataset);
-    {
-      std::ofstream f((fs::path(tmp) / "key.txt").string(), std::ios::binary | std::ios::trunc);
-      if (!(f << key) || !f.flush()) throw Error(tmp + "/key.txt: cannot write");
-    }
+    write_text_file((fs::path(tmp) / "key.txt").string(), key);
     fs::rename(tmp, e, ec);  // fails if another writer got there first: theirs is the same dataset
     if (ec) fs::remove_all(tmp);
   } catch (const std::exception& err) {

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -105,11 +104,8 @@ void write_state(const std::string& dir, const State& s) {
   o << "spec " << s.spec << "\nshards " << s.shards << "\narray_job " << s.array_job << "\nmerge_job " << s.merge_job
     << "\nsubmitted " << buf << "\ndone_at_submission " << s.done_at_submission << "\n";
   const std::string path = state_path(dir), tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!(f << o.str())) throw Error(tmp + ": cannot write");
-  }
-  fs::rename(tmp, path);
+  write_text_file(tmp, o.str());
+  fs::rename(tmp, path);  // a reader never sees half a state
 }
 
 /// Cell ids shard k (1-based) of n owns, and those its folder holds already (a foreign spec is an Error).
@@ -298,9 +294,8 @@ Plan prepare(const Spec& spec, const std::string& out_dir, const Options& o) {
   fs::create_directories(fs::path(p.dir) / "slurm");
   p.sweep_script = (fs::path(p.dir) / "slurm" / "sweep.sbatch").string();
   p.merge_script = (fs::path(p.dir) / "slurm" / "merge.sbatch").string();
-  std::ofstream(p.sweep_script, std::ios::trunc) << array_script(p, o);
-  std::ofstream(p.merge_script, std::ios::trunc) << merge_script(p, o);
-  if (!fs::exists(p.sweep_script) || !fs::exists(p.merge_script)) throw Error(p.dir + "/slurm: cannot write the scripts");
+  write_text_file(p.sweep_script, array_script(p, o));
+  write_text_file(p.merge_script, merge_script(p, o));
   return p;
 }
 
