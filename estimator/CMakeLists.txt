@@ -26,6 +26,7 @@ add_library(estimator STATIC
   motion_model.cpp
   lstm_motion.cpp
   scan_matcher.cpp
+  motion_check.cpp
   pipeline.cpp
   runner.cpp
   doppler.cpp

@@ -163,6 +163,16 @@ std::vector<ConfigKey> build_schema() {
   add(number("doppler", "gate_chi2", "", MRIO_MEMBER(doppler.gate_chi2), kPositive,
              "chi^2 gate (2 dof; 2.45 more with the vertical)"));
   // standstill
+  add(flag("motion_check", "enabled", MRIO_MEMBER(motion_check.enabled),
+           "check the learned model's velocity against the Doppler's; strapdown and the Doppler when it does not fit"));
+  add(number("motion_check", "window_scans", "", MRIO_MEMBER(motion_check.window_scans), at_least(1),
+             "the last scans (moving, both velocities known) the decision looks at"));
+  add(number("motion_check", "scan_quantile", "", MRIO_MEMBER(motion_check.scan_quantile), Range{0.5, 0.9999},
+             "a scan disagrees when its NIS exceeds this chi^2 quantile"));
+  add(number("motion_check", "mismatch_fraction", "", MRIO_MEMBER(motion_check.mismatch_fraction),
+             Range{0.0, 1.0, true}, "share of the window that must disagree to give up on the model"));
+  add(number("motion_check", "tolerance_mps", "m/s", MRIO_MEMBER(motion_check.tolerance_mps), kPositive,
+             "the model's velocity error allowed for"));
   add(flag("standstill", "enabled", MRIO_MEMBER(standstill.enabled), "the standstill detector and its updates"));
   add(number("standstill", "max_doppler_mps", "m/s", MRIO_MEMBER(standstill.max_doppler_mps), kNonNegative,
              "|Doppler| of a point at standstill"));

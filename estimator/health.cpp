@@ -129,13 +129,28 @@ void HealthMonitor::check(const Ukf& ukf, TimeNs t) {
   }
 }
 
+void HealthMonitor::fall_back(TimeNs t, const std::string& why) {
+  if (fallback_) return;
+  fallback_ = true;
+  fallback_at_ = t;
+  fallback_why_ = why;
+}
+
 HealthReport HealthMonitor::report() const {
   HealthReport r;
   r.updaters = updaters_;
   r.diverged = diverged_;
   r.diverged_at = diverged_at_;
   r.divergence = divergence_;
-  char buf[256];
+  r.motion_fallback = fallback_;
+  r.motion_fallback_at = fallback_at_;
+  r.motion_fallback_reason = fallback_why_;
+  char buf[512];
+  if (fallback_) {
+    std::snprintf(buf, sizeof buf, "motion model: strapdown with the Doppler velocity from t = %.3f s on: %s",
+                  ns_to_seconds(fallback_at_), fallback_why_.c_str());
+    r.warnings.emplace_back(buf);
+  }
   for (const auto& u : updaters_) {
     if (!u.nis_inconsistent()) continue;
     r.nis_flag = true;

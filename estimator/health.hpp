@@ -52,6 +52,9 @@ struct HealthReport {
   bool diverged = false;       ///< see HealthConfig
   TimeNs diverged_at = 0;      ///< first scan at which it did [ns]
   std::string divergence;      ///< what diverged, in words
+  bool motion_fallback = false;   ///< the learned motion model was found not to fit and was replaced
+  TimeNs motion_fallback_at = 0;  ///< the scan at which it was [ns]
+  std::string motion_fallback_reason;
   std::vector<std::string> warnings;  ///< one line per flag, for people
 };
 
@@ -62,6 +65,8 @@ class HealthMonitor {
   void add(const UpdaterResult& r);
   /// After a scan's updates: the covariance and state checks.
   void check(const Ukf& ukf, TimeNs t);
+  /// The pipeline stopped trusting its motion model at t, for `why` (reported, not a failure).
+  void fall_back(TimeNs t, const std::string& why);
   HealthReport report() const;
 
  private:
@@ -72,6 +77,9 @@ class HealthMonitor {
   bool diverged_ = false;
   TimeNs diverged_at_ = 0;
   std::string divergence_;
+  bool fallback_ = false;
+  TimeNs fallback_at_ = 0;
+  std::string fallback_why_;
   std::string pending_blow_up_;  // set by add(), reported with the scan's time by check()
 };
 

@@ -73,6 +73,11 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
   if (config_.gravity.enabled) own(std::make_unique<GravityUpdater>(config_.gravity));
   if (config_.standstill.enabled) updaters_.push_back(standstill_.get());
   if (config_.doppler.enabled) own(std::make_unique<DopplerVelocityUpdater>(config_.doppler));
+  // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
+  if (config_.motion_check.enabled) {
+    motion_check_.emplace(config_.motion_check);
+    if (!config_.doppler.enabled) doppler_standby_ = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
+  }
   if (config_.registration.enabled) {
     RegistrationConfig rc = config_.registration;
     rc.gate_chi2 = config_.ukf.gate_chi2;
@@ -207,7 +212,25 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   // At standstill the position holds instead of following the motion model: the learned one was trained on
   // motion and drifts 4.5 cm/s at rest.
   c.standstill = initialised_ && standstill_->detect(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2);
+  if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
   return c;
+}
+
+void OdometryPipeline::fall_back(TimeNs t, const std::string& why) {
+  health_.fall_back(t, why);
+  retired_model_ = propagator_.replace_model(std::make_unique<ImuIntegrationModel>(config_.gravity_mps2));
+  motion_check_.reset();
+  // The learned-velocity updater reads the retired model: it leaves the sequence (retired_model_ keeps what it
+  // refers to alive). The Doppler becomes the velocity measurement, before the registration as in its variant.
+  updaters_.erase(std::remove_if(updaters_.begin(), updaters_.end(),
+                                 [](const Updater* u) { return u->name() == "learned_velocity"; }),
+                  updaters_.end());
+  if (doppler_standby_) {
+    config_.doppler.enabled = true;
+    const auto at = std::find(updaters_.begin(), updaters_.end(), static_cast<Updater*>(registration_.get()));
+    updaters_.insert(at, doppler_standby_.get());
+    owned_.push_back(std::move(doppler_standby_));
+  }
 }
 
 void OdometryPipeline::record(PoseEstimate& est, const UpdaterResult& r) {
@@ -233,7 +256,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   const auto t_start = std::chrono::steady_clock::now();
   ++stats_.scans;
   if (scan.detections.empty()) ++stats_.empty_scans;
-  const ScanContext ctx = context(scan);
+  ScanContext ctx = context(scan);
   PoseEstimate est;
   est.stamp = scan.t;
   est.t = ctx.t1;
@@ -243,6 +266,15 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     initialise(ctx.t1);
   } else {
     propagator_.propagate(ukf_, ctx.t0, ctx.t1, ctx.standstill);
+    const std::optional<BodyVelocityObservation> predicted =
+        motion_check_ ? propagator_.model().velocity_observation() : std::nullopt;
+    if (predicted) {
+      if (!ctx.ego) ctx.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
+      const MotionCheckResult m = motion_check_->check(predicted, *ctx.ego, ctx.T_body_radar,
+                                                       ctx.imu_now.gyro - ukf_.state().b_g, ctx.standstill);
+      record(est, m.result);
+      if (m.mismatch) fall_back(ctx.t1, m.reason);
+    }
     for (Updater* u : updaters_) record(est, u->update(ukf_, ctx));
     health_.check(ukf_, ctx.t1);
   }

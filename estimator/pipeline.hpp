@@ -14,6 +14,7 @@
 
 #include "estimator/association.hpp"
 #include "estimator/health.hpp"
+#include "estimator/motion_check.hpp"
 #include "estimator/motion_model.hpp"
 #include "estimator/propagator.hpp"
 #include "estimator/scan_matcher.hpp"
@@ -43,6 +44,7 @@ struct PipelineConfig {
   GravityUpdateConfig gravity;
   StandstillConfig standstill;
   DopplerUpdateConfig doppler;
+  MotionCheckConfig motion_check;  ///< the learned model against the Doppler, and the fallback when it does not fit
   RegistrationConfig registration;
   AssociationConfig association;
   MatcherConfig matcher;
@@ -110,6 +112,8 @@ class OdometryPipeline {
   PoseEstimate process(RadarScan scan);
   void record(PoseEstimate& est, const UpdaterResult& r);
   void initialise(TimeNs t);
+  /// The learned model does not fit this platform: strapdown from now on, the Doppler as the velocity measurement.
+  void fall_back(TimeNs t, const std::string& why);
 
   PipelineConfig config_;
   Ukf ukf_;
@@ -118,6 +122,9 @@ class OdometryPipeline {
   std::unique_ptr<RegistrationUpdater> registration_;  // null in the IMU-only ablation
   std::vector<Updater*> updaters_;                     // the enabled ones, in order
   std::vector<std::unique_ptr<Updater>> owned_;
+  std::optional<MotionCheck> motion_check_;     // set while a learned model is checked
+  std::unique_ptr<Updater> doppler_standby_;      // the Doppler update fall_back puts in the sequence
+  std::unique_ptr<MotionModel> retired_model_;  // the model replaced by fall_back (an updater still refers to it)
   HealthMonitor health_;
   std::deque<RadarScan> pending_;  // scans waiting for IMU coverage, sorted
   TimeNs last_time_ = 0;           // the filter's time (IMU clock)

@@ -6,9 +6,16 @@ namespace mrio {
 
 Propagator::Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
                        bool imu_velocity, double gravity_mps2)
-    : model_(std::move(model)), noise_(noise), state_(state), g_(gravity_mps2) {
+    : model_(std::move(model)), noise_(noise), state_(state), imu_velocity_asked_(imu_velocity), g_(gravity_mps2) {
   model_integrates_imu_ = model_->integrates_accelerometer();
-  imu_velocity_ = imu_velocity && !model_integrates_imu_;
+  imu_velocity_ = imu_velocity_asked_ && !model_integrates_imu_;
+}
+
+std::unique_ptr<MotionModel> Propagator::replace_model(std::unique_ptr<MotionModel> model) {
+  std::swap(model, model_);
+  model_integrates_imu_ = model_->integrates_accelerometer();
+  imu_velocity_ = imu_velocity_asked_ && !model_integrates_imu_;
+  return model;
 }
 
 ImuInsert Propagator::insert(const BodyImu& b) {

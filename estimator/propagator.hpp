@@ -82,6 +82,9 @@ class Propagator {
 
   const MotionModel& model() const { return *model_; }
   MotionModel& model() { return *model_; }
+  /// Puts `model` in place of the current one (the pipeline's fallback from a model that does not fit the
+  /// platform) and returns the old one, which the caller keeps alive while anything still refers to it.
+  std::unique_ptr<MotionModel> replace_model(std::unique_ptr<MotionModel> model);
   double gravity_mps2() const { return g_; }
 
  private:
@@ -90,6 +93,7 @@ class Propagator {
   StateConfig state_;
   bool model_integrates_imu_ = false;  // the model itself takes v from the accelerometer (imu-integration)
   bool imu_velocity_ = false;          // the propagator integrates v for a model that does not
+  bool imu_velocity_asked_ = false;    // what the configuration asked for (imu_velocity_ follows the model)
   double g_ = 9.81;
   std::vector<BodyImu> imu_;  // sorted by time
 };

@@ -4,6 +4,7 @@ independent reader (Debian's python3-rosbag), then `mrio run` on the imported da
 
 usage: cli_rosbag_test.py MRIO SOURCE_DIR WORK_DIR
 """
+import json
 import math
 import re
 import os
@@ -104,6 +105,38 @@ for v in ("milli-rio", "milli-rio-doppler", "icp"):
         poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]
     check(len(poses) == len(ref_scans), f"{v}: {len(poses)} poses for {len(ref_scans)} scans")
     check(all(math.isfinite(x) for p in poses for x in p), f"{v}: non-finite pose")
+
+# Against the peer: ekf_rio's trajectory on this bag (a decimetre-good reference, not truth), over its span.
+# The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
+# velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
+# (before it, every variant lost the loop: 1.4-1.7 m). Issue 15 asks for 20 cm, not reached yet (36.0 and 29.9 cm
+# measured: the 1.5 s of walking before the fallback cost height); this bound fails a change that loses the loop.
+REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
+ref = [[float(x) for x in line.split()] for line in open(REF) if line.strip() and not line.startswith("#")]
+
+
+def path_length(p):
+    return sum(math.dist(a[1:4], b[1:4]) for a, b in zip(p, p[1:]))
+
+
+metrics = json.load(open(os.path.join(run_dir, "metrics.json")))
+for v in ("milli-rio", "milli-rio-doppler", "icp"):
+    rc, so, se = run("eval", "--gt", REF, "--est", os.path.join(run_dir, v, "estimate.tum"), "--align", "se3",
+                     "--max-dt", "0.02", "--json")
+    check(rc == 0, f"eval {v}: {se}")
+    ate = json.loads(so)["ate_trans_m"]["rmse"]
+    est = [[float(x) for x in line.split()] for line in open(os.path.join(run_dir, v, "estimate.tum"))
+           if not line.startswith("#")]
+    span = [p for p in est if ref[0][0] - 0.02 <= p[0] <= ref[-1][0] + 0.02]
+    ratio = path_length(span) / path_length(ref)
+    fb = metrics["variants"][v]["health"]["motion_model_fallback"]
+    print(f"real bag vs ekf_rio: {v}: ATE RMSE {ate * 100:.1f} cm, path length ratio {ratio:.3f}, "
+          f"fallback at {fb['at_s'] - ref[0][0] if fb else float('nan'):+.1f} s from the reference's start")
+    check(fb is not None and "disagreed with the Doppler" in fb["reason"] and fb["at_s"] > ref[0][0],
+          f"{v}: the motion check did not fall back after the static start: {fb}")
+    if v != "icp":
+        check(ate < 0.45, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
+        check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
 
 # The IMU's noise from a Kalibr imu.yaml: its densities go into dataset.yaml, the measured rate stays.
 kalibr = os.path.join(WORK, "imu.yaml")

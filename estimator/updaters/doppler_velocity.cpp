@@ -6,7 +6,7 @@
 namespace mrio {
 
 UpdaterResult DopplerVelocityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
-  const EgoVelocityResult ev = estimate_ego_velocity(*ctx.scan, config_.ego, ctx.scan->frame);
+  const EgoVelocityResult ev = ctx.ego ? *ctx.ego : estimate_ego_velocity(*ctx.scan, config_.ego, ctx.scan->frame);
   if (!ev.valid) return refused(name(), "no estimate");
   // The body rate at the scan's time (not the newest buffered sample, which can be later).
   const Eigen::Vector3d gyro = ctx.imu_now.gyro;

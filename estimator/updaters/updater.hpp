@@ -4,8 +4,10 @@
 /// which measurement disagreed, and when.
 
 #include <limits>
+#include <optional>
 #include <string_view>
 
+#include "estimator/doppler.hpp"
 #include "estimator/propagator.hpp"
 #include "estimator/types.hpp"
 #include "estimator/ukf.hpp"
@@ -33,6 +35,8 @@ struct ScanContext {
   bool standstill = false;          ///< the standstill detector's decision for this scan
   Eigen::Isometry3d T_world_body_prev = Eigen::Isometry3d::Identity();  ///< the filter's pose at t0
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();       ///< the extrinsic mean at t1
+  /// The scan's Doppler ego-velocity, estimated once when an updater or the motion check needs it.
+  std::optional<EgoVelocityResult> ego;
 };
 
 /// The base of every updater.

@@ -52,6 +52,9 @@ nlohmann::json health_json(const HealthReport& h) {
           {"diverged", h.diverged},
           {"diverged_at_s", h.diverged ? nlohmann::json(ns_to_seconds(h.diverged_at)) : nlohmann::json(nullptr)},
           {"divergence", h.divergence},
+          {"motion_model_fallback", h.motion_fallback ? nlohmann::json{{"at_s", ns_to_seconds(h.motion_fallback_at)},
+                                                                       {"reason", h.motion_fallback_reason}}
+                                                      : nlohmann::json(nullptr)},
           {"warnings", h.warnings}};
 }
 

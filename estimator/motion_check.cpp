@@ -1,0 +1,59 @@
+#include "estimator/motion_check.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "estimator/health.hpp"
+
+namespace mrio {
+
+int MotionCheck::disagreeing() const {
+  return static_cast<int>(std::count(window_.begin(), window_.end(), true));
+}
+
+MotionCheckResult MotionCheck::check(const std::optional<BodyVelocityObservation>& o, const EgoVelocityResult& ego,
+                                     const Eigen::Isometry3d& T_body_radar, const Eigen::Vector3d& omega_body,
+                                     bool standstill) {
+  MotionCheckResult out;
+  out.result = not_attempted(kName);
+  if (!config_.enabled || !o || !ego.valid || standstill) return out;
+  const Eigen::Matrix3d& R = T_body_radar.linear();
+  const Eigen::Vector3d v_body = R * ego.v_radar - omega_body.cross(T_body_radar.translation());
+  const Eigen::Matrix3d cov_body = R * ego.covariance * R.transpose();
+  Eigen::Matrix<double, 3, 3> S = Eigen::Matrix3d::Zero();
+  int k = 0;
+  for (int i = 0; i < 3; ++i)
+    if (o->axes[static_cast<std::size_t>(i)]) S.row(k++) = Eigen::RowVector3d::Unit(i);
+  if (k == 0) return out;
+  const Eigen::VectorXd d = S.topRows(k) * (o->v_body - v_body);
+  const Eigen::MatrixXd C = S.topRows(k) * cov_body * S.topRows(k).transpose() +
+                            config_.tolerance_mps * config_.tolerance_mps * Eigen::MatrixXd::Identity(k, k);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(C);
+  if (ldlt.info() != Eigen::Success) return out;
+  const double nis = d.dot(ldlt.solve(d));
+  // The result carries no NIS: the check is not a filter innovation, and its tolerance is loose on purpose, so
+  // the health report's consistency test does not apply to it (its counts do).
+  out.nis = nis;
+  out.result.attempted = true;
+  out.result.dof = k;
+  out.result.accepted = nis <= chi2_quantile(config_.scan_quantile, k);
+  if (!out.result.accepted) out.result.reason = "disagrees";
+  window_.push_back(!out.result.accepted);
+  while (compared() > config_.window_scans) window_.pop_front();
+  if (!latched_ && compared() == config_.window_scans &&
+      disagreeing() >= static_cast<int>(std::ceil(config_.mismatch_fraction * config_.window_scans))) {
+    latched_ = true;
+    out.mismatch = true;
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the learned model's velocity disagreed with the Doppler's on %d of the last %d scans (NIS over "
+                  "its %.0f%% quantile; %.2f m/s allowed)",
+                  disagreeing(), compared(), 100.0 * config_.scan_quantile, config_.tolerance_mps);
+    out.reason = buf;
+  }
+  return out;
+}
+
+}  // namespace mrio
