@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "estimator/data_files.hpp"
 #include "estimator/error.hpp"
@@ -216,8 +217,7 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   return c;
 }
 
-void OdometryPipeline::fall_back(TimeNs t, const std::string& why) {
-  health_.fall_back(t, why);
+void OdometryPipeline::fall_back() {
   retired_model_ = propagator_.replace_model(std::make_unique<ImuIntegrationModel>(config_.gravity_mps2));
   motion_check_.reset();
   // The learned-velocity updater reads the retired model: it leaves the sequence (retired_model_ keeps what it
@@ -234,8 +234,9 @@ void OdometryPipeline::fall_back(TimeNs t, const std::string& why) {
 }
 
 void OdometryPipeline::record(PoseEstimate& est, const UpdaterResult& r) {
-  health_.add(r);
   est.updates.push_back(r);
+  if (replaying_) return;
+  health_.add(r);
   if (!r.attempted) return;
   if (r.name == "registration") {
     est.matched = r.accepted;
@@ -252,11 +253,76 @@ void OdometryPipeline::record(PoseEstimate& est, const UpdaterResult& r) {
   }
 }
 
+void OdometryPipeline::remember(RadarScan scan, Rewind before) {
+  before.scan = std::move(scan);
+  history_.push_back(std::move(before));
+  // The last window of compared scans (and the uncompared ones among them), but never more than a few windows
+  // of scans (standstill is not compared).
+  const int window = config_.motion_check.window_scans;
+  int compared = 0;
+  for (const Rewind& r : history_) compared += r.compared;
+  while (!history_.empty() &&
+         (compared > window || static_cast<int>(history_.size()) > 4 * window)) {
+    compared -= history_.front().compared;
+    history_.pop_front();
+  }
+}
+
+PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why) {
+  // Back to just before the earliest disagreeing scan of the window that called the mismatch: the model's
+  // error entered the state there.
+  std::size_t start = history_.size();
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    if (history_[i].disagreed) {
+      start = i;
+      break;
+    }
+  }
+  const Rewind& to = start < history_.size() ? history_[start] : current;
+  ukf_ = to.ukf;
+  last_time_ = to.last_time;
+  last_stamp_ = to.last_stamp;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "; the filter went back %zu scans (to t = %.3f s) and ran them again",
+                history_.size() - std::min(start, history_.size()), ns_to_seconds(to.last_time));
+  health_.fall_back(current.t, why + buf);
+  fall_back();
+  // The map was built on the poses the model spoiled: it starts again from the rewound state.
+  if (registration_) {
+    RegistrationConfig rc = config_.registration;
+    rc.gate_chi2 = config_.ukf.gate_chi2;
+    auto fresh = std::make_unique<RegistrationUpdater>(rc, config_.association, config_.matcher);
+    std::replace(updaters_.begin(), updaters_.end(), static_cast<Updater*>(registration_.get()),
+                 static_cast<Updater*>(fresh.get()));
+    registration_ = std::move(fresh);
+  }
+  std::deque<Rewind> again;
+  for (std::size_t i = start; i < history_.size(); ++i) again.push_back(std::move(history_[i]));
+  history_.clear();
+  // The poses of those scans were returned already; the state they leave is what counts. The run's counts and
+  // health keep their first pass.
+  replaying_ = true;
+  for (Rewind& r : again) process(std::move(r.scan));
+  replaying_ = false;
+  --stats_.scans;  // this scan is counted again below
+  if (scan.detections.empty()) --stats_.empty_scans;
+  return process(std::move(scan));
+}
+
 PoseEstimate OdometryPipeline::process(RadarScan scan) {
   const auto t_start = std::chrono::steady_clock::now();
-  ++stats_.scans;
-  if (scan.detections.empty()) ++stats_.empty_scans;
+  if (!replaying_) {
+    ++stats_.scans;
+    if (scan.detections.empty()) ++stats_.empty_scans;
+  }
+  Rewind before;
+  if (motion_check_) {
+    before.ukf = ukf_;
+    before.last_time = last_time_;
+    before.last_stamp = last_stamp_;
+  }
   ScanContext ctx = context(scan);
+  before.t = ctx.t1;
   PoseEstimate est;
   est.stamp = scan.t;
   est.t = ctx.t1;
@@ -273,7 +339,9 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
       const MotionCheckResult m = motion_check_->check(predicted, *ctx.ego, ctx.T_body_radar,
                                                        ctx.imu_now.gyro - ukf_.state().b_g, ctx.standstill);
       record(est, m.result);
-      if (m.mismatch) fall_back(ctx.t1, m.reason);
+      if (m.mismatch) return rewind_and_fall_back(std::move(scan), std::move(before), m.reason);
+      before.compared = m.result.attempted;
+      before.disagreed = m.result.attempted && !m.result.accepted;
     }
     for (Updater* u : updaters_) record(est, u->update(ukf_, ctx));
     health_.check(ukf_, ctx.t1);
@@ -285,13 +353,16 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   }
   last_time_ = ctx.t1;
   last_stamp_ = scan.t;
-  // Keep one second of IMU history behind the filter time (the motion models look back to t0).
-  propagator_.trim_before(last_time_ - kNsPerSecond);
+  // Keep one second of IMU history behind the filter time (the motion models look back to t0), and what a
+  // rewind to the oldest remembered scan needs.
+  const TimeNs oldest = history_.empty() ? last_time_ : std::min(last_time_, history_.front().last_time);
+  propagator_.trim_before(oldest - kNsPerSecond);
   est.T_world_body = ukf_.state().T_world_body();
   est.covariance = ukf_.covariance().topLeftCorner<6, 6>();
   est.v_world = ukf_.state().v_world;
   est.gyro_bias = ukf_.state().b_g;
   est.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (motion_check_) remember(std::move(scan), std::move(before));
   return est;
 }
 

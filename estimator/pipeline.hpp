@@ -113,7 +113,19 @@ class OdometryPipeline {
   void record(PoseEstimate& est, const UpdaterResult& r);
   void initialise(TimeNs t);
   /// The learned model does not fit this platform: strapdown from now on, the Doppler as the velocity measurement.
-  void fall_back(TimeNs t, const std::string& why);
+  void fall_back();
+  /// What a scan found before it was processed, to go back to.
+  struct Rewind {
+    RadarScan scan;
+    Ukf ukf;
+    TimeNs last_time = 0, last_stamp = 0;
+    TimeNs t = 0;                              // the scan's IMU time
+    bool compared = false, disagreed = false;  // the motion check's verdict on it
+  };
+  void remember(RadarScan scan, Rewind before);
+  /// The motion check gave up on the model at `scan`: back to before the window's first disagreeing scan, fall
+  /// back, and run the remembered scans and this one again.
+  PoseEstimate rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why);
 
   PipelineConfig config_;
   Ukf ukf_;
@@ -124,7 +136,9 @@ class OdometryPipeline {
   std::vector<std::unique_ptr<Updater>> owned_;
   std::optional<MotionCheck> motion_check_;     // set while a learned model is checked
   std::unique_ptr<Updater> doppler_standby_;      // the Doppler update fall_back puts in the sequence
-  std::unique_ptr<MotionModel> retired_model_;  // the model replaced by fall_back (an updater still refers to it)
+  std::unique_ptr<MotionModel> retired_model_;
+  std::deque<Rewind> history_;  // the last window's scans while the model is checked
+  bool replaying_ = false;      // running remembered scans again after a rewind  // the model replaced by fall_back (an updater still refers to it)
   HealthMonitor health_;
   std::deque<RadarScan> pending_;  // scans waiting for IMU coverage, sorted
   TimeNs last_time_ = 0;           // the filter's time (IMU clock)

@@ -109,8 +109,8 @@ for v in ("milli-rio", "milli-rio-doppler", "icp"):
 # Against the peer: ekf_rio's trajectory on this bag (a decimetre-good reference, not truth), over its span.
 # The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
 # velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
-# (before it, every variant lost the loop: 1.4-1.7 m). Issue 15 asks for 20 cm, not reached yet (36.0 and 29.9 cm
-# measured: the 1.5 s of walking before the fallback cost height); this bound fails a change that loses the loop.
+# after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m). Issue 15 asks
+# for 20 cm, not reached yet (24.1 and 24.9 cm measured); this bound fails a change that loses the loop.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
 ref = [[float(x) for x in line.split()] for line in open(REF) if line.strip() and not line.startswith("#")]
 
@@ -132,10 +132,11 @@ for v in ("milli-rio", "milli-rio-doppler", "icp"):
     fb = metrics["variants"][v]["health"]["motion_model_fallback"]
     print(f"real bag vs ekf_rio: {v}: ATE RMSE {ate * 100:.1f} cm, path length ratio {ratio:.3f}, "
           f"fallback at {fb['at_s'] - ref[0][0] if fb else float('nan'):+.1f} s from the reference's start")
-    check(fb is not None and "disagreed with the Doppler" in fb["reason"] and fb["at_s"] > ref[0][0],
+    check(fb is not None and "disagreed with the Doppler" in fb["reason"] and "went back" in fb["reason"] and
+          fb["at_s"] > ref[0][0],
           f"{v}: the motion check did not fall back after the static start: {fb}")
     if v != "icp":
-        check(ate < 0.45, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
+        check(ate < 0.30, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
 
 # The IMU's noise from a Kalibr imu.yaml: its densities go into dataset.yaml, the measured rate stays.
