@@ -16,7 +16,7 @@ std::string default_motion_model_file() {
 }
 
 std::vector<std::string> known_variants() {
-  return {"milli-rio", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association"};
+  return {"milli-rio", "milli-rio-doppler", "icp", "cv", "imu-only", "no-association", "doppler-imu"};
 }
 
 PipelineConfig variant_config(const std::string& name, const PipelineConfig& base) {
@@ -38,6 +38,14 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
     c.registration.use_association = false;
   } else if (name == "milli-rio-doppler") {
     c.doppler.enabled = true;
+  } else if (name == "doppler-imu") {
+    // ekf_rio's idea inside our filter: strapdown with the accelerometer's bias estimated, the scan's Doppler
+    // ego-velocity as the velocity measurement, no map and no learned model.
+    c.registration.enabled = false;
+    c.doppler.enabled = true;
+    c.learned_velocity.enabled = false;
+    c.motion_model = "imu-integration";
+    c.state.accel_bias = true;
   } else {
     std::string list;
     for (const auto& v : known_variants()) list += (list.empty() ? "" : ", ") + v;

@@ -88,7 +88,7 @@ check(stat["Doppler bin [m/s]"].startswith("0.1249 (from the data)"), f"Doppler 
 
 # mrio run completes on the real data with finite poses for every scan.
 run_dir = os.path.join(WORK, "bag_run")
-rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp")
+rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp", "doppler-imu")
 check(rc == 0, f"run exit {rc}: {se}")
 check("no ground truth" in so, "run did not say the input has no ground truth")
 report = open(os.path.join(run_dir, "report.md")).read()
@@ -100,7 +100,7 @@ check(all(os.path.exists(os.path.join(run_dir, "topview" + e)) for e in (".svg",
 # report.md records when, which build and which command made it (and what the dataset says of itself)
 check(re.search(r"Run \d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ by mrio ([0-9a-f]{12}(-dirty)?|unknown): `\S*mrio run ", report)
       is not None and run_dir in report and "calibration" in report, f"report.md provenance: {report[:400]}")
-for v in ("milli-rio", "milli-rio-doppler", "icp"):
+for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
     with open(os.path.join(run_dir, v, "estimate.tum")) as f:
         poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]
     check(len(poses) == len(ref_scans), f"{v}: {len(poses)} poses for {len(ref_scans)} scans")
@@ -120,11 +120,12 @@ def path_length(p):
 
 
 metrics = json.load(open(os.path.join(run_dir, "metrics.json")))
-for v in ("milli-rio", "milli-rio-doppler", "icp"):
+ates = {}
+for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
     rc, so, se = run("eval", "--gt", REF, "--est", os.path.join(run_dir, v, "estimate.tum"), "--align", "se3",
                      "--max-dt", "0.02", "--json")
     check(rc == 0, f"eval {v}: {se}")
-    ate = json.loads(so)["ate_trans_m"]["rmse"]
+    ate = ates[v] = json.loads(so)["ate_trans_m"]["rmse"]
     est = [[float(x) for x in line.split()] for line in open(os.path.join(run_dir, v, "estimate.tum"))
            if not line.startswith("#")]
     span = [p for p in est if ref[0][0] - 0.02 <= p[0] <= ref[-1][0] + 0.02]
@@ -132,12 +133,18 @@ for v in ("milli-rio", "milli-rio-doppler", "icp"):
     fb = metrics["variants"][v]["health"]["motion_model_fallback"]
     print(f"real bag vs ekf_rio: {v}: ATE RMSE {ate * 100:.1f} cm, path length ratio {ratio:.3f}, "
           f"fallback at {fb['at_s'] - ref[0][0] if fb else float('nan'):+.1f} s from the reference's start")
+    if v == "doppler-imu":  # no learned model to check
+        check(fb is None, f"{v}: a fallback without a learned model: {fb}")
+        continue
     check(fb is not None and "disagreed with the Doppler" in fb["reason"] and "went back" in fb["reason"] and
           fb["at_s"] > ref[0][0],
           f"{v}: the motion check did not fall back after the static start: {fb}")
     if v != "icp":
         check(ate < 0.30, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
+# The full pipeline beats the Doppler + IMU core alone (ekf_rio's idea in our filter) on this recording.
+check(ates["milli-rio"] < ates["doppler-imu"], f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "
+      f"{ates['doppler-imu']:.3f} m")
 
 # The IMU's noise from a Kalibr imu.yaml: its densities go into dataset.yaml, the measured rate stays.
 kalibr = os.path.join(WORK, "imu.yaml")

@@ -245,7 +245,7 @@ TEST(Pipeline, UnknownVariantIsAClearError) {
     variant_config("lstm-magic");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("known: milli-rio, milli-rio-doppler, icp, cv, imu-only, no-association"),
+    EXPECT_NE(std::string(e.what()).find("known: milli-rio, milli-rio-doppler, icp, cv, imu-only, no-association, doppler-imu"),
               std::string::npos);
   }
 }
@@ -258,6 +258,9 @@ TEST(Pipeline, AblationsDifferFromMilliRioInOneThing) {
   EXPECT_EQ(variant_config("icp").motion_model, "lstm");
   EXPECT_EQ(variant_config("icp").matcher.type, MatcherType::kIcp);
   EXPECT_FALSE(variant_config("no-association").registration.use_association);
+  const PipelineConfig d = variant_config("doppler-imu");
+  EXPECT_TRUE(d.doppler.enabled && d.state.accel_bias && !d.registration.enabled && !d.learned_velocity.enabled);
+  EXPECT_EQ(d.motion_model, "imu-integration");
   EXPECT_TRUE(variant_config("milli-rio-doppler").doppler.enabled);
   EXPECT_EQ(variant_config("milli-rio-doppler").motion_model, "lstm");
   EXPECT_TRUE(main.standstill.enabled);

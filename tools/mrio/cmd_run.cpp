@@ -225,11 +225,11 @@ Runner register_run(CLI::App& app) {
       ->check(CLI::ExistingPath);
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_option("--variant", opt->variants,
-                  "Variants to run (milli-rio milli-rio-doppler icp cv imu-only no-association)")
+                  "Variants to run (milli-rio milli-rio-doppler icp cv imu-only no-association doppler-imu)")
       ->capture_default_str();
   cmd->add_option("--config", opt->config,
-                  "Pipeline parameters YAML (sections pipeline, state, doppler, standstill, association, matcher, "
-                  "noise, ukf, health; docs/pipeline-config.md)")
+                  "Pipeline parameters YAML (sections pipeline, state, doppler, motion_check, standstill, association, "
+                  "matcher, noise, ukf, health; docs/pipeline-config.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--calibration", opt->calibration,
                   "mrio calibrate's calibration.yaml: its T_body_radar and radar_time_offset_s seed the rig and the "
