@@ -173,6 +173,8 @@ std::vector<ConfigKey> build_schema() {
              Range{0.0, 1.0, true}, "share of the window that must disagree to give up on the model"));
   add(number("motion_check", "tolerance_mps", "m/s", MRIO_MEMBER(motion_check.tolerance_mps), kPositive,
              "the model's velocity error allowed for"));
+  add(number("motion_check", "min_inliers", "", MRIO_MEMBER(motion_check.min_inliers), at_least(3),
+             "Doppler fits from fewer inliers are not compared"));
   add(flag("standstill", "enabled", MRIO_MEMBER(standstill.enabled), "the standstill detector and its updates"));
   add(number("standstill", "max_doppler_mps", "m/s", MRIO_MEMBER(standstill.max_doppler_mps), kNonNegative,
              "|Doppler| of a point at standstill"));

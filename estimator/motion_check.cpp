@@ -18,7 +18,7 @@ MotionCheckResult MotionCheck::check(const std::optional<BodyVelocityObservation
                                      bool standstill) {
   MotionCheckResult out;
   out.result = not_attempted(kName);
-  if (!config_.enabled || !o || !ego.valid || standstill) return out;
+  if (!config_.enabled || !o || !ego.valid || ego.inliers < config_.min_inliers || standstill) return out;
   const Eigen::Matrix3d& R = T_body_radar.linear();
   const Eigen::Vector3d v_body = R * ego.v_radar - omega_body.cross(T_body_radar.translation());
   const Eigen::Matrix3d cov_body = R * ego.covariance * R.transpose();

@@ -32,6 +32,9 @@ struct MotionCheckConfig {
   /// because the model's error is correlated over a turn (with 0.03 m/s the shipped scenarios' windows reach
   /// 5x their chi-square bound while the model fits; a handheld platform reaches 90x).
   double tolerance_mps = 0.15;
+  /// A Doppler fit from fewer inliers is not compared: on the simulated long runs the disagreeing scans are
+  /// mostly fits of 6-9 points locked onto ghosts (1-1.6 m/s off the truth where the model was right).
+  int min_inliers = 15;
 };
 
 /// One scan's comparison, and whether the window now calls a mismatch.

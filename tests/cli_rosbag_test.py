@@ -110,7 +110,7 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
 # The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
 # velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
 # after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m). Issue 15 asks
-# for 20 cm, not reached yet (24.1 and 24.9 cm measured); this bound fails a change that loses the loop.
+# for 20 cm, not reached yet (24.6 and 25.7 cm measured); this bound fails a change that loses the loop.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
 ref = [[float(x) for x in line.split()] for line in open(REF) if line.strip() and not line.startswith("#")]
 

@@ -26,6 +26,7 @@ EgoVelocityResult doppler_of(const Eigen::Vector3d& v_body, const Eigen::Vector3
   e.valid = true;
   e.v_radar = T.linear().transpose() * (v_body + w.cross(T.translation()));
   e.covariance = sigma * sigma * Eigen::Matrix3d::Identity();
+  e.inliers = 30;
   return e;
 }
 
@@ -113,6 +114,10 @@ TEST(MotionCheck, NothingToCompareIsNotAttempted) {
   // standing still both are zero: no evidence either way
   EXPECT_FALSE(c.check(lateral_vertical(Eigen::Vector3d::Zero()), doppler_of(v, w, 0.05), mounting(), w, true)
                    .result.attempted);
+  // a fit from a handful of points (a ghost-locked RANSAC) is no evidence against the model
+  EgoVelocityResult few = doppler_of(Eigen::Vector3d(1.0, -3.0, 2.0), w, 0.05);
+  few.inliers = MotionCheckConfig{}.min_inliers - 1;
+  EXPECT_FALSE(c.check(lateral_vertical(v), few, mounting(), w, false).result.attempted);
   BodyVelocityObservation no_axes;
   EXPECT_FALSE(c.check(no_axes, doppler_of(v, w, 0.05), mounting(), w, false).result.attempted);
   MotionCheckConfig off;
