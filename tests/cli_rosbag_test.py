@@ -126,6 +126,12 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
                      "--max-dt", "0.02", "--json")
     check(rc == 0, f"eval {v}: {se}")
     ate = ates[v] = json.loads(so)["ate_trans_m"]["rmse"]
+    # the same comparison drawn: both trajectories seen from above (README's figure)
+    fig = os.path.join(WORK, v + "_vs_ekf_rio.png")
+    rc, so2, se = run("eval", "--gt", REF, "--est", os.path.join(run_dir, v, "estimate.tum"), "--align", "se3",
+                      "--max-dt", "0.02", "--plot", fig)
+    check(rc == 0 and open(fig, "rb").read(8) == b"\x89PNG\r\n\x1a\n" and os.path.getsize(fig) > 10000,
+          f"eval --plot {v}: {rc} {se}")
     est = [[float(x) for x in line.split()] for line in open(os.path.join(run_dir, v, "estimate.tum"))
            if not line.startswith("#")]
     span = [p for p in est if ref[0][0] - 0.02 <= p[0] <= ref[-1][0] + 0.02]

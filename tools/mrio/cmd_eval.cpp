@@ -1,14 +1,51 @@
 // mrio eval: score an estimated trajectory against a reference, as evo's APE does.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "estimator/error.hpp"
 #include "estimator/evaluation.hpp"
 #include "estimator/evo_archive.hpp"
+#include "tools/plot/chart.hpp"
 #include "tools/mrio/commands.hpp"
 #include "tools/mrio/report.hpp"
 
 namespace mrio::cli {
+
+namespace {
+
+// The file and its folder (a run's estimate.tum says little without its variant's folder).
+std::string short_name(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos || slash == 0) return path;
+  const auto before = path.find_last_of('/', slash - 1);
+  return path.substr(before == std::string::npos ? 0 : before + 1);
+}
+
+// The matched poses seen from above: the reference and the estimate after the alignment the scores used.
+void plot_aligned_pairs(const std::string& path, const AlignedPairs& pairs, const EvalResult& r,
+                        const std::string& gt_file, const std::string& est_file) {
+  if (pairs.T_world_ref.empty()) throw Error("--plot " + path + ": no matched poses to draw");
+  plot::Series ref, est;
+  ref.label = "reference: " + short_name(gt_file);
+  ref.color = plot::kBlack;
+  est.label = "estimate: " + short_name(est_file);
+  est.color = plot::kBlue;
+  for (std::size_t k = 0; k < pairs.T_world_ref.size(); ++k) {
+    ref.x.push_back(pairs.T_world_ref[k].translation().x());
+    ref.y.push_back(pairs.T_world_ref[k].translation().y());
+    est.x.push_back(pairs.T_world_est[k].translation().x());
+    est.y.push_back(pairs.T_world_est[k].translation().y());
+  }
+  char sub[160];
+  std::snprintf(sub, sizeof sub, "%zu matched poses, %s alignment; ATE RMSE %.1f cm", pairs.T_world_ref.size(),
+                std::string(to_string(r.alignment)).c_str(), 100.0 * r.ate_trans_m.rmse);
+  plot::Chart c("Top view", "x [m]", "y [m]");
+  c.add(std::move(ref)).add(std::move(est)).equal_aspect().subtitle(sub);
+  c.save(path);
+}
+
+}  // namespace
 
 Runner register_eval(CLI::App& app) {
   struct Options {
@@ -19,6 +56,7 @@ Runner register_eval(CLI::App& app) {
     std::vector<double> segments = {1.0, 2.0, 5.0};
     bool json = false;
     std::string save_results;
+    std::string plot;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("eval", "Score an estimated trajectory against ground truth (ATE and RPE)");
@@ -51,6 +89,9 @@ Runner register_eval(CLI::App& app) {
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of the table");
   cmd->add_option("--save-results", opt->save_results,
                   "Also write evo's result archive (a .zip as evo_ape --save_results writes, for evo_res)");
+  cmd->add_option("--plot", opt->plot,
+                  "Also draw the top view of the matched poses, the estimate aligned onto the reference (.png, .svg "
+                  "or .pdf)");
   return [opt]() {
     EvalConfig config;
     config.alignment = *parse_alignment(opt->align);
@@ -78,6 +119,7 @@ Runner register_eval(CLI::App& app) {
     const AlignedPairs pairs = align_pairs(gt, est, config);
     const EvalResult r = evaluate_pairs(pairs, gt.size(), est.size(), config);
     if (!opt->save_results.empty()) write_evo_ape_archive(opt->save_results, pairs, r, opt->gt, opt->est);
+    if (!opt->plot.empty()) plot_aligned_pairs(opt->plot, pairs, r, opt->gt, opt->est);
     if (opt->json) {
       std::cout << eval_json(r).dump(2) << "\n";
     } else {
