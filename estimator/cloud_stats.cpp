@@ -173,13 +173,21 @@ std::string format_cloud_stats(const std::vector<std::string>& names, const std:
     }
     out += "\n";
   };
-  out += "| frames (all / moving / still) |";
-  for (const auto& s : stats) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, " %zu / %zu / %zu |", s.frames, s.frames_moving, s.frames_still);
-    out += buf;
-  }
-  out += "\n";
+  // A row whose cells are text rather than one number.
+  auto text_row = [&](const char* what, auto cell) {
+    out += "| ";
+    out += what;
+    out += " |";
+    for (const auto& s : stats) {
+      out += " ";
+      out += cell(s);
+      out += " |";
+    }
+    out += "\n";
+  };
+  text_row("frames (all / moving / still)", [](const CloudStats& s) {
+    return std::to_string(s.frames) + " / " + std::to_string(s.frames_moving) + " / " + std::to_string(s.frames_still);
+  });
   row("points per frame, moving", " %.1f |", [](const CloudStats& s) { return s.points_per_frame_moving; });
   row("points per frame, still", " %.1f |", [](const CloudStats& s) { return s.points_per_frame_still; });
   row("median range, moving [m]", " %.2f |", [](const CloudStats& s) { return s.median_range_moving_m; });
@@ -190,16 +198,12 @@ std::string format_cloud_stats(const std::vector<std::string>& names, const std:
   row("persistence, still", " %.2f |", [](const CloudStats& s) { return s.persistence_still; });
   row("persistence, moving", " %.2f |", [](const CloudStats& s) { return s.persistence_moving; });
   row("points off zero Doppler, still [share]", " %.4f |", [](const CloudStats& s) { return s.off_zero_share_still; });
-  out += "| Doppler bin [m/s] |";
-  for (const auto& s : stats) {
+  text_row("Doppler bin [m/s]", [](const CloudStats& s) -> std::string {
+    if (std::isnan(s.doppler_bin_mps)) return "unknown";
     char buf[64];
-    if (std::isnan(s.doppler_bin_mps))
-      std::snprintf(buf, sizeof buf, " unknown |");
-    else
-      std::snprintf(buf, sizeof buf, " %.4f%s |", s.doppler_bin_mps, s.doppler_bin_inferred ? " (from the data)" : "");
-    out += buf;
-  }
-  out += "\n";
+    std::snprintf(buf, sizeof buf, "%.4f%s", s.doppler_bin_mps, s.doppler_bin_inferred ? " (from the data)" : "");
+    return buf;
+  });
   row("detection floor [dB SNR]", " %.1f |", [](const CloudStats& s) { return s.snr_floor_db; });
   row("median SNR above the floor, moving [dB]", " %.1f |", [](const CloudStats& s) { return s.median_snr_above_floor_moving_db; });
   row("within 3 dB of the floor, moving [share]", " %.2f |", [](const CloudStats& s) { return s.share_within_3db_of_floor_moving; });

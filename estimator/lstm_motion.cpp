@@ -314,7 +314,7 @@ LstmMotionModel::LstmMotionModel(LstmMotionNet net) : inference_(validated(std::
 }
 
 std::optional<BodyVelocityObservation> LstmMotionModel::velocity_observation() const {
-  if (!ready_ || dt_ <= 0.0 || !(independent_[0] || independent_[1] || independent_[2])) return std::nullopt;
+  if (!ready_ || dt_ <= 0.0 || !observes_velocity()) return std::nullopt;
   BodyVelocityObservation o;
   o.v_body = dp_body_ / dt_;
   o.axes = independent_;

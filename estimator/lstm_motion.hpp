@@ -85,6 +85,7 @@ class LstmMotionModel : public MotionModel {
   /// kIndependentSensitivity): trained on ground vehicles, the network predicts their lateral and vertical
   /// motion from the IMU alone, which no other measurement of the pipeline observes.
   std::optional<BodyVelocityObservation> velocity_observation() const override;
+  bool observes_velocity() const override { return independent_[0] || independent_[1] || independent_[2]; }
   const LstmMotionNet& net() const { return inference_.net(); }
   /// d(predicted body translation / interval) / d(velocity input): exact, the head is linear in the input.
   const Eigen::Matrix3d& input_sensitivity() const { return sensitivity_; }

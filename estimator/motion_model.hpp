@@ -35,6 +35,8 @@ class MotionModel {
   /// After begin_step: the velocity this step's prediction implies on the axes where it does not depend on
   /// the filter's own velocity (none for the physical models).
   virtual std::optional<BodyVelocityObservation> velocity_observation() const { return std::nullopt; }
+  /// Whether velocity_observation() ever offers anything (fixed for a model: its observed axes).
+  virtual bool observes_velocity() const { return false; }
   /// Whether propagate() itself integrates the accelerometer into the velocity (the strapdown model); the
   /// propagator then leaves the velocity to it.
   virtual bool integrates_accelerometer() const { return false; }

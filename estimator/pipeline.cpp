@@ -83,16 +83,20 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
   if (config_.standstill.enabled) updaters_.push_back(standstill_.get());
   if (config_.doppler.enabled) own(std::make_unique<DopplerVelocityUpdater>(config_.doppler));
   // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
-  if (config_.motion_check.enabled) {
+  if (config_.motion_check.enabled && propagator_.model().observes_velocity()) {
     motion_check_.emplace(config_.motion_check);
     if (!config_.doppler.enabled) doppler_standby_ = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
   }
   if (config_.registration.enabled) {
-    RegistrationConfig rc = config_.registration;
-    rc.gate_chi2 = config_.ukf.gate_chi2;
-    registration_ = std::make_unique<RegistrationUpdater>(rc, config_.association, config_.matcher);
+    registration_ = make_registration();
     updaters_.push_back(registration_.get());
   }
+}
+
+std::unique_ptr<RegistrationUpdater> OdometryPipeline::make_registration() const {
+  RegistrationConfig rc = config_.registration;
+  rc.gate_chi2 = config_.ukf.gate_chi2;
+  return std::make_unique<RegistrationUpdater>(rc, config_.association, config_.matcher);
 }
 
 OdometryPipeline::~OdometryPipeline() = default;
@@ -297,9 +301,7 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   fall_back();
   // The map was built on the poses the model spoiled: it starts again from the rewound state.
   if (registration_) {
-    RegistrationConfig rc = config_.registration;
-    rc.gate_chi2 = config_.ukf.gate_chi2;
-    auto fresh = std::make_unique<RegistrationUpdater>(rc, config_.association, config_.matcher);
+    auto fresh = make_registration();
     std::replace(updaters_.begin(), updaters_.end(), static_cast<Updater*>(registration_.get()),
                  static_cast<Updater*>(fresh.get()));
     registration_ = std::move(fresh);

@@ -112,6 +112,7 @@ class OdometryPipeline {
   PoseEstimate process(RadarScan scan);
   void record(PoseEstimate& est, const UpdaterResult& r);
   void initialise(TimeNs t);
+  std::unique_ptr<RegistrationUpdater> make_registration() const;
   /// The learned model does not fit this platform: strapdown from now on, the Doppler as the velocity measurement.
   void fall_back();
   /// What a scan found before it was processed, to go back to.

@@ -100,9 +100,13 @@ check(all(os.path.exists(os.path.join(run_dir, "topview" + e)) for e in (".svg",
 # report.md records when, which build and which command made it (and what the dataset says of itself)
 check(re.search(r"Run \d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ by mrio ([0-9a-f]{12}(-dirty)?|unknown): `\S*mrio run ", report)
       is not None and run_dir in report and "calibration" in report, f"report.md provenance: {report[:400]}")
+def read_tum(path):
+    with open(path) as f:
+        return [[float(x) for x in line.split()] for line in f if line.strip() and not line.startswith("#")]
+
+
 for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
-    with open(os.path.join(run_dir, v, "estimate.tum")) as f:
-        poses = [[float(x) for x in line.split()] for line in f if not line.startswith("#")]
+    poses = read_tum(os.path.join(run_dir, v, "estimate.tum"))
     check(len(poses) == len(ref_scans), f"{v}: {len(poses)} poses for {len(ref_scans)} scans")
     check(all(math.isfinite(x) for p in poses for x in p), f"{v}: non-finite pose")
 
@@ -112,7 +116,7 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
 # after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m). Issue 15 asks
 # for 20 cm, not reached yet (24.6 and 25.7 cm measured); this bound fails a change that loses the loop.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
-ref = [[float(x) for x in line.split()] for line in open(REF) if line.strip() and not line.startswith("#")]
+ref = read_tum(REF)
 
 
 def path_length(p):
@@ -132,8 +136,7 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
                       "--max-dt", "0.02", "--plot", fig)
     check(rc == 0 and open(fig, "rb").read(8) == b"\x89PNG\r\n\x1a\n" and os.path.getsize(fig) > 10000,
           f"eval --plot {v}: {rc} {se}")
-    est = [[float(x) for x in line.split()] for line in open(os.path.join(run_dir, v, "estimate.tum"))
-           if not line.startswith("#")]
+    est = read_tum(os.path.join(run_dir, v, "estimate.tum"))
     span = [p for p in est if ref[0][0] - 0.02 <= p[0] <= ref[-1][0] + 0.02]
     ratio = path_length(span) / path_length(ref)
     fb = metrics["variants"][v]["health"]["motion_model_fallback"]

@@ -1,5 +1,6 @@
 // mrio eval: score an estimated trajectory against a reference, as evo's APE does.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -16,10 +17,8 @@ namespace {
 
 // The file and its folder (a run's estimate.tum says little without its variant's folder).
 std::string short_name(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  if (slash == std::string::npos || slash == 0) return path;
-  const auto before = path.find_last_of('/', slash - 1);
-  return path.substr(before == std::string::npos ? 0 : before + 1);
+  const std::filesystem::path p(path);
+  return (p.parent_path().filename() / p.filename()).string();
 }
 
 // The matched poses seen from above: the reference and the estimate after the alignment the scores used.
