@@ -19,6 +19,7 @@ add_library(estimator STATIC
   updaters/updater.cpp
   updaters/learned_velocity.cpp
   updaters/gravity.cpp
+  updaters/baro.cpp
   updaters/standstill.cpp
   updaters/doppler_velocity.cpp
   updaters/registration.cpp

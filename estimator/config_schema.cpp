@@ -91,6 +91,8 @@ std::vector<ConfigKey> build_schema() {
            "registration against the map (false: the IMU-only ablation)"));
   add(flag("pipeline", "use_doppler", MRIO_MEMBER(doppler.enabled), "the Doppler ego-velocity update"));
   add(flag("pipeline", "use_gravity", MRIO_MEMBER(gravity.enabled), "the gravity (accelerometer) update"));
+  add(flag("pipeline", "use_baro", MRIO_MEMBER(baro.enabled),
+           "the barometer's height update, when the data has a barometer (its bias joins the state)"));
   add(flag("pipeline", "imu_velocity", MRIO_MEMBER(imu_velocity),
            "velocity from the accelerometer between scans (false: held constant, the paper's)"));
   add(flag("pipeline", "learned_velocity", MRIO_MEMBER(learned_velocity.enabled),
@@ -146,6 +148,16 @@ std::vector<ConfigKey> build_schema() {
              MRIO_MEMBER(state.extrinsic_rotation_random_walk), kNonNegative, "its rotation's random walk"));
   add(number("state", "extrinsic_translation_random_walk", "m/sqrt(s)",
              MRIO_MEMBER(state.extrinsic_translation_random_walk), kNonNegative, "its translation's random walk"));
+  add(number("state", "initial_baro_bias_sigma_m", "m", MRIO_MEMBER(state.initial_baro_bias_sigma_m), kPositive,
+             "the barometer bias' initial sigma (it starts at 0: the reference pressure is the start's height)"));
+  add(number("state", "baro_bias_random_walk", "m/sqrt(s)", MRIO_MEMBER(state.baro_bias_random_walk), kNonNegative,
+             "its random walk (the room's pressure moving with weather and ventilation)"));
+  // baro
+  add(number("baro", "sigma_m", "m", MRIO_MEMBER(baro.sigma_m), kPositive,
+             "white noise of one barometer sample, as height"));
+  add(number("baro", "gate_chi2", "", MRIO_MEMBER(baro.gate_chi2), kPositive, "chi^2 gate (1 dof)"));
+  add(number("baro", "reference_samples", "", MRIO_MEMBER(baro.reference_samples), at_least(1),
+             "the first samples, averaged into the reference pressure"));
   // doppler
   add(number("doppler", "min_snr_db", "dB", MRIO_MEMBER(doppler.ego.min_snr_db), kAny,
              "points weaker than this are not used"));
@@ -162,7 +174,7 @@ std::vector<ConfigKey> build_schema() {
              "> 0: use the vertical component with its variance times this; 0: drop it"));
   add(number("doppler", "gate_chi2", "", MRIO_MEMBER(doppler.gate_chi2), kPositive,
              "chi^2 gate (2 dof; 2.45 more with the vertical)"));
-  // standstill
+  // motion_check
   add(flag("motion_check", "enabled", MRIO_MEMBER(motion_check.enabled),
            "check the learned model's velocity against the Doppler's; strapdown and the Doppler when it does not fit"));
   add(number("motion_check", "window_scans", "", MRIO_MEMBER(motion_check.window_scans), at_least(1),
@@ -175,6 +187,7 @@ std::vector<ConfigKey> build_schema() {
              "the model's velocity error allowed for"));
   add(number("motion_check", "min_inliers", "", MRIO_MEMBER(motion_check.min_inliers), at_least(3),
              "Doppler fits from fewer inliers are not compared"));
+  // standstill
   add(flag("standstill", "enabled", MRIO_MEMBER(standstill.enabled), "the standstill detector and its updates"));
   add(number("standstill", "max_doppler_mps", "m/s", MRIO_MEMBER(standstill.max_doppler_mps), kNonNegative,
              "|Doppler| of a point at standstill"));

@@ -14,6 +14,8 @@ const char* const kImuCsvHeader =
     "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
     "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]";
 
+const char* const kBaroCsvHeader = "t_ns,pressure_pa";
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -66,6 +68,28 @@ std::vector<ImuSample> read_imu_csv(const std::string& path) {
     s.t = r.parse_int(f[0], cols[0]);
     for (int i = 0; i < 3; ++i) s.gyro[i] = r.parse_double(f[1 + i], cols[1 + i]);
     for (int i = 0; i < 3; ++i) s.accel[i] = r.parse_double(f[4 + i], cols[4 + i]);
+    if (!out.empty() && s.t <= out.back().t) {
+      r.fail("time " + std::to_string(s.t) + " ns is not after the previous sample's " + std::to_string(out.back().t) +
+             " ns (time must increase)");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<BaroSample> read_baro_csv(const std::string& path) {
+  LineReader r(path);
+  std::string line;
+  if (!r.next(line)) r.fail("empty file: expected the header row '" + std::string(kBaroCsvHeader) + "'");
+  check_header(r, line, {"t_ns", "pressure_pa"});
+  std::vector<BaroSample> out;
+  while (r.next(line)) {
+    if (trim(line).empty()) continue;
+    const auto f = fields_of(r, line, 2);
+    BaroSample s;
+    s.t = r.parse_int(f[0], "t_ns");
+    s.pressure_pa = r.parse_double(f[1], "pressure_pa");
+    if (!(s.pressure_pa > 0.0)) r.fail("column 'pressure_pa': " + std::string(trim(f[1])) + " Pa is not positive");
     if (!out.empty() && s.t <= out.back().t) {
       r.fail("time " + std::to_string(s.t) + " ns is not after the previous sample's " + std::to_string(out.back().t) +
              " ns (time must increase)");
@@ -347,6 +371,7 @@ Dataset read_dataset(const std::string& dir) {
   ds.info = read_dataset_info((d / "dataset.yaml").string());
   ds.imu = read_imu_csv((d / "imu.csv").string());
   ds.radar = read_radar((d / "radar_frames.csv").string(), (d / "radar.csv").string());
+  if (fs::exists(d / "baro.csv")) ds.baro = read_baro_csv((d / "baro.csv").string());
   if (fs::exists(d / "groundtruth.tum")) ds.groundtruth = read_tum((d / "groundtruth.tum").string());
   return ds;
 }
@@ -364,6 +389,13 @@ void append_frame_row(std::string& s, const RadarScan& scan) {
   append_int(s, static_cast<std::int64_t>(scan.frame));
   s.push_back(',');
   append_int(s, static_cast<std::int64_t>(scan.detections.size()));
+  s.push_back('\n');
+}
+
+void append_baro_row(std::string& s, const BaroSample& m) {
+  append_int(s, m.t);
+  s.push_back(',');
+  append_double(s, m.pressure_pa);
   s.push_back('\n');
 }
 
@@ -414,6 +446,16 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
   if (any_truth && !all_truth) {
     throw Error("write_dataset: some detections carry simulation truth and others do not; all or none must");
   }
+  for (std::size_t i = 0; i < ds.baro.size(); ++i) {
+    const BaroSample& b = ds.baro[i];
+    if (!std::isfinite(b.pressure_pa) || !(b.pressure_pa > 0.0))
+      throw Error("write_dataset: barometer sample " + std::to_string(i) + " has pressure " +
+                  format_double(b.pressure_pa) + " Pa (finite and positive expected)");
+    if (i > 0 && b.t <= ds.baro[i - 1].t) {
+      throw Error("write_dataset: barometer sample " + std::to_string(i) + " at " + std::to_string(b.t) +
+                  " ns is not after the previous one");
+    }
+  }
 
   fs::create_directories(dir);
   const fs::path d(dir);
@@ -431,6 +473,15 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
   s += any_truth ? ",source,surface\n" : "\n";
   for (const auto& scan : ds.radar) append_detection_rows(s, scan, any_truth);
   write_text_file((d / "radar.csv").string(), s);
+
+  const fs::path baro = d / "baro.csv";
+  if (!ds.baro.empty()) {
+    s = std::string(kBaroCsvHeader) + "\n";
+    for (const auto& b : ds.baro) append_baro_row(s, b);
+    write_text_file(baro.string(), s);
+  } else if (fs::exists(baro)) {
+    fs::remove(baro);  // a barometer this dataset lacks
+  }
 
   const fs::path gt = d / "groundtruth.tum";
   if (ds.groundtruth) {
@@ -472,6 +523,12 @@ DatasetRepair repair_dataset_tail(const std::string& dir) {
   rep.imu_bytes_cut = cut_partial_line(imu);
   rep.frames_bytes_cut = cut_partial_line(frames);
   rep.radar_bytes_cut = cut_partial_line(radar);
+  const fs::path baro_path = d / "baro.csv";
+  if (fs::exists(baro_path)) {
+    std::string baro = read_text_file(baro_path.string());
+    rep.baro_bytes_cut = cut_partial_line(baro);
+    if (rep.baro_bytes_cut) write_text_file(baro_path.string(), baro);
+  }
   // The last frame radar_frames.csv vouches for (none when only the header row is there).
   std::optional<std::int64_t> last_frame;
   const auto frame_rows = split(frames, '\n');

@@ -1,6 +1,6 @@
 #pragma once
-/// The milli-rio dataset folder: dataset.yaml, imu.csv, radar_frames.csv, radar.csv and, when ground truth
-/// exists, groundtruth.tum. Format described in docs/dataset-format.md.
+/// The milli-rio dataset folder: dataset.yaml, imu.csv, radar_frames.csv, radar.csv, and baro.csv when the
+/// platform has a barometer, groundtruth.tum when ground truth exists. Format described in docs/dataset-format.md.
 
 #include <map>
 #include <optional>
@@ -53,6 +53,7 @@ struct Dataset {
   DatasetInfo info;
   std::vector<ImuSample> imu;             ///< strictly increasing time
   std::vector<RadarScan> radar;           ///< strictly increasing time and frame number
+  std::vector<BaroSample> baro;           ///< strictly increasing time; empty without a barometer
   std::optional<Trajectory> groundtruth;  ///< T_world_body, when known
 };
 
@@ -62,9 +63,11 @@ Dataset read_dataset(const std::string& dir);
 
 /// What repair_dataset_tail() removed.
 struct DatasetRepair {
-  std::size_t imu_bytes_cut = 0, frames_bytes_cut = 0, radar_bytes_cut = 0;  ///< partial last lines
+  std::size_t imu_bytes_cut = 0, frames_bytes_cut = 0, radar_bytes_cut = 0, baro_bytes_cut = 0;  ///< partial last lines
   std::size_t orphan_detections = 0;  ///< detection rows of the frame in flight (no frame row vouches for them)
-  bool changed() const { return imu_bytes_cut + frames_bytes_cut + radar_bytes_cut + orphan_detections > 0; }
+  bool changed() const {
+    return imu_bytes_cut + frames_bytes_cut + radar_bytes_cut + baro_bytes_cut + orphan_detections > 0;
+  }
 };
 
 /// Repairs a recording cut mid-write (crash, unplug, power loss) in place: drops a partial last line of
@@ -92,6 +95,10 @@ void write_kalibr_imu(const std::string& path, const ImuNoise& noise, const std:
 void append_imu_row(std::string& out, const ImuSample& sample);
 void append_frame_row(std::string& out, const RadarScan& scan);
 void append_detection_rows(std::string& out, const RadarScan& scan, bool with_truth);
+void append_baro_row(std::string& out, const BaroSample& sample);
+
+/// The header row of baro.csv.
+extern const char* const kBaroCsvHeader;
 
 /// The EuRoC imu.csv header row our files carry.
 extern const char* const kImuCsvHeader;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "estimator/data_files.hpp"
 #include "estimator/error.hpp"
@@ -67,12 +68,22 @@ std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
 
 }  // namespace
 
+namespace {
+// The barometer's update needs its bias in the state.
+PipelineConfig with_baro_state(PipelineConfig c) {
+  c.state.baro_bias = c.baro.enabled;
+  return c;
+}
+}  // namespace
+
 OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
-    : config_(config),
-      ukf_(config.ukf, config.state.layout()),
-      propagator_(make_motion_model(config), config.noise, config.state, config.imu_velocity, config.gravity_mps2),
-      standstill_(std::make_unique<StandstillUpdater>(config.standstill, config.noise.gyro_noise_density)),
-      health_(config.health) {
+    : config_(with_baro_state(config)),
+      ukf_(config_.ukf, config_.state.layout()),
+      propagator_(make_motion_model(config_), config_.noise, config_.state, config_.imu_velocity,
+                  config_.gravity_mps2),
+      standstill_(std::make_unique<StandstillUpdater>(config_.standstill, config_.noise.gyro_noise_density)),
+      baro_(config_.baro.reference_samples),
+      health_(config_.health) {
   const auto own = [&](std::unique_ptr<Updater> u) {
     updaters_.push_back(u.get());
     owned_.push_back(std::move(u));
@@ -80,6 +91,7 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
   if (config_.learned_velocity.enabled)
     own(std::make_unique<LearnedVelocityUpdater>(config_.learned_velocity, propagator_.model()));
   if (config_.gravity.enabled) own(std::make_unique<GravityUpdater>(config_.gravity));
+  if (config_.baro.enabled) own(std::make_unique<BaroUpdater>(config_.baro));
   if (config_.standstill.enabled) updaters_.push_back(standstill_.get());
   if (config_.doppler.enabled) own(std::make_unique<DopplerVelocityUpdater>(config_.doppler));
   // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
@@ -124,6 +136,21 @@ void OdometryPipeline::feed_imu(const ImuSample& s) {
   if (r == ImuInsert::kAppended && gap) ++stats_.imu_gaps;
 }
 
+void OdometryPipeline::feed_baro(const BaroSample& s) {
+  if (!config_.baro.enabled) return;
+  if (!std::isfinite(s.pressure_pa) || !(s.pressure_pa > 0.0)) {
+    ++stats_.non_finite_baro;
+    return;
+  }
+  const bool had_reference = baro_.reference_pa().has_value();
+  if (!baro_.insert(s)) {
+    ++stats_.out_of_order_baro;
+    return;
+  }
+  // Height 0 of the barometer is the filter's height where its reference was taken (0 before the filter starts).
+  if (!had_reference && baro_.reference_pa()) baro_reference_height_ = initialised_ ? ukf_.state().p_world.z() : 0.0;
+}
+
 std::vector<PoseEstimate> OdometryPipeline::feed_radar(const RadarScan& scan) {
   if ((initialised_ && scan.t <= last_stamp_) ||
       (!pending_.empty() && scan.t < pending_.back().t - config_.reorder_window)) {
@@ -152,6 +179,10 @@ std::vector<PoseEstimate> OdometryPipeline::ready() {
 
 std::vector<PoseEstimate> OdometryPipeline::flush() {
   return drain(true);
+}
+
+std::vector<PoseEstimate> OdometryPipeline::take_revised() {
+  return std::exchange(revised_, {});
 }
 
 TimeNs OdometryPipeline::imu_time(TimeNs stamp) const {
@@ -198,7 +229,7 @@ void OdometryPipeline::initialise(TimeNs t) {
   const StateVec sig = per_block(
       L, {nc.initial_position_sigma, nc.initial_rotation_sigma, nc.initial_velocity_sigma, nc.initial_gyro_bias_sigma,
           sc.initial_accel_bias_sigma_mps2, sc.initial_time_offset_sigma_s, sc.initial_extrinsic_rotation_sigma_rad,
-          sc.initial_extrinsic_translation_sigma_m});
+          sc.initial_extrinsic_translation_sigma_m, sc.initial_baro_bias_sigma_m});
   StateCov P = sig.cwiseAbs2().asDiagonal();
   // The first pose defines the world's heading, so yaw starts (nearly) certain; roll and pitch carry the
   // accelerometer's uncertainty. Both are set about world axes and carried into the body tangent space.
@@ -226,6 +257,7 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   // motion and drifts 4.5 cm/s at rest.
   c.standstill = initialised_ && standstill_->detect(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2);
   if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
+  if (initialised_) c.baro = baro_.mean(c.t0, c.t1, baro_reference_height_);
   return c;
 }
 
@@ -262,6 +294,8 @@ void OdometryPipeline::record(PoseEstimate& est, const UpdaterResult& r) {
     ++stats_.standstill_updates;
   } else if (r.accepted && r.name == "learned_velocity") {
     ++stats_.learned_velocity_updates;
+  } else if (r.accepted && r.name == "baro") {
+    ++stats_.baro_updates;
   }
 }
 
@@ -312,7 +346,7 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   // The poses of those scans were returned already; the state they leave is what counts. The run's counts and
   // health keep their first pass.
   replaying_ = true;
-  for (Rewind& r : again) process(std::move(r.scan));
+  for (Rewind& r : again) revised_.push_back(process(std::move(r.scan)));
   replaying_ = false;
   --stats_.scans;  // this scan is counted again below
   if (scan.detections.empty()) --stats_.empty_scans;
@@ -367,6 +401,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   // rewind to the oldest remembered scan needs.
   const TimeNs oldest = history_.empty() ? last_time_ : std::min(last_time_, history_.front().last_time);
   propagator_.trim_before(oldest - kNsPerSecond);
+  baro_.trim_before(oldest - kNsPerSecond);
   est.T_world_body = ukf_.state().T_world_body();
   est.covariance = ukf_.covariance().topLeftCorner<6, 6>();
   est.v_world = ukf_.state().v_world;

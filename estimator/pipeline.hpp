@@ -20,6 +20,7 @@
 #include "estimator/scan_matcher.hpp"
 #include "estimator/types.hpp"
 #include "estimator/ukf.hpp"
+#include "estimator/updaters/baro.hpp"
 #include "estimator/updaters/doppler_velocity.hpp"
 #include "estimator/updaters/gravity.hpp"
 #include "estimator/updaters/learned_velocity.hpp"
@@ -42,6 +43,7 @@ struct PipelineConfig {
   UkfConfig ukf;  ///< its gate_chi2 is the registration's gate
   LearnedVelocityConfig learned_velocity;
   GravityUpdateConfig gravity;
+  BaroConfig baro;  ///< with it enabled, the state has the barometer's bias
   StandstillConfig standstill;
   DopplerUpdateConfig doppler;
   MotionCheckConfig motion_check;  ///< the learned model against the Doppler, and the fallback when it does not fit
@@ -77,7 +79,8 @@ struct PoseEstimate {
 struct PipelineStats {
   int scans = 0, empty_scans = 0, non_finite_points = 0, out_of_order_scans = 0, out_of_order_imu = 0,
       non_finite_imu = 0, imu_gaps = 0, matcher_failures = 0, gated_updates = 0, keyframes = 0, doppler_updates = 0,
-      standstill_updates = 0, learned_velocity_updates = 0;
+      standstill_updates = 0, learned_velocity_updates = 0, baro_updates = 0;
+  int non_finite_baro = 0, out_of_order_baro = 0;  ///< barometer samples dropped
   /// Scans processed before the IMU had reached their time (the next scan made them stale, or the end of
   /// the data came): live, an IMU stream lagging by more than a frame; their propagation ends early.
   int scans_ahead_of_imu = 0;
@@ -90,6 +93,9 @@ class OdometryPipeline {
 
   /// IMU sample in the IMU frame. Non-finite or too-old samples are counted and dropped.
   void feed_imu(const ImuSample& sample);
+  /// Barometer sample on the IMU clock (ignored unless config.baro.enabled). A non-finite or non-positive
+  /// pressure, or a time not after the previous sample's, is counted and dropped.
+  void feed_baro(const BaroSample& sample);
   /// Radar scan in the radar frame; returns the poses of the scans that became processable (those whose
   /// IMU coverage has arrived), in time order.
   std::vector<PoseEstimate> feed_radar(const RadarScan& scan);
@@ -98,6 +104,10 @@ class OdometryPipeline {
   std::vector<PoseEstimate> ready();
   /// Processes whatever is still buffered (end of a recording).
   std::vector<PoseEstimate> flush();
+  /// The poses of scans returned before and run again since (the motion check's rewind), oldest first, each
+  /// once: an offline caller replaces its earlier poses of those stamps with them; a live one may ignore them
+  /// (their times are in the past).
+  std::vector<PoseEstimate> take_revised();
 
   const PipelineStats& stats() const { return stats_; }
   const PipelineConfig& config() const { return config_; }
@@ -137,9 +147,12 @@ class OdometryPipeline {
   std::vector<std::unique_ptr<Updater>> owned_;
   std::optional<MotionCheck> motion_check_;     // set while a learned model is checked
   std::unique_ptr<Updater> doppler_standby_;      // the Doppler update fall_back puts in the sequence
-  std::unique_ptr<MotionModel> retired_model_;
+  std::unique_ptr<MotionModel> retired_model_;  // the model replaced by fall_back (an updater still refers to it)
   std::deque<Rewind> history_;  // the last window's scans while the model is checked
-  bool replaying_ = false;      // running remembered scans again after a rewind  // the model replaced by fall_back (an updater still refers to it)
+  bool replaying_ = false;      // running remembered scans again after a rewind
+  std::vector<PoseEstimate> revised_;  // their poses, until take_revised()
+  BaroBuffer baro_;
+  double baro_reference_height_ = 0.0;  // the filter's height where the barometer's reference was taken
   HealthMonitor health_;
   std::deque<RadarScan> pending_;  // scans waiting for IMU coverage, sorted
   TimeNs last_time_ = 0;           // the filter's time (IMU clock)

@@ -59,7 +59,8 @@ StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
   const StateVec density =
       per_block(L, {nc.position_density, nc.gyro_noise_density, a_density, nc.gyro_bias_random_walk,
                     state_.accel_bias_random_walk, state_.time_offset_random_walk,
-                    state_.extrinsic_rotation_random_walk, state_.extrinsic_translation_random_walk});
+                    state_.extrinsic_rotation_random_walk, state_.extrinsic_translation_random_walk,
+                    state_.baro_bias_random_walk});
   return StateVec(density.cwiseAbs2() * dt).asDiagonal();
 }
 

@@ -40,8 +40,12 @@ struct StateConfig {
   double initial_extrinsic_translation_sigma_m = 0.03;  ///< [m]
   double extrinsic_rotation_random_walk = 1e-5;         ///< [rad/sqrt(s)]
   double extrinsic_translation_random_walk = 1e-5;      ///< [m/sqrt(s)]
+  /// The barometer's bias (set by the pipeline when it takes a barometer, not a key of its own).
+  bool baro_bias = false;
+  double initial_baro_bias_sigma_m = 0.3;  ///< [m]
+  double baro_bias_random_walk = 0.01;     ///< weather and ventilation [m/sqrt(s)]
 
-  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic); }
+  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic, baro_bias); }
 };
 
 /// Mean body-frame specific force and rate of the samples stamped in an interval.

@@ -20,6 +20,7 @@ PipelineConfig dataset_config(const Dataset& ds, const PipelineConfig& defaults)
   if (n.gyroscope_noise_density > 0.0) c.noise.gyro_noise_density = n.gyroscope_noise_density;
   if (n.gyroscope_random_walk > 0.0) c.noise.gyro_bias_random_walk = n.gyroscope_random_walk;
   if (n.accelerometer_random_walk > 0.0) c.state.accel_bias_random_walk = n.accelerometer_random_walk;
+  if (ds.baro.empty()) c.baro.enabled = false;  // no barometer: no bias state for it
   return c;
 }
 
@@ -102,14 +103,31 @@ RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const Eva
   r.variant = config.variant;
   r.config = config;
   OdometryPipeline pipe(config);
-  std::size_t i = 0, k = 0;
+  std::size_t i = 0, k = 0, b = 0;
   auto take = [&](std::vector<PoseEstimate>&& out) {
+    // A rewind's second pass replaces the first pass's poses of those scans (the same stamps, in order).
+    std::vector<PoseEstimate> revised = pipe.take_revised();
+    if (!revised.empty()) {
+      auto it = std::lower_bound(r.poses.begin(), r.poses.end(), revised.front().stamp,
+                                 [](const PoseEstimate& p, TimeNs t) { return p.stamp < t; });
+      for (PoseEstimate& p : revised) {
+        while (it != r.poses.end() && it->stamp < p.stamp) ++it;
+        if (it == r.poses.end() || it->stamp != p.stamp) continue;
+        p.seconds = it->seconds;  // the latency is the first pass's, as a live caller had it
+        *it++ = std::move(p);
+      }
+    }
     for (auto& p : out) r.poses.push_back(std::move(p));
   };
-  // Merge by time; an IMU sample at the same time as a scan goes first.
-  while (i < ds.imu.size() || k < ds.radar.size()) {
-    if (k >= ds.radar.size() || (i < ds.imu.size() && ds.imu[i].t <= ds.radar[k].t)) {
+  // Merge by time; at equal times the IMU sample goes first, then the barometer's, then the scan.
+  constexpr TimeNs kEnd = std::numeric_limits<TimeNs>::max();
+  while (i < ds.imu.size() || k < ds.radar.size() || b < ds.baro.size()) {
+    const TimeNs ti = i < ds.imu.size() ? ds.imu[i].t : kEnd, tk = k < ds.radar.size() ? ds.radar[k].t : kEnd,
+                 tb = b < ds.baro.size() ? ds.baro[b].t : kEnd;
+    if (i < ds.imu.size() && ti <= tk && ti <= tb) {
       pipe.feed_imu(ds.imu[i++]);
+    } else if (b < ds.baro.size() && tb <= tk) {
+      pipe.feed_baro(ds.baro[b++]);
     } else {
       take(pipe.feed_radar(ds.radar[k++]));
       if (progress) progress(k, ds.radar.size());

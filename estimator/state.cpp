@@ -5,7 +5,7 @@
 namespace mrio {
 
 int block_size(StateBlock b) {
-  return b == StateBlock::kTimeOffset ? 1 : 3;
+  return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias ? 1 : 3;
 }
 
 std::string_view block_name(StateBlock b) {
@@ -18,13 +18,14 @@ std::string_view block_name(StateBlock b) {
     case StateBlock::kTimeOffset: return "time_offset";
     case StateBlock::kExtrinsicRotation: return "extrinsic_rotation";
     case StateBlock::kExtrinsicTranslation: return "extrinsic_translation";
+    case StateBlock::kBaroBias: return "baro_bias";
   }
   return "?";
 }
 
-StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic) {
+StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias) {
   offset_.fill(-1);
-  const bool active[kStateBlocks] = {true, true, true, true, accel_bias, time_offset, extrinsic, extrinsic};
+  const bool active[kStateBlocks] = {true, true, true, true, accel_bias, time_offset, extrinsic, extrinsic, baro_bias};
   for (int i = 0; i < kStateBlocks; ++i) {
     if (!active[i]) continue;
     offset_[static_cast<std::size_t>(i)] = dim_;
@@ -75,6 +76,7 @@ NavState boxplus(const NavState& x, const StateVec& d, const StateLayout& L) {
             .normalized();
   if (L.has(StateBlock::kExtrinsicTranslation))
     y.p_body_radar = x.p_body_radar + d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation));
+  if (L.has(StateBlock::kBaroBias)) y.baro_bias_m = x.baro_bias_m + d[L.offset(StateBlock::kBaroBias)];
   return y;
 }
 
@@ -92,6 +94,7 @@ StateVec boxminus(const NavState& a, const NavState& b, const StateLayout& L) {
         so3_log((b.q_body_radar.conjugate() * a.q_body_radar).toRotationMatrix());
   if (L.has(StateBlock::kExtrinsicTranslation))
     d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation)) = a.p_body_radar - b.p_body_radar;
+  if (L.has(StateBlock::kBaroBias)) d[L.offset(StateBlock::kBaroBias)] = a.baro_bias_m - b.baro_bias_m;
   return d;
 }
 

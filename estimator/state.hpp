@@ -1,9 +1,10 @@
 #pragma once
 /// The filter state as a composite manifold of named blocks (OpenVINS' shape): position, attitude, velocity,
 /// gyro bias, and the blocks a configuration switches on: accelerometer bias, radar-IMU time offset, radar
-/// extrinsic (rotation and translation of T_body_radar). A StateLayout says which blocks are active and where
+/// extrinsic (rotation and translation of T_body_radar), barometer bias. A StateLayout says which blocks are active and where
 /// each sits in the tangent vector; boxplus/boxminus and the manifold mean work on the active blocks only.
-/// Tangent convention: position, velocity, biases, time offset and extrinsic translation additive; attitude
+/// Tangent convention: position, velocity, biases (the barometer's too), time offset and extrinsic translation
+/// additive; attitude
 /// q_world_body * exp(dtheta) (body-frame perturbation); extrinsic rotation q_body_radar * exp(dphi)
 /// (radar-frame perturbation).
 
@@ -25,14 +26,15 @@ enum class StateBlock : int {
   kTimeOffset,            ///< radar stamp minus IMU time [s]
   kExtrinsicRotation,     ///< rotation of T_body_radar [rad in the tangent]
   kExtrinsicTranslation,  ///< translation of T_body_radar [m]
+  kBaroBias,              ///< barometric height minus the world height [m]
 };
-constexpr int kStateBlocks = 8;
-constexpr int kMaxStateDim = 22;  ///< every block active
+constexpr int kStateBlocks = 9;
+constexpr int kMaxStateDim = 23;  ///< every block active
 
-/// Tangent size of a block (3, or 1 for the time offset).
+/// Tangent size of a block (3, or 1 for the time offset and the barometer bias).
 int block_size(StateBlock b);
 /// Lower-case name ("position", "attitude", "velocity", "gyro_bias", "accel_bias", "time_offset",
-/// "extrinsic_rotation", "extrinsic_translation").
+/// "extrinsic_rotation", "extrinsic_translation", "baro_bias").
 std::string_view block_name(StateBlock b);
 
 /// Tangent vectors and covariances: dynamic size up to kMaxStateDim, no heap allocation.
@@ -46,7 +48,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 class StateLayout {
  public:
   StateLayout() : StateLayout(false, false, false) {}
-  StateLayout(bool accel_bias, bool time_offset, bool extrinsic);
+  StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false);
   bool has(StateBlock b) const { return offset_[static_cast<std::size_t>(b)] >= 0; }
   /// Offset of an active block in the tangent vector (-1 when inactive).
   int offset(StateBlock b) const { return offset_[static_cast<std::size_t>(b)]; }
@@ -70,6 +72,7 @@ struct NavState {
   double time_offset_s = 0.0;                                        ///< radar stamp minus IMU time [s]
   Eigen::Quaterniond q_body_radar = Eigen::Quaterniond::Identity();  ///< radar -> body
   Eigen::Vector3d p_body_radar = Eigen::Vector3d::Zero();            ///< radar origin in the body frame [m]
+  double baro_bias_m = 0.0;  ///< barometric height (from the reference pressure) minus p_world.z() [m]
 
   Eigen::Isometry3d T_world_body() const;
   Eigen::Isometry3d T_body_radar() const;

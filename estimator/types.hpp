@@ -22,6 +22,13 @@ struct ImuSample {
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< specific force f_imu [m/s^2]
 };
 
+/// One barometer reading: the static air pressure at the sensor.
+struct BaroSample {
+  TimeNs t = 0;              ///< sample time [ns]
+  double pressure_pa = 0.0;  ///< [Pa]
+  bool operator==(const BaroSample&) const = default;
+};
+
 /// Where a simulated detection came from.
 enum class SourceKind : std::uint8_t {
   kDirect,     ///< a real scatterer on the line of sight

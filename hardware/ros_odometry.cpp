@@ -130,8 +130,12 @@ struct RosOdometry::Impl {
 
   std::vector<RosPose> convert(std::vector<PoseEstimate>&& out) {
     std::vector<RosPose> r;
+    for (const auto& e : pipeline->take_revised()) {
+      r.push_back(to_ros(e));
+      r.back().revised = true;
+    }
     for (const auto& e : out) r.push_back(to_ros(e));
-    poses += r.size();
+    poses += out.size();
     return r;
   }
 

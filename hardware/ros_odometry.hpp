@@ -42,6 +42,9 @@ struct RosPose {
   std::array<double, 3> v_body{};      ///< velocity in the body frame [m/s]
   std::array<double, 3> omega_body{};  ///< angular velocity in the body frame, gyro bias removed [rad/s]
   bool matched = false;                ///< the scan registered against the map
+  /// A scan posed before, again: the filter went back and ran it once more (the motion check's rewind);
+  /// the node publishes it on ~odometry_revised, not as the current pose.
+  bool revised = false;
 };
 
 /// The radar and IMU topics a reve-style platform calibration names (empty where it names none); throws

@@ -110,6 +110,17 @@ RosbagExportReport export_rosbag(const Dataset& ds, const RosbagExportOptions& o
     out.imu.push_back(m);
   }
   rep.imu = ds.imu.size();
+  if (!ds.baro.empty()) {
+    out.baro_topic = o.baro_topic;
+    out.baro_frame_id = "baro";
+    for (const BaroSample& b : ds.baro) {
+      rosbag_raw::Pressure m;
+      m.bag_t = m.header_t = b.t;
+      m.pressure_pa = b.pressure_pa;
+      out.baro.push_back(m);
+    }
+    rep.baro = ds.baro.size();
+  }
   if (ds.groundtruth && !ds.groundtruth->empty()) {
     const Trajectory& gt = *ds.groundtruth;
     out.pose_topic = o.pose_topic;

@@ -1,6 +1,7 @@
 #pragma once
 /// A dataset as a ROS1 bag, for other radar-inertial estimators: radar scans as sensor_msgs/PointCloud2 in
-/// the layout of ti_mmwave_rospkg or of the rio/reve family, IMU samples as sensor_msgs/Imu, and the ground
+/// the layout of ti_mmwave_rospkg or of the rio/reve family, IMU samples as sensor_msgs/Imu, barometer samples as
+/// sensor_msgs/FluidPressure, and the ground
 /// truth as geometry_msgs/PoseStamped and TwistStamped; plus a reve/ekf_rio-style calibration file.
 /// No ROS type appears here (see rosbag_reader.hpp).
 
@@ -30,12 +31,13 @@ struct RosbagExportOptions {
   BagCloudFormat format = BagCloudFormat::kTiMmwave;
   std::string radar_topic = "/ti_mmwave/radar_scan_pcl";
   std::string imu_topic = "/imu";
+  std::string baro_topic = "/baro";                 ///< written when the dataset has a barometer
   std::string pose_topic = "/groundtruth/pose";    ///< T_world_body (empty: not written)
   std::string twist_topic = "/groundtruth/twist";  ///< body-frame velocities (empty: not written)
 };
 
 struct RosbagExportReport {
-  std::size_t scans = 0, points = 0, imu = 0, poses = 0;
+  std::size_t scans = 0, points = 0, imu = 0, baro = 0, poses = 0;
   std::string calibration;  ///< the calibration file written beside the bag
 };
 

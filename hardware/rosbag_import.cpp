@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "estimator/error.hpp"
+#include "estimator/text_io.hpp"
 
 namespace mrio::hw {
 
@@ -79,6 +80,28 @@ float read_float(const std::uint8_t* p, bool big_endian) {
 std::string where(const std::string& topic, std::size_t index, TimeNs bag_t) {
   return topic + " message " + std::to_string(index) + " (bag time " + format_seconds(bag_t) + " s)";
 }
+
+/// Keeps a topic's samples that are well-formed and whose time increases; counts and names the others.
+struct SampleFilter {
+  const std::string& topic;
+  TopicClock& clock;
+  std::vector<std::string>& problems;
+  TimeNs last = std::numeric_limits<TimeNs>::min();
+  bool take(std::size_t index, TimeNs bag_t, const std::string& problem, TimeNs t) {
+    if (!problem.empty()) {
+      ++clock.rejected;
+      problems.push_back(where(topic, index, bag_t) + ": " + problem);
+      return false;
+    }
+    if (t <= last) {
+      ++clock.reordered;
+      problems.push_back(where(topic, index, bag_t) + ": time does not increase, dropped");
+      return false;
+    }
+    last = t;
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -173,6 +196,17 @@ DatasetInfo recording_info(const std::optional<PlatformCalibration>& calib, doub
   return info;
 }
 
+std::vector<std::string> topics_of_type(const std::string& bag, const std::string& type) {
+  std::vector<std::string> out;
+  try {
+    for (const auto& [topic, ty] : rosbag_raw::topics(bag))
+      if (ty == type) out.push_back(topic);
+  } catch (const std::runtime_error& e) {
+    throw Error(bag + ": " + e.what());
+  }
+  return out;
+}
+
 Dataset import_rosbag(const RosbagImportOptions& o, RosbagImportReport* report) {
   if (o.radar_topic.empty()) throw Error(o.bag + ": no radar topic given");
   rosbag_raw::Contents contents;
@@ -189,7 +223,8 @@ Dataset import_rosbag(const RosbagImportOptions& o, RosbagImportReport* report) 
     };
     require(o.radar_topic, "sensor_msgs/PointCloud2");
     if (!o.imu_topic.empty()) require(o.imu_topic, "sensor_msgs/Imu");
-    contents = rosbag_raw::read(o.bag, o.radar_topic, o.imu_topic);
+    if (!o.baro_topic.empty()) require(o.baro_topic, "sensor_msgs/FluidPressure");
+    contents = rosbag_raw::read(o.bag, o.radar_topic, o.imu_topic, o.baro_topic);
   } catch (const Error&) {
     throw;
   } catch (const std::runtime_error& e) {
@@ -237,7 +272,7 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
   if (non_finite_points > 0)
     rep.problems.push_back(o.radar_topic + ": " + std::to_string(non_finite_points) + " non-finite points dropped");
 
-  last = std::numeric_limits<TimeNs>::min();
+  SampleFilter imu_keep{o.imu_topic, rep.imu, rep.problems};
   for (std::size_t i = 0; i < in.imu.size(); ++i) {
     const rosbag_raw::Imu& m = in.imu[i];
     ImuSample s;
@@ -246,20 +281,27 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
     std::string problem = m.error;
     if (problem.empty() && (!s.accel.allFinite() || !s.gyro.allFinite()))
       problem = "non-finite acceleration or angular velocity";
-    if (!problem.empty()) {
-      ++rep.imu.rejected;
-      rep.problems.push_back(where(o.imu_topic, i, m.bag_t) + ": " + problem);
-      continue;
-    }
-    if (imu_t[i] <= last) {
-      ++rep.imu.reordered;
-      rep.problems.push_back(where(o.imu_topic, i, m.bag_t) + ": time does not increase, dropped");
-      continue;
-    }
-    s.t = last = imu_t[i];
-    ds.imu.push_back(s);
+    s.t = imu_t[i];
+    if (imu_keep.take(i, m.bag_t, problem, s.t)) ds.imu.push_back(s);
   }
   rep.imu.imported = ds.imu.size();
+
+  rep.baro.topic = o.baro_topic;
+  ClockRule baro_rule = choose_clock_rule(receive_stamp_pairs(in.baro));
+  if (baro_rule.header_stamps && imu_rule.header_stamps &&
+      std::abs(ns_to_seconds(baro_rule.header_to_receive - imu_rule.header_to_receive)) < kSameSensorClockTolerance_s) {
+    baro_rule = imu_rule;  // one sensor clock: the IMU's offset keeps the two in step
+  }
+  const std::vector<TimeNs> baro_t = apply_clock(in.baro, baro_rule, rep.baro);
+  SampleFilter baro_keep{o.baro_topic, rep.baro, rep.problems};
+  for (std::size_t i = 0; i < in.baro.size(); ++i) {
+    const rosbag_raw::Pressure& m = in.baro[i];
+    std::string problem = m.error;
+    if (problem.empty() && !(std::isfinite(m.pressure_pa) && m.pressure_pa > 0.0))
+      problem = "pressure " + format_double(m.pressure_pa) + " Pa is not finite and positive";
+    if (baro_keep.take(i, m.bag_t, problem, baro_t[i])) ds.baro.push_back(BaroSample{baro_t[i], m.pressure_pa});
+  }
+  rep.baro.imported = ds.baro.size();
   if (ds.radar.empty()) throw Error(o.bag + ": topic '" + o.radar_topic + "' holds no usable scan");
 
   // The paper pairs each scan with the IMU sample nearest by host clock: report how far that is.
@@ -280,6 +322,7 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
       {"source_file", o.bag},
       {"radar_topic", o.radar_topic},
       {"imu_topic", o.imu_topic},
+      {"baro_topic", o.baro_topic.empty() ? "none" : o.baro_topic},
       {"time", rep.radar.stamps_kept ? "header stamps (both topics on the bag clock already)"
                                      : "bag receive time; a topic with header stamps keeps their spacing, moved by its "
                                        "median offset"}};

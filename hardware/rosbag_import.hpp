@@ -40,6 +40,7 @@ PlatformCalibration read_platform_calibration(const std::string& path);
 struct RosbagImportOptions {
   std::string bag;
   std::string radar_topic, imu_topic;        ///< imu_topic may be empty (radar only)
+  std::string baro_topic;                    ///< sensor_msgs/FluidPressure; empty: no barometer
   std::optional<PlatformCalibration> calib;  ///< rig extrinsics (identity when absent)
 };
 
@@ -57,7 +58,7 @@ struct TopicClock {
 };
 
 struct RosbagImportReport {
-  TopicClock radar, imu;
+  TopicClock radar, imu, baro;
   std::size_t points = 0;
   std::size_t empty_scans = 0;
   /// Median time from a radar scan to the IMU sample nearest to it [s] (the paper's nearest-IMU pairing).
@@ -90,7 +91,16 @@ ClockRule choose_clock_rule(const std::vector<std::pair<std::int64_t, std::int64
 /// each stays moved onto the receive clock by its own offset.
 void apply_same_clock_rule(ClockRule& radar, ClockRule& imu);
 
-/// Reads the bag. Both topics go onto one clock, the bag's receive time: a topic whose header stamps are
+/// The bag's topics of one message type (e.g. "sensor_msgs/FluidPressure"), sorted. Throws Error on an
+/// unreadable bag.
+std::vector<std::string> topics_of_type(const std::string& bag, const std::string& type);
+
+/// Header stamps of two topics whose offsets to the receive clock differ by less than this are on one sensor
+/// clock (the same epoch) [s]: the barometer then takes the IMU's offset, so that the two keep their relative timing.
+constexpr double kSameSensorClockTolerance_s = 1.0;
+
+/// Reads the bag. The barometer, when one is named, follows the IMU's clock where its stamps share the IMU's
+/// epoch (kSameSensorClockTolerance_s), its own rule otherwise. The radar and the IMU go onto one clock, the bag's receive time: a topic whose header stamps are
 /// all set keeps their spacing and is moved by its median offset to the receive time (its sensor clock may
 /// run on another epoch); a topic with unset stamps (ti_mmwave_rospkg leaves them 0) takes the receive
 /// time (choose_clock_rule()). Both topics stamped on the receive clock already keep their stamps

@@ -6,6 +6,7 @@
 #include <geometry_msgs/TwistStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/FluidPressure.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 
@@ -56,12 +57,14 @@ std::map<std::string, std::string> topics(const std::string& path) {
   return out;
 }
 
-Contents read(const std::string& path, const std::string& radar_topic, const std::string& imu_topic) {
+Contents read(const std::string& path, const std::string& radar_topic, const std::string& imu_topic,
+              const std::string& baro_topic) {
   rosbag::Bag bag;
   open(bag, path);
   Contents out;
   std::vector<std::string> wanted{radar_topic};
   if (!imu_topic.empty()) wanted.push_back(imu_topic);
+  if (!baro_topic.empty()) wanted.push_back(baro_topic);
   try {
     rosbag::View view(bag, rosbag::TopicQuery(wanted));
     for (const rosbag::MessageInstance& m : view) {
@@ -79,6 +82,21 @@ Contents read(const std::string& path, const std::string& radar_topic, const std
           c.error = std::string("cannot deserialize: ") + e.what();
         }
         out.clouds.push_back(std::move(c));
+      } else if (!baro_topic.empty() && m.getTopic() == baro_topic) {
+        Pressure p;
+        p.bag_t = bag_t;
+        try {
+          if (auto fp = m.instantiate<sensor_msgs::FluidPressure>()) {
+            p.header_t = to_ns(fp->header.stamp);
+            p.pressure_pa = fp->fluid_pressure;
+            p.variance = fp->variance;
+          } else {
+            p.error = "not a sensor_msgs/FluidPressure";
+          }
+        } catch (const std::exception& e) {
+          p.error = std::string("cannot deserialize: ") + e.what();
+        }
+        out.baro.push_back(std::move(p));
       } else {
         Imu s;
         s.bag_t = bag_t;
@@ -111,6 +129,7 @@ void write(const std::string& path, const Output& out) {
   add(out.imu_topic, 1, out.imu.size(), [&](std::size_t i) { return out.imu[i].bag_t; });
   add(out.pose_topic, 2, out.poses.size(), [&](std::size_t i) { return out.poses[i].t; });
   add(out.twist_topic, 3, out.twists.size(), [&](std::size_t i) { return out.twists[i].t; });
+  add(out.baro_topic, 4, out.baro.size(), [&](std::size_t i) { return out.baro[i].bag_t; });
   std::sort(order.begin(), order.end());
   rosbag::Bag bag;
   try {
@@ -153,6 +172,14 @@ void write(const std::string& path, const Output& out) {
         set_xyz(m.pose.orientation, p.q);
         m.pose.orientation.w = p.q[3];
         bag.write(out.pose_topic, bag_t, m);
+      } else if (kind == 4) {
+        const Pressure& p = out.baro[i];
+        sensor_msgs::FluidPressure m;
+        set_header(m.header, static_cast<std::uint32_t>(i), to_ros(p.header_t, "a barometer header stamp"),
+                   out.baro_frame_id);
+        m.fluid_pressure = p.pressure_pa;
+        m.variance = p.variance;
+        bag.write(out.baro_topic, bag_t, m);
       } else {
         const Twist& w = out.twists[i];
         geometry_msgs::TwistStamped m;

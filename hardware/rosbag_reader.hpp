@@ -1,5 +1,5 @@
 #pragma once
-/// The raw contents of a ROS1 bag's radar and IMU topics, as plain structs. This header is C++17 and free of
+/// The raw contents of a ROS1 bag's radar, IMU and barometer topics, as plain structs. This header is C++17 and free of
 /// ROS and milli-rio types: Debian's ROS message headers do not compile as C++20 (they use
 /// std::allocator<void>::rebind), so rosbag_reader.cpp alone is built as C++17 and everything else
 /// (validation, decoding, clocks) happens in rosbag_import.cpp on these structs.
@@ -42,9 +42,18 @@ struct Imu {
   std::string error;
 };
 
+/// sensor_msgs/FluidPressure with its receive time.
+struct Pressure {
+  std::int64_t bag_t = 0, header_t = 0;
+  double pressure_pa = 0.0;  ///< fluid_pressure [Pa]
+  double variance = 0.0;     ///< [Pa^2], 0: unknown
+  std::string error;
+};
+
 struct Contents {
   std::vector<Cloud> clouds;
   std::vector<Imu> imu;
+  std::vector<Pressure> baro;
 };
 
 /// geometry_msgs/PoseStamped.
@@ -64,24 +73,26 @@ struct Twist {
 /// A new bag's contents: each list goes on its topic (an empty topic: the list is left out). Clouds and
 /// IMU samples are written at their bag_t with their header_t as the header stamp; poses and twists at t.
 struct Output {
-  std::string radar_topic, imu_topic, pose_topic, twist_topic;
-  std::string radar_frame_id, imu_frame_id, pose_frame_id, twist_frame_id;
+  std::string radar_topic, imu_topic, pose_topic, twist_topic, baro_topic;
+  std::string radar_frame_id, imu_frame_id, pose_frame_id, twist_frame_id, baro_frame_id;
   std::vector<Cloud> clouds;
   std::vector<Imu> imu;
+  std::vector<Pressure> baro;  ///< written at bag_t with header_t as the stamp
   std::vector<Pose> poses;
   std::vector<Twist> twists;
 };
 
 /// Writes a new bag (replacing the file), every message in time order (equal times: radar, IMU, pose,
-/// twist). Throws std::runtime_error when the file cannot be written or a time is not a ROS time (> 0).
+/// twist, barometer). Throws std::runtime_error when the file cannot be written or a time is not a ROS time (> 0).
 void write(const std::string& bag, const Output& out);
 
 /// Topic -> message type of every connection in the bag. Throws std::runtime_error on an unreadable bag.
 std::map<std::string, std::string> topics(const std::string& bag);
 
-/// Every message of the two topics in bag order (imu_topic may be empty). Throws std::runtime_error on an
-/// unreadable or damaged bag.
-Contents read(const std::string& bag, const std::string& radar_topic, const std::string& imu_topic);
+/// Every message of the topics in bag order (imu_topic and baro_topic may be empty). Throws std::runtime_error
+/// on an unreadable or damaged bag.
+Contents read(const std::string& bag, const std::string& radar_topic, const std::string& imu_topic,
+              const std::string& baro_topic = "");
 
 }  // namespace rosbag_raw
 }  // namespace mrio::hw

@@ -24,7 +24,7 @@ std::map<std::string, std::string> topics(const std::string&) {
   unavailable();
 }
 
-Contents read(const std::string&, const std::string&, const std::string&) {
+Contents read(const std::string&, const std::string&, const std::string&, const std::string&) {
   unavailable();
 }
 

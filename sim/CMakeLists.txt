@@ -5,6 +5,7 @@ add_library(sim STATIC
   raycaster.cpp
   motion.cpp
   imu_sim.cpp
+  baro_sim.cpp
   radar_sim.cpp
   phase_calibration.cpp
   scenario.cpp

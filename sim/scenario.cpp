@@ -106,7 +106,7 @@ Scenario load_scenario(const std::string& path) {
   s.file = path;
   y.check_keys(root, "",
                {"name", "description", "scene", "radar_config", "seed", "start_time", "duration", "groundtruth_rate",
-                "rig", "trajectory", "imu", "radar", "phenomena", "thresholds"});
+                "rig", "trajectory", "imu", "baro", "radar", "phenomena", "thresholds"});
   s.name = y.get_string(root, "name", "", "", true);
   s.description = y.get_string(root, "description", "", "");
   s.scene_file = resolve(base, y.get_string(root, "scene", "", "", true));
@@ -177,6 +177,26 @@ Scenario load_scenario(const std::string& path) {
     imu.gravity_mps2 = y.get_double(n, "gravity", p, imu.gravity_mps2);
     imu.noise = y.get_bool(n, "noise", p, imu.noise);
     if (!(imu.rate_hz > 0.0 && imu.rate_hz <= 10000.0)) y.error(YamlReader::at(n, "rate"), "imu.rate", "must be in (0, 10000] Hz");
+  }
+
+  BaroSimConfig& baro = s.baro;
+  if (YAML::Node n = y.child(root, "baro", "", false)) {
+    const std::string p = "baro";
+    y.check_keys(n, p, {"rate", "noise", "resolution", "drift_rate", "drift_random_walk", "reference_pressure"});
+    baro.enabled = true;
+    baro.rate_hz = y.get_double(n, "rate", p, baro.rate_hz);
+    baro.noise_m = y.get_double(n, "noise", p, baro.noise_m);
+    baro.resolution_pa = y.get_double(n, "resolution", p, baro.resolution_pa);
+    baro.drift_rate_mps = y.get_double(n, "drift_rate", p, baro.drift_rate_mps);
+    baro.drift_random_walk = y.get_double(n, "drift_random_walk", p, baro.drift_random_walk);
+    baro.reference_pa = y.get_double(n, "reference_pressure", p, baro.reference_pa);
+    if (!(baro.rate_hz > 0.0 && baro.rate_hz <= 1000.0)) y.error(YamlReader::at(n, "rate"), "baro.rate", "must be in (0, 1000] Hz");
+    if (!(baro.noise_m >= 0.0)) y.error(YamlReader::at(n, "noise"), "baro.noise", "must be >= 0 m");
+    if (!(baro.resolution_pa >= 0.0)) y.error(YamlReader::at(n, "resolution"), "baro.resolution", "must be >= 0 Pa");
+    if (!(baro.drift_random_walk >= 0.0))
+      y.error(YamlReader::at(n, "drift_random_walk"), "baro.drift_random_walk", "must be >= 0 m/sqrt(s)");
+    if (!(baro.reference_pa > 0.0))
+      y.error(YamlReader::at(n, "reference_pressure"), "baro.reference_pressure", "must be > 0 Pa");
   }
 
   RadarSimConfig& r = s.radar;
@@ -335,6 +355,17 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "gravity" << YAML::Value << num(i.gravity_mps2);
   e << YAML::Key << "noise" << YAML::Value << (i.noise ? "true" : "false");
   e << YAML::EndMap;
+  if (s.baro.enabled) {
+    const BaroSimConfig& b = s.baro;
+    e << YAML::Key << "baro" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "rate" << YAML::Value << num(b.rate_hz);
+    e << YAML::Key << "noise" << YAML::Value << num(b.noise_m);
+    e << YAML::Key << "resolution" << YAML::Value << num(b.resolution_pa);
+    e << YAML::Key << "drift_rate" << YAML::Value << num(b.drift_rate_mps);
+    e << YAML::Key << "drift_random_walk" << YAML::Value << num(b.drift_random_walk);
+    e << YAML::Key << "reference_pressure" << YAML::Value << num(b.reference_pa);
+    e << YAML::EndMap;
+  }
   const RadarSimConfig& r = s.radar;
   e << YAML::Key << "radar" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "ray_step_az_deg" << YAML::Value << num(r.ray_step_az_deg);
@@ -402,6 +433,10 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   std::vector<ImuSample> imu = simulate_imu(motion, s.rig.T_body_imu, s.imu, seed, s.start_time);
   while (!imu.empty() && ns_to_seconds(imu.back().t - s.start_time) > duration + 1e-9) imu.pop_back();
   ds.imu = std::move(imu);
+  if (s.baro.enabled) {
+    ds.baro = simulate_baro(motion, s.baro, seed, s.start_time);
+    while (!ds.baro.empty() && ns_to_seconds(ds.baro.back().t - s.start_time) > duration + 1e-9) ds.baro.pop_back();
+  }
 
   const double frame_period = 1.0 / derive(cfg).frame_rate_hz;
   const int n_frames = static_cast<int>(std::floor(duration / frame_period + 1e-9)) + 1;

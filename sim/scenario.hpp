@@ -9,6 +9,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/radar_config.hpp"
 #include "estimator/progress.hpp"
+#include "sim/baro_sim.hpp"
 #include "sim/imu_sim.hpp"
 #include "sim/motion.hpp"
 #include "sim/radar_sim.hpp"
@@ -38,6 +39,7 @@ struct Scenario {
   RigExtrinsics rig;
   MotionConfig motion;
   ImuSimConfig imu;
+  BaroSimConfig baro;  ///< a barometer where the scenario has a `baro` section
   RadarSimConfig radar;
   AccuracyThresholds thresholds;
 };

@@ -69,6 +69,22 @@ check(len(imu) == len(ref_imu), f"{len(imu)} IMU samples, the bag holds {len(ref
 dev = max(max(abs(r[4] - a.x), abs(r[5] - a.y), abs(r[6] - a.z), abs(r[1] - w.x), abs(r[2] - w.y), abs(r[3] - w.z))
           for r, (a, w) in zip(imu, ref_imu))
 check(dev == 0.0, f"IMU values differ from the bag's by up to {dev}")
+# The barometer (the bag's one sensor_msgs/FluidPressure topic, found without being named): every sample's
+# pressure as the bag holds it, on the IMU's clock (header stamp + the IMU's offset, the same sensor clock).
+ref_baro = [(msg.header.stamp.to_nsec(), msg.fluid_pressure)
+            for _, msg, _ in bag.read_messages(topics=["/sensor_platform/baro"])]
+ref_imu_stamps = [(msg.header.stamp.to_nsec(), t.to_nsec())
+                  for _, msg, t in bag.read_messages(topics=["/sensor_platform/imu"])]
+with open(os.path.join(out, "baro.csv")) as f:
+    check(next(f).strip() == "t_ns,pressure_pa", "baro.csv header")
+    baro = [(int(a), float(b)) for a, b in (line.strip().split(",") for line in f)]
+check(len(baro) == len(ref_baro) == 2057, f"{len(baro)} barometer samples, the bag holds {len(ref_baro)}")
+check(all(a[1] == b[1] for a, b in zip(baro, ref_baro)), "barometer pressures differ from the bag's")
+imu_t = [int(r.split(",")[0]) for r in open(os.path.join(out, "imu.csv")) if not r.startswith("#")]
+imu_shift = imu_t[0] - ref_imu_stamps[0][0]
+check(all(a[0] - b[0] == imu_shift for a, b in zip(baro, ref_baro)),
+      "the barometer is not on the IMU's clock (header stamp + the IMU's offset)")
+check("/sensor_platform/baro" in so and "2057 barometer samples" in so, f"import-rosbag output: {so}")
 
 # mrio stats on the real chip: the figures an independent reading of the bag gives (near-field share,
 # detection floor), and the ones issue 16 measured that tell it from the simulator (persistence standing
@@ -113,8 +129,10 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
 # Against the peer: ekf_rio's trajectory on this bag (a decimetre-good reference, not truth), over its span.
 # The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
 # velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
-# after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m). Issue 15 asks
-# for 20 cm, not reached yet (24.6 and 25.7 cm measured); this bound fails a change that loses the loop.
+# after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m), and the
+# scans run again replace their first poses. The bag's barometer holds the height. Measured: 21.2 and 20.5 cm
+# (24.6 and 25.7 without the barometer and the replaced poses). Issue 15 asks for 20 cm, not reached yet; this
+# bound fails a change that loses the loop or the height.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
 ref = read_tum(REF)
 
@@ -149,10 +167,14 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
           fb["at_s"] > ref[0][0],
           f"{v}: the motion check did not fall back after the static start: {fb}")
     if v != "icp":
-        check(ate < 0.30, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
+        check(ate < 0.25, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
-# The full pipeline beats the Doppler + IMU core alone (ekf_rio's idea in our filter) on this recording.
-check(ates["milli-rio"] < ates["doppler-imu"], f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "
+# The Doppler + IMU core alone (ekf_rio's idea in our filter) gains the most from the barometer (32.8 -> 19.9 cm:
+# its height was its weak axis) and is now level with the full pipeline (21.2 cm; the registration adds
+# horizontal error on this recording: 16 cm RMS against 12), within the ~4 cm one run of this recording moves
+# by. The README says so; this fails a change that makes registration cost more than that.
+check(ates["doppler-imu"] < 0.25, f"doppler-imu: ATE RMSE {ates['doppler-imu']:.3f} m against ekf_rio")
+check(ates["milli-rio"] < ates["doppler-imu"] + 0.05, f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "
       f"{ates['doppler-imu']:.3f} m")
 
 # The IMU's noise from a Kalibr imu.yaml: its densities go into dataset.yaml, the measured rate stays.

@@ -79,7 +79,8 @@ def play(name, bag, params, imu_topic, rate):
                                 stderr=subprocess.STDOUT)
     try:
         wait_for("the node's subscriptions", lambda: subscribers(RADAR) and subscribers(imu_topic))
-        recorder = subprocess.Popen(["rosbag", "record", "-O", out, "/mrio/odometry", "/mrio/map", "/tf"], env=ENV,
+        recorder = subprocess.Popen(["rosbag", "record", "-O", out, "/mrio/odometry", "/mrio/odometry_revised",
+                                     "/mrio/map", "/tf"], env=ENV,
                                     stdout=log(name + ".record"), stderr=subprocess.STDOUT)
         wait_for("the recorder's subscriptions", lambda: subscribers("/mrio/odometry") and subscribers("/tf"))
         # Only the two topics the node reads: --wait-for-subscribers waits for every topic played.
@@ -98,17 +99,22 @@ def play(name, bag, params, imu_topic, rate):
 
 
 def published(bag_path):
-    """The recorded /mrio/odometry, /tf and the last /mrio/map."""
-    odom, tf, last_map = [], [], None
+    """The recorded /mrio/odometry (each pose replaced by its /mrio/odometry_revised one where the filter went
+    back and ran the scan again, as mrio run does), /tf, the last /mrio/map and the number of revised poses."""
+    odom, tf, last_map, revised = [], [], None, {}
     with rosbag.Bag(bag_path) as b:
         for topic, m, _ in b.read_messages():
             if topic == "/mrio/odometry":
                 odom.append(m)
+            elif topic == "/mrio/odometry_revised":
+                revised[stamp_text(m.header.stamp)] = m
             elif topic == "/tf":
                 tf.extend(m.transforms)
             else:
                 last_map = m
-    return odom, tf, last_map
+    stamps = {stamp_text(m.header.stamp) for m in odom}
+    check(all(k in stamps for k in revised), "a revised pose of a scan never published")
+    return [revised.get(stamp_text(m.header.stamp), m) for m in odom], tf, last_map, len(revised)
 
 
 def tum(path):
@@ -170,7 +176,8 @@ try:
     recorded = os.path.join(WORK, "sim_recorded")
     rc, text, out = play("sim", bag, {"platform_calib": calib, "record_dir": recorded}, "/imu", rate=1)
     check(rc == 0, f"sim: the node exited {rc}: {text}")
-    odom, tf, last_map = published(out)
+    odom, tf, last_map, n_revised = published(out)
+    check(n_revised == 0, f"sim: {n_revised} poses revised (no learned model fell back)")
     check_poses_equal("sim", odom, est)
     for f in ("imu.csv", "radar.csv", "radar_frames.csv"):
         check(open(os.path.join(recorded, f), "rb").read() == open(os.path.join(imported, f), "rb").read(),
@@ -216,7 +223,9 @@ try:
         else:
             check(abs(statistics.median(dt)) < 0.02, f"real: radar times {statistics.median(dt):.4f} s off")
     est = mrio_run(recorded, os.path.join(WORK, "real_run_recorded"))
-    odom, _, _ = published(out)
+    odom, _, _, n_revised = published(out)
+    # The hand-held walk makes the motion check fall back and go back 18 scans (docs/hardware.md).
+    check(n_revised == 18, f"real: {n_revised} poses revised, the rewind ran 18 scans again")
     check_poses_equal("real", odom, est)
     # For the record: how far the stream's clock choices move the estimate from the import's (not asserted).
     mrio_run(imported, os.path.join(WORK, "real_run_imported"))

@@ -24,6 +24,13 @@ struct UpdaterResult {
   std::string_view reason;    ///< why an attempted update was refused ("gated", "numerical", ...); empty otherwise
 };
 
+/// A filter interval's barometer samples, reduced to one height.
+struct BaroMean {
+  double height_m = 0.0;  ///< mean barometric height, on the filter's height scale [m]
+  TimeNs t = 0;           ///< mean sample time (IMU clock) [ns]
+  int n = 0;              ///< samples averaged
+};
+
 /// What one scan offers the updaters, gathered once by the pipeline.
 struct ScanContext {
   const RadarScan* scan = nullptr;  ///< the scan, in the radar frame
@@ -37,6 +44,8 @@ struct ScanContext {
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();       ///< the extrinsic mean at t1
   /// The scan's Doppler ego-velocity, estimated once when an updater or the motion check needs it.
   std::optional<EgoVelocityResult> ego;
+  /// The barometer's samples over (t0, t1], when the pipeline has a barometer and its reference.
+  std::optional<BaroMean> baro;
 };
 
 /// The base of every updater.

@@ -40,6 +40,7 @@ Dataset make_dataset(bool with_truth, std::uint32_t seed = 3) {
     s.accel = test::draw_zyx(n, n, n, rng) + Eigen::Vector3d(0.0, 0.0, 9.81);
     ds.imu.push_back(s);
   }
+  for (int i = 0; i < 100; ++i) ds.baro.push_back(BaroSample{1'000'000'003LL + i * 20'000'000LL, 100200.0 + n(rng) * 11.0});
   Trajectory gt;
   for (int f = 0; f < 40; ++f) {
     RadarScan scan;
@@ -96,6 +97,7 @@ void expect_equal(const Dataset& a, const Dataset& b) {
       EXPECT_EQ(da.truth, db.truth);
     }
   }
+  EXPECT_EQ(a.baro, b.baro);
   ASSERT_EQ(a.groundtruth.has_value(), b.groundtruth.has_value());
   if (a.groundtruth) {
     ASSERT_EQ(a.groundtruth->size(), b.groundtruth->size());
@@ -147,6 +149,21 @@ TEST(Dataset, WriterRefusesInconsistentData) {
   Dataset ds3 = make_dataset(false);
   ds3.radar[1].detections[0].snr_db = std::nan("");
   EXPECT_THROW(write_dataset(fresh_dir("nan").string(), ds3), Error);
+  Dataset ds4 = make_dataset(false);
+  ds4.baro[7].pressure_pa = std::nan("");
+  EXPECT_THROW(write_dataset(fresh_dir("baro_nan").string(), ds4), Error);
+  Dataset ds5 = make_dataset(false);
+  ds5.baro[7].t = ds5.baro[6].t;
+  EXPECT_THROW(write_dataset(fresh_dir("baro_time").string(), ds5), Error);
+  // A dataset without a barometer leaves no baro.csv of an earlier write behind.
+  const fs::path d = fresh_dir("baro_gone");
+  write_dataset(d.string(), make_dataset(false));
+  ASSERT_TRUE(fs::exists(d / "baro.csv"));
+  Dataset none = make_dataset(false);
+  none.baro.clear();
+  write_dataset(d.string(), none);
+  EXPECT_FALSE(fs::exists(d / "baro.csv"));
+  EXPECT_TRUE(read_dataset(d.string()).baro.empty());
 }
 
 // --- every reader error path, each with its own message naming file and line ---
@@ -231,6 +248,11 @@ INSTANTIATE_TEST_SUITE_P(
                    ":2: time 1000000018 ns of frame 100 differs from 1000000017 ns"},
         Corruption{"radar_short", "radar.csv", 0, "t_ns,frame,x,y,z,doppler,snr_db,noise_db,source,surface\n",
                    ":1: end of file: frame 100 has 0 detections"},
+        Corruption{"baro_header", "baro.csv", 1, "t_ns,pressure", ":1: header column 2 is 'pressure', expected 'pressure_pa'"},
+        Corruption{"baro_negative", "baro.csv", 3, "1000000500,-3", ":3: column 'pressure_pa': -3 Pa is not positive"},
+        Corruption{"baro_nan", "baro.csv", 3, "1000000500,nan", ":3: column 'pressure_pa': non-finite value 'nan'"},
+        Corruption{"baro_backwards", "baro.csv", 4, "1000000003,100000",
+                   ":4: time 1000000003 ns is not after the previous sample's 1020000003 ns (time must increase)"},
         Corruption{"yaml_syntax", "dataset.yaml", 2, "source: [unclosed", ":3: YAML syntax error"},
         Corruption{"yaml_missing", "dataset.yaml", 2, "# no source", ":1: 'source': missing required key"},
         Corruption{"yaml_source", "dataset.yaml", 2, "source: dream", ":2: 'source': 'dream' is not one of"},
@@ -353,6 +375,7 @@ TEST(DatasetRepair, CutRecordingLosesOnlyTheFrameInFlight) {
   rows.resize(rows.size() - 7);
   std::ofstream(d / "radar.csv", std::ios::app) << rows;
   std::ofstream(d / "imu.csv", std::ios::app) << "123456789012,0.1,0.2";
+  std::ofstream(d / "baro.csv", std::ios::app) << "123456789012,1002";
   EXPECT_THROW(read_dataset(d.string()), ParseError);
   // WHEN it is repaired
   const DatasetRepair rep = repair_dataset_tail(d.string());
@@ -362,6 +385,7 @@ TEST(DatasetRepair, CutRecordingLosesOnlyTheFrameInFlight) {
   EXPECT_GT(rep.radar_bytes_cut, 0u);
   EXPECT_EQ(rep.imu_bytes_cut, std::string("123456789012,0.1,0.2").size());
   EXPECT_EQ(rep.frames_bytes_cut, 0u);
+  EXPECT_EQ(rep.baro_bytes_cut, std::string("123456789012,1002").size());
   expect_equal(ds, read_dataset(d.string()));
   // AND a second repair (or one of an intact dataset) changes nothing
   EXPECT_FALSE(repair_dataset_tail(d.string()).changed());

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "estimator/geometry.hpp"
+#include "estimator/updaters/baro.hpp"
+#include "sim/baro_sim.hpp"
 #include "sim/imu_sim.hpp"
 
 namespace mrio::sim {
@@ -124,6 +126,69 @@ TEST(ImuSim, SameSeedSameSamplesOtherSeedOthers) {
     }
   }
   EXPECT_TRUE(differs);
+}
+
+// The barometer reads the body's height through the standard atmosphere; its noise, steps and drift are the
+// configured ones, from its own seed.
+TEST(BaroSim, ReadsTheHeightWithItsNoiseStepsAndDrift) {
+  MotionConfig mc = turning_motion();
+  mc.vibration = {0.0, 0.2, 0.5};  // the body bobs 0.2 m at 0.5 Hz
+  const MotionTrajectory m(mc);
+  BaroSimConfig exact;
+  exact.noise_m = 0.0;
+  exact.resolution_pa = 0.0;
+  exact.drift_random_walk = 0.0;
+  const auto e = simulate_baro(m, exact, 3, 1000);
+  ASSERT_GT(e.size(), 100u);
+  EXPECT_NEAR(static_cast<double>(e.size() - 1) / m.duration_s(), exact.rate_hz, 1.0);
+  double span = 0.0;
+  for (const BaroSample& b : e) {
+    const double z = m.state(ns_to_seconds(b.t - 1000)).T_world_body.translation().z();
+    EXPECT_NEAR(barometric_height_m(b.pressure_pa, exact.reference_pa), z, 1e-6);
+    span = std::max(span, std::abs(z));
+  }
+  EXPECT_GT(span, 0.1);
+
+  BaroSimConfig noisy = exact;
+  noisy.noise_m = 0.9;
+  noisy.resolution_pa = 1.0;
+  noisy.drift_rate_mps = 0.01;
+  double s1 = 0.0, s2 = 0.0, late = 0.0;
+  int n = 0, n_late = 0;
+  const auto a = simulate_baro(m, noisy, 3, 1000);
+  for (const BaroSample& b : a) {
+    EXPECT_EQ(b.pressure_pa, std::round(b.pressure_pa));  // 1 Pa steps
+    const double t = ns_to_seconds(b.t - 1000);
+    const double err = barometric_height_m(b.pressure_pa, noisy.reference_pa) -
+                       m.state(t).T_world_body.translation().z() - noisy.drift_rate_mps * t;
+    s1 += err;
+    s2 += err * err;
+    ++n;
+    if (t > 0.5 * m.duration_s()) late += err, ++n_late;
+  }
+  const double mean = s1 / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(sd, std::hypot(0.9, 0.083 / std::sqrt(12.0)), 0.1);  // white noise and 1 Pa (8 cm) steps
+  EXPECT_LT(std::abs(mean), 4.0 * sd / std::sqrt(n));            // the drift is the configured one, nothing more
+  EXPECT_LT(std::abs(late / n_late), 5.0 * sd / std::sqrt(n_late));
+
+  // A random walk of 0.1 m/sqrt(s) spreads the late readings over seeds as sqrt(t) predicts.
+  BaroSimConfig walk = exact;
+  walk.drift_random_walk = 0.1;
+  double sq = 0.0;
+  const int seeds = 300;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto w = simulate_baro(m, walk, static_cast<std::uint64_t>(seed), 0);
+    const double t = ns_to_seconds(w.back().t);
+    const double err = barometric_height_m(w.back().pressure_pa, walk.reference_pa) - m.state(t).T_world_body.translation().z();
+    sq += err * err;
+  }
+  const double expected = 0.1 * std::sqrt(m.duration_s());
+  EXPECT_NEAR(std::sqrt(sq / seeds), expected, 0.15 * expected);
+
+  // Same seed, same bytes; another seed, other noise.
+  const auto b = simulate_baro(m, noisy, 3, 1000), c = simulate_baro(m, noisy, 4, 1000);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
 }
 
 }  // namespace

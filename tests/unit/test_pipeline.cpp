@@ -69,6 +69,65 @@ TEST(Pipeline, SurvivesAndReportsBadInput) {
   EXPECT_GE(st.out_of_order_imu, 1);
 }
 
+// RMS of the estimate's height change against the ground truth's since the first scan (the estimate's world
+// starts at the first pose, level by gravity, so its z axis is the truth's).
+double height_rmse(const Dataset& ds, const RunResult& r) {
+  double s = 0.0, z0 = 0.0, g0 = 0.0;
+  int n = 0;
+  for (const StampedPose& p : r.estimate) {
+    const std::optional<StampedPose> g = ds.groundtruth->interpolate(p.t);
+    if (!g) continue;  // a scan stamped before the truth starts
+    if (n++ == 0) z0 = p.p_world.z(), g0 = g->p_world.z();
+    const double dz = (p.p_world.z() - z0) - (g->p_world.z() - g0);
+    s += dz * dz;
+  }
+  return std::sqrt(s / n);
+}
+
+TEST(Pipeline, BarometerHoldsTheHeightWhereTheDataHasOne) {
+  // GIVEN the 10 m, 25 s lab circle with a barometer (the real bag's: 51 Hz, 0.92 m a sample, 1 Pa steps,
+  // drifting). On default_fast (10 s) its noise costs more height than it saves (12 cm RMS against 7); here it pays.
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/t1_lab_circle.yaml");
+  s.baro.enabled = true;
+  const Dataset ds = sim::simulate(s, 2).dataset;
+  ASSERT_GT(ds.baro.size(), 100u);
+  Dataset without = ds;
+  without.baro.clear();
+  // WHEN the Doppler + IMU core (whose height only the accelerometer holds) runs with and without it
+  const RunResult with_baro = run_dataset(ds, config_for(ds, "doppler-imu"));
+  const RunResult no_baro = run_dataset(without, config_for(without, "doppler-imu"));
+  // THEN only the run with a barometer has its bias in the state and takes its update on (nearly) every scan
+  EXPECT_TRUE(with_baro.layout.has(StateBlock::kBaroBias));
+  EXPECT_FALSE(no_baro.layout.has(StateBlock::kBaroBias));
+  EXPECT_GT(with_baro.stats.baro_updates, static_cast<int>(ds.radar.size()) * 9 / 10);
+  EXPECT_EQ(no_baro.stats.baro_updates, 0);
+  // AND its height error is a fraction of the one without
+  const double z_with = height_rmse(ds, with_baro), z_without = height_rmse(ds, no_baro);
+  std::printf("height RMSE: %.3f m with the barometer, %.3f m without\n", z_with, z_without);
+  EXPECT_LT(z_with, 0.5 * z_without);
+  EXPECT_LT(z_with, 0.25);
+  // AND bad barometer samples are counted and dropped, the run goes on
+  OdometryPipeline pipe(config_for(ds, "doppler-imu"));
+  std::vector<PoseEstimate> poses;
+  std::size_t i = 0, b = 0;
+  for (const RadarScan& scan : ds.radar) {
+    while (i < ds.imu.size() && ds.imu[i].t <= scan.t) pipe.feed_imu(ds.imu[i++]);
+    while (b < ds.baro.size() && ds.baro[b].t <= scan.t) {
+      BaroSample m = ds.baro[b++];
+      if (b % 50 == 0) m.pressure_pa = std::nan("");
+      if (b % 77 == 0) m.pressure_pa = -1.0;
+      pipe.feed_baro(m);
+      if (b == 300) pipe.feed_baro(ds.baro[10]);  // from the past
+    }
+    for (auto& p : pipe.feed_radar(scan)) poses.push_back(p);
+  }
+  for (auto& p : pipe.flush()) poses.push_back(p);
+  expect_all_finite(poses);
+  EXPECT_EQ(poses.size(), ds.radar.size());
+  EXPECT_EQ(pipe.stats().out_of_order_baro, 1);
+  EXPECT_GE(pipe.stats().non_finite_baro, static_cast<int>(ds.baro.size() / 50));
+}
+
 TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
   // Radar scans arrive before the IMU that covers them (as a live radar may): same poses as in order.
   const Dataset ds = short_run();

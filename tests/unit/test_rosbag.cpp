@@ -12,6 +12,7 @@
 #include "estimator/error.hpp"
 #include "estimator/pipeline.hpp"
 #include "estimator/runner.hpp"
+#include "hardware/rosbag_export.hpp"
 #include "hardware/rosbag_import.hpp"
 #include "hardware/tlv.hpp"
 
@@ -162,6 +163,58 @@ TEST(RosbagImport, PutsBothTopicsOnTheBagClockAndLosesOnlyBadMessages) {
   EXPECT_EQ(read_dataset(dir).radar.size(), 4u);
 }
 
+rosbag_raw::Pressure make_pressure(std::int64_t bag_t, std::int64_t header_t, double pa) {
+  rosbag_raw::Pressure p;
+  p.bag_t = bag_t;
+  p.header_t = header_t;
+  p.pressure_pa = pa;
+  return p;
+}
+
+TEST(RosbagImport, BarometerFollowsTheImuClockAndLosesOnlyBadSamples) {
+  // GIVEN IMU samples and barometer samples stamped by one sensor clock 1000 s behind the bag, the
+  // barometer received 120 ms later than the IMU (its driver's latency), two of its samples bad
+  rosbag_raw::Contents in;
+  const std::int64_t s = 1000000000LL;
+  auto c = make_cloud({{1.0f, 0, 0, 20, 0}});
+  c.bag_t = 41 * s;
+  in.clouds.push_back(c);
+  for (int i = 0; i < 400; ++i) {
+    const std::int64_t sensor_t = 40 * s + i * s / 200;
+    in.imu.push_back(make_imu(sensor_t + 1000 * s, sensor_t));
+  }
+  for (int i = 0; i < 50; ++i) {
+    const std::int64_t sensor_t = 40 * s + 3 + i * s / 50;
+    in.baro.push_back(make_pressure(sensor_t + 1000 * s + s * 12 / 100, sensor_t, 100000.0 + i));
+  }
+  in.baro[4].pressure_pa = NAN;
+  in.baro[9].pressure_pa = 0.0;
+  RosbagImportOptions o;
+  o.bag = "test.bag";
+  o.radar_topic = "/radar";
+  o.imu_topic = "/imu";
+  o.baro_topic = "/baro";
+  // WHEN imported
+  RosbagImportReport rep;
+  const Dataset ds = import_rosbag_contents(in, o, &rep);
+  // THEN the barometer keeps its sensor times, moved by the IMU's offset (one clock), less the two bad ones
+  ASSERT_EQ(ds.baro.size(), 48u);
+  EXPECT_EQ(rep.baro.imported, 48u);
+  EXPECT_EQ(rep.baro.rejected, 2u);
+  EXPECT_NEAR(rep.baro.header_to_bag_s, 1000.0, 1e-9);
+  EXPECT_EQ(ds.baro[0].t, in.baro[0].header_t + 1000 * s);
+  EXPECT_EQ(ds.baro[0].t - ds.imu[0].t, 3);
+  EXPECT_EQ(ds.baro[4].pressure_pa, 100005.0);  // sample 4 was dropped
+  ASSERT_EQ(rep.problems.size(), 2u);
+  EXPECT_NE(rep.problems[0].find("/baro message 4"), std::string::npos) << rep.problems[0];
+  EXPECT_NE(rep.problems[1].find("pressure 0 Pa is not finite and positive"), std::string::npos) << rep.problems[1];
+  // AND a barometer stamped on another clock (here: unset stamps) takes the receive time
+  for (auto& p : in.baro) p.header_t = 0;
+  const Dataset other = import_rosbag_contents(in, o, &rep);
+  EXPECT_FALSE(rep.baro.header_stamps);
+  EXPECT_EQ(other.baro[0].t, in.baro[0].bag_t);
+}
+
 TEST(RosbagImport, StampsOnTheBagClockAlreadyAreKeptAsTheyAre) {
   // GIVEN both topics stamped by the recording host, received 0.5-3 ms later (transport latency)
   rosbag_raw::Contents in;
@@ -256,10 +309,102 @@ TEST(RosbagImport, RealRecordingImportsAndRuns) {
   // AND a platform at rest reads about 1 g
   EXPECT_NEAR(ds.imu.front().accel.norm(), 9.81, 0.3);
   EXPECT_EQ(ds.info.rig.T_body_radar.translation(), o.calib->T_body_radar.translation());
-  // AND the pipeline runs over it with a finite pose for every scan
-  const RunResult r = run_dataset(ds, config_for(ds, "milli-rio"));
+  // AND the barometer (51 Hz, whole pascals, on the IMU's clock) is there when asked for, nothing dropped
+  EXPECT_TRUE(ds.baro.empty());
+  o.baro_topic = "/sensor_platform/baro";
+  const Dataset with_baro = import_rosbag(o, &rep);
+  ASSERT_EQ(with_baro.baro.size(), 2057u);
+  EXPECT_TRUE(rep.problems.empty());
+  EXPECT_EQ(rep.baro.header_to_bag_s, rep.imu.header_to_bag_s);
+  EXPECT_NEAR(static_cast<double>(with_baro.baro.size() - 1) /
+                  ns_to_seconds(with_baro.baro.back().t - with_baro.baro.front().t), 51.2, 0.2);
+  for (const BaroSample& b : with_baro.baro) {
+    ASSERT_GE(b.pressure_pa, 100146.0);
+    ASSERT_LE(b.pressure_pa, 100218.0);
+    ASSERT_EQ(b.pressure_pa, std::round(b.pressure_pa));
+  }
+  EXPECT_EQ(topics_of_type(kBag, "sensor_msgs/FluidPressure"), std::vector<std::string>{"/sensor_platform/baro"});
+  // AND the pipeline runs over it with a finite pose for every scan, the barometer in the filter
+  const RunResult r = run_dataset(with_baro, config_for(with_baro, "milli-rio"));
   ASSERT_EQ(r.poses.size(), ds.radar.size());
   for (const auto& p : r.poses) ASSERT_TRUE(p.T_world_body.matrix().allFinite());
+  EXPECT_GT(r.stats.baro_updates, 300);
+  // AND the motion check's rewind hands back the poses it ran again: streamed, they come once, each for a scan
+  // already returned and changed by the second pass; offline they replace the first pass's
+  ASSERT_TRUE(r.health.motion_fallback);
+  OdometryPipeline pipe(config_for(with_baro, "milli-rio"));
+  std::vector<PoseEstimate> first, revised;
+  std::size_t i = 0, b = 0;
+  for (const RadarScan& scan : with_baro.radar) {
+    while (i < with_baro.imu.size() && with_baro.imu[i].t <= scan.t) pipe.feed_imu(with_baro.imu[i++]);
+    while (b < with_baro.baro.size() && with_baro.baro[b].t <= scan.t) pipe.feed_baro(with_baro.baro[b++]);
+    for (auto& p : pipe.feed_radar(scan)) first.push_back(p);
+    for (auto& p : pipe.take_revised()) revised.push_back(p);
+  }
+  for (auto& p : pipe.flush()) first.push_back(p);
+  EXPECT_TRUE(pipe.take_revised().empty());
+  ASSERT_EQ(revised.size(), 18u);  // the window went back 18 scans
+  for (const PoseEstimate& p : revised) {
+    const auto f = std::find_if(first.begin(), first.end(), [&](const PoseEstimate& q) { return q.stamp == p.stamp; });
+    ASSERT_NE(f, first.end());
+    EXPECT_GT((f->T_world_body.translation() - p.T_world_body.translation()).norm(), 1e-6);
+    const auto offline = std::find_if(r.poses.begin(), r.poses.end(), [&](const PoseEstimate& q) { return q.stamp == p.stamp; });
+    ASSERT_NE(offline, r.poses.end());
+    EXPECT_EQ(offline->T_world_body.matrix(), p.T_world_body.matrix());
+  }
+}
+
+std::string import_error(const RosbagImportOptions& o);
+
+TEST(RosbagImport, WrittenBarometerReadsBack) {
+  if (!rosbag_support()) GTEST_SKIP() << "built without ROS bag support";
+  rosbag_raw::Output out;
+  out.radar_topic = "/radar";
+  out.baro_topic = "/baro";
+  const std::int64_t s = 1000000000LL;
+  auto c = make_cloud({{1.0f, 0, 0, 20, 0}});
+  c.bag_t = c.header_t = 10 * s;
+  out.clouds.push_back(c);
+  for (int i = 0; i < 20; ++i) {
+    rosbag_raw::Pressure p = make_pressure(10 * s + i * s / 50 + 7, 10 * s + i * s / 50, 99000.5 + i);
+    p.variance = 121.0;
+    out.baro.push_back(p);
+  }
+  const std::string bag = std::string(MRIO_BINARY_DIR) + "/baro_roundtrip.bag";
+  rosbag_raw::write(bag, out);
+  const rosbag_raw::Contents back = rosbag_raw::read(bag, "/radar", "", "/baro");
+  ASSERT_EQ(back.baro.size(), 20u);
+  for (std::size_t i = 0; i < back.baro.size(); ++i) {
+    EXPECT_EQ(back.baro[i].bag_t, out.baro[i].bag_t);
+    EXPECT_EQ(back.baro[i].header_t, out.baro[i].header_t);
+    EXPECT_EQ(back.baro[i].pressure_pa, out.baro[i].pressure_pa);
+    EXPECT_EQ(back.baro[i].variance, 121.0);
+    EXPECT_TRUE(back.baro[i].error.empty());
+  }
+  // A dataset's barometer goes out as FluidPressure and comes back in, sample for sample, on the same clock.
+  Dataset ds;
+  for (int k = 0; k < 3; ++k) {
+    RadarScan scan;
+    scan.t = 10 * s + k * s / 10;
+    scan.frame = static_cast<std::uint64_t>(k);
+    ds.radar.push_back(scan);
+  }
+  for (int i = 0; i < 20; ++i) ds.baro.push_back(BaroSample{10 * s + i * s / 50 + 3, 100000.25 + i});
+  RosbagExportOptions eo;
+  eo.bag = std::string(MRIO_BINARY_DIR) + "/baro_export.bag";
+  EXPECT_EQ(export_rosbag(ds, eo).baro, 20u);
+  RosbagImportOptions io;
+  io.bag = eo.bag;
+  io.radar_topic = eo.radar_topic;
+  io.baro_topic = eo.baro_topic;
+  EXPECT_EQ(import_rosbag(io).baro, ds.baro);
+  // A barometer topic of another type is named.
+  RosbagImportOptions o;
+  o.bag = bag;
+  o.radar_topic = "/radar";
+  o.baro_topic = "/radar";
+  EXPECT_NE(import_error(o).find("topic '/radar' is sensor_msgs/PointCloud2, expected sensor_msgs/FluidPressure"),
+            std::string::npos);
 }
 
 // The message import_rosbag fails with; a test failure (and "") when it succeeds.

@@ -8,6 +8,7 @@
 
 #include "estimator/geometry.hpp"
 #include "estimator/health.hpp"
+#include "estimator/updaters/baro.hpp"
 #include "estimator/updaters/doppler_velocity.hpp"
 #include "estimator/updaters/gravity.hpp"
 #include "estimator/updaters/learned_velocity.hpp"
@@ -34,7 +35,7 @@ NavState nominal() {
 
 StateCov prior(const StateLayout& L) {
   // position, attitude, velocity, gyro bias, accel bias, time offset, extrinsic rotation and translation
-  return per_block(L, {0.05, 0.01, 0.05, 0.002, 0.02, 0.005, 0.01, 0.01}).cwiseAbs2().asDiagonal();
+  return per_block(L, {0.05, 0.01, 0.05, 0.002, 0.02, 0.005, 0.01, 0.01, 0.1}).cwiseAbs2().asDiagonal();
 }
 
 // A truth drawn from N(estimate, P) on the manifold.
@@ -130,6 +131,105 @@ TEST(GravityUpdater, NisIsChiSquareOverMonteCarlo) {
   const StateCov P = prior(kFull);
   std::vector<UpdaterResult> rs;
   for (int i = 0; i < 400; ++i) rs.push_back(gravity_trial(draw(est, P, kFull, rng), est, P, rng, {}));
+  expect_consistent(rs);
+}
+
+// The barometric formula against the ICAO standard atmosphere's own (troposphere, lapse rate L = 6.5 K/km):
+// p = p0 (1 - L h / T0)^(g0 M / (R L)). Our isothermal form agrees to second order in h, within 2 mm over the
+// 10 m a building floor spans, and 1 hPa is the textbook 8.3-8.4 m near sea level.
+TEST(Barometer, HeightFormulaMatchesTheStandardAtmosphere) {
+  const double p0 = 101325.0, T0 = 288.15, L = 0.0065, g0 = 9.80665, M = 0.0289644, R = 8.3144598;
+  for (double h : {-3.0, 0.5, 2.0, 10.0}) {
+    const double p_isa = p0 * std::pow(1.0 - L * h / T0, g0 * M / (R * L));
+    EXPECT_NEAR(barometric_height_m(p_isa, p0), h, 0.002) << h;
+    EXPECT_NEAR(barometric_height_m(pressure_at_height_pa(h, p0), p0), h, 1e-9) << h;
+  }
+  EXPECT_NEAR(barometric_height_m(p0 - 100.0, p0), 8.35, 0.05);
+  EXPECT_GT(pressure_at_height_pa(-1.0, p0), p0);  // lower is denser
+}
+
+TEST(Barometer, BufferFormsItsReferenceAndAveragesAnInterval) {
+  BaroBuffer b(4);
+  const double p0 = 100000.0;
+  for (int i = 1; i <= 4; ++i) {
+    EXPECT_FALSE(b.reference_pa()) << i;
+    EXPECT_TRUE(b.insert(BaroSample{i * 20'000'000LL, p0 + (i % 2 ? 1.0 : -1.0)}));
+  }
+  ASSERT_TRUE(b.reference_pa());
+  EXPECT_DOUBLE_EQ(*b.reference_pa(), p0);
+  EXPECT_EQ(b.reference_t(), 50'000'000);
+  // Refused: a pressure that is not finite and positive, a time that does not increase.
+  EXPECT_FALSE(b.insert(BaroSample{100'000'000, std::nan("")}));
+  EXPECT_FALSE(b.insert(BaroSample{100'000'000, -5.0}));
+  EXPECT_FALSE(b.insert(BaroSample{80'000'000, p0}));
+  // Two samples 1 m up in (80, 120] ms; the reference's height is 0.25 m on the filter's scale.
+  EXPECT_TRUE(b.insert(BaroSample{100'000'000, pressure_at_height_pa(1.0, p0)}));
+  EXPECT_TRUE(b.insert(BaroSample{120'000'000, pressure_at_height_pa(1.0, p0)}));
+  EXPECT_TRUE(b.insert(BaroSample{140'000'000, pressure_at_height_pa(9.0, p0)}));
+  const std::optional<BaroMean> m = b.mean(80'000'000, 120'000'000, 0.25);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->n, 2);
+  EXPECT_NEAR(m->height_m, 1.25, 1e-9);
+  EXPECT_EQ(m->t, 110'000'000);
+  EXPECT_FALSE(b.mean(140'000'000, 160'000'000, 0.0));  // no sample in the interval
+  b.trim_before(130'000'000);
+  EXPECT_FALSE(b.mean(0, 120'000'000, 0.0));
+  EXPECT_TRUE(b.mean(0, 140'000'000, 0.0));
+}
+
+// The height a barometer sees is the state's height plus its bias, carried back to the samples' mean time.
+UpdaterResult baro_trial(const NavState& truth, const NavState& est, const StateCov& P, std::mt19937& rng,
+                         const BaroConfig& cfg, int n, Ukf* out = nullptr) {
+  const StateLayout L(true, true, true, true);
+  ScanContext c = context();
+  BaroMean m;
+  m.n = n;
+  m.t = c.t1 - 20'000'000;
+  std::normal_distribution<double> noise(0.0, cfg.sigma_m / std::sqrt(n));
+  m.height_m = truth.p_world.z() - 0.02 * truth.v_world.z() + truth.baro_bias_m + noise(rng);
+  c.baro = m;
+  Ukf local(UkfConfig{}, L);
+  Ukf& ukf = out ? *out : local;
+  ukf.reset(est, P);
+  return BaroUpdater(cfg).update(ukf, c);
+}
+
+TEST(BaroUpdater, PullsTheHeightRefusesAnOutlierAndIsConsistent) {
+  const StateLayout L(true, true, true, true);
+  std::mt19937 rng(17);
+  NavState truth = nominal();
+  truth.v_world.z() = 0.4;
+  truth.baro_bias_m = 0.1;
+  NavState est = truth;
+  est.p_world.z() += 0.5;
+  StateCov P = prior(L);
+  P(2, 2) = 0.5 * 0.5;
+  BaroConfig cfg;
+  cfg.sigma_m = 0.3;
+  Ukf ukf(UkfConfig{}, L);
+  const UpdaterResult r = baro_trial(truth, est, P, rng, cfg, 25, &ukf);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.dof, 1);
+  EXPECT_LT(std::abs(ukf.state().p_world.z() - truth.p_world.z()), 0.15);
+  // The bias (prior 0.1 m) takes little of a 0.5 m height error: the height's prior is the loose one.
+  EXPECT_LT(std::abs(ukf.state().baro_bias_m - est.baro_bias_m), 0.05);
+  // 20 m off is no barometer reading.
+  NavState far = truth;
+  far.baro_bias_m += 20.0;
+  const UpdaterResult o = baro_trial(far, est, P, rng, cfg, 25);
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(o.reason, "gated");
+  // Nothing to do without samples, or without the bias in the state.
+  Ukf plain(UkfConfig{}, kFull);
+  plain.reset(est, prior(kFull));
+  ScanContext c = context();
+  EXPECT_FALSE(BaroUpdater(cfg).update(plain, c).attempted);
+  c.baro = BaroMean{0.0, c.t1, 1};
+  EXPECT_FALSE(BaroUpdater(cfg).update(plain, c).attempted);
+
+  std::vector<UpdaterResult> rs;
+  const NavState mean = nominal();
+  for (int i = 0; i < 400; ++i) rs.push_back(baro_trial(draw(mean, prior(L), L, rng), mean, prior(L), rng, {}, 5));
   expect_consistent(rs);
 }
 

@@ -49,6 +49,12 @@ Runner register_check(CLI::App& app) {
     }
     std::printf("\n  radar: %zu frames, %zu detections (%.1f per frame), %zu empty frames\n", ds.radar.size(), points,
                 ds.radar.empty() ? 0.0 : static_cast<double>(points) / static_cast<double>(ds.radar.size()), empty);
+    if (!ds.baro.empty()) {
+      const double span = ns_to_seconds(ds.baro.back().t - ds.baro.front().t);
+      std::printf("  baro: %zu samples", ds.baro.size());
+      if (ds.baro.size() > 1) std::printf(" over %.3f s (%.1f Hz)", span, static_cast<double>(ds.baro.size() - 1) / span);
+      std::printf("\n");
+    }
     if (ds.groundtruth) {
       std::printf("  groundtruth: %zu poses, path length %.3f m\n", ds.groundtruth->size(),
                   ds.groundtruth->path_length());

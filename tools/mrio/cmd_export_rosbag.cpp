@@ -17,7 +17,7 @@ Runner register_export_rosbag(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "export-rosbag", "Write a dataset as a ROS1 bag (PointCloud2 radar, sensor_msgs/Imu, ground-truth pose and twist)");
+      "export-rosbag", "Write a dataset as a ROS1 bag (PointCloud2 radar, sensor_msgs/Imu and FluidPressure, ground-truth pose and twist)");
   cmd->add_option("DATASET", opt->dataset, "Dataset folder")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--out", opt->out.bag, "Bag file to write (its calibration goes beside it as NAME.calib.yaml)")
       ->required();
@@ -28,6 +28,8 @@ Runner register_export_rosbag(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--radar-topic", opt->out.radar_topic, "PointCloud2 topic")->capture_default_str();
   cmd->add_option("--imu-topic", opt->out.imu_topic, "sensor_msgs/Imu topic")->capture_default_str();
+  cmd->add_option("--baro-topic", opt->out.baro_topic, "sensor_msgs/FluidPressure topic (when the dataset has baro.csv)")
+      ->capture_default_str();
   cmd->add_option("--pose-topic", opt->out.pose_topic, "ground-truth geometry_msgs/PoseStamped topic (T_world_body)")
       ->capture_default_str();
   cmd->add_option("--twist-topic", opt->out.twist_topic,
@@ -40,6 +42,7 @@ Runner register_export_rosbag(CLI::App& app) {
     const hw::RosbagExportReport rep = hw::export_rosbag(ds, opt->out);
     std::printf("%s: %zu scans (%zu points) on %s as %s, %zu IMU samples on %s", opt->out.bag.c_str(), rep.scans,
                 rep.points, opt->out.radar_topic.c_str(), opt->format.c_str(), rep.imu, opt->out.imu_topic.c_str());
+    if (rep.baro > 0) std::printf(", %zu barometer samples on %s", rep.baro, opt->out.baro_topic.c_str());
     if (rep.poses > 0) {
       std::printf(", %zu ground-truth poses on %s and %s", rep.poses, opt->out.pose_topic.c_str(),
                   opt->out.twist_topic.c_str());

@@ -31,13 +31,17 @@ Runner register_import_rosbag(CLI::App& app) {
   struct Options {
     hw::RosbagImportOptions in;
     std::string calib, imu_yaml, out;
+    bool no_baro = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("import-rosbag", "Import a ROS1 bag (ti_mmwave_rospkg radar + IMU) as a dataset");
+  CLI::App* cmd = app.add_subcommand("import-rosbag", "Import a ROS1 bag (ti_mmwave_rospkg radar, IMU, barometer) as a dataset");
   cmd->add_option("BAG", opt->in.bag, "ROS1 bag file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--radar-topic", opt->in.radar_topic,
                   "sensor_msgs/PointCloud2 topic (x, y, z, intensity, velocity); default: the calibration's");
   cmd->add_option("--imu-topic", opt->in.imu_topic, "sensor_msgs/Imu topic; default: the calibration's");
+  cmd->add_option("--baro-topic", opt->in.baro_topic,
+                  "sensor_msgs/FluidPressure topic of a barometer; default: the bag's one such topic, if it has one");
+  cmd->add_flag("--no-baro", opt->no_baro, "import no barometer");
   cmd->add_option("--calib", opt->calib, "Platform calibration YAML (l_b_r_*, q_b_r_* x y z w, radar_rate)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--imu-yaml", opt->imu_yaml,
@@ -55,6 +59,15 @@ Runner register_import_rosbag(CLI::App& app) {
       if (opt->in.imu_topic.empty()) opt->in.imu_topic = opt->in.calib->imu_topic;
     }
     if (opt->in.radar_topic.empty()) throw Error("no radar topic: pass --radar-topic (or a --calib naming one)");
+    if (opt->no_baro) {
+      opt->in.baro_topic.clear();
+    } else if (opt->in.baro_topic.empty()) {
+      const std::vector<std::string> baro = hw::topics_of_type(opt->in.bag, "sensor_msgs/FluidPressure");
+      if (baro.size() == 1) opt->in.baro_topic = baro.front();
+      if (baro.size() > 1)
+        std::fprintf(stderr, "%s: %zu sensor_msgs/FluidPressure topics (%s, ...): pass --baro-topic to import one\n",
+                     opt->in.bag.c_str(), baro.size(), baro.front().c_str());
+    }
     hw::RosbagImportReport rep;
     Dataset ds = hw::import_rosbag(opt->in, &rep);
     for (const auto& p : rep.problems) std::fprintf(stderr, "%s: %s\n", opt->in.bag.c_str(), p.c_str());
@@ -70,10 +83,11 @@ Runner register_import_rosbag(CLI::App& app) {
       ds.info.provenance["imu_noise"] = opt->imu_yaml;
     }
     write_dataset(opt->out, ds);
-    std::printf("%s: %zu scans (%zu empty), %zu points, %zu IMU samples\n", opt->in.bag.c_str(), ds.radar.size(),
-                rep.empty_scans, rep.points, ds.imu.size());
+    std::printf("%s: %zu scans (%zu empty), %zu points, %zu IMU samples, %zu barometer samples\n",
+                opt->in.bag.c_str(), ds.radar.size(), rep.empty_scans, rep.points, ds.imu.size(), ds.baro.size());
     print_clock(rep.radar);
     print_clock(rep.imu);
+    print_clock(rep.baro);
     if (!ds.imu.empty())
       std::printf("  radar scan to nearest IMU sample: median %.2f ms\n", 1e3 * rep.radar_to_nearest_imu_s);
     std::printf("wrote %s\n", opt->out.c_str());

@@ -82,6 +82,7 @@ nlohmann::json run_json(const RunResult& r) {
                         {"gyro_bias_radps", {x.b_g.x(), x.b_g.y(), x.b_g.z()}},
                         {"accel_bias_mps2", {x.b_a.x(), x.b_a.y(), x.b_a.z()}},
                         {"radar_time_offset_s", x.time_offset_s},
+                        {"baro_bias_m", x.baro_bias_m},
                         {"T_body_radar",
                          {{"translation", {x.p_body_radar.x(), x.p_body_radar.y(), x.p_body_radar.z()}},
                           {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}};
@@ -101,7 +102,10 @@ nlohmann::json run_json(const RunResult& r) {
                 {"keyframes", s.keyframes},
                 {"doppler_updates", s.doppler_updates},
                 {"standstill_updates", s.standstill_updates},
-                {"learned_velocity_updates", s.learned_velocity_updates}};
+                {"learned_velocity_updates", s.learned_velocity_updates},
+                {"baro_updates", s.baro_updates},
+                {"non_finite_baro", s.non_finite_baro},
+                {"out_of_order_baro", s.out_of_order_baro}};
   return j;
 }
 
@@ -147,7 +151,8 @@ void write_run_report(const std::string& out, const std::string& input, const st
     first = false;
   }
   r << ".\n\n"
-    << ds.radar.size() << " radar frames (" << points << " points), " << ds.imu.size() << " IMU samples, source "
+    << ds.radar.size() << " radar frames (" << points << " points), " << ds.imu.size() << " IMU samples, "
+    << (ds.baro.empty() ? std::string() : std::to_string(ds.baro.size()) + " barometer samples, ") << "source "
     << ds.info.source
     << (ds.groundtruth ? "; scored against the ground truth, alignment " + align : "; no ground truth") << ".\n\n"
     << "Translational ATE in cm, rotational RMSE in deg, drift in % of the path, association precision against "

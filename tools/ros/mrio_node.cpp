@@ -53,6 +53,7 @@ class Node {
     odometry_ = std::make_unique<mrio::hw::RosOdometry>(o);
     ROS_DEBUG("mrio: resolved configuration:\n%s", odometry_->config_yaml().c_str());
     odom_pub_ = pnh.advertise<nav_msgs::Odometry>("odometry", 100);
+    revised_pub_ = pnh.advertise<nav_msgs::Odometry>("odometry_revised", 100);
     map_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("map", 2, true);
     if (publish_tf_) tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
     radar_sub_ = nh.subscribe(o.radar_topic, 200, &Node::on_cloud, this, ros::TransportHints().tcpNoDelay());
@@ -96,6 +97,10 @@ class Node {
       set_xyz(o.twist.twist.angular, p.omega_body.data());
       // The twist's covariance is not estimated: -1 on its diagonal says so.
       for (int i = 0; i < 6; ++i) o.twist.covariance[static_cast<std::size_t>(7 * i)] = -1.0;
+      if (p.revised) {  // a past scan's pose again, after the filter went back: not the current pose
+        revised_pub_.publish(o);
+        continue;
+      }
       odom_pub_.publish(o);
       if (publish_tf_) {
         geometry_msgs::TransformStamped t;
@@ -140,6 +145,7 @@ class Node {
   }
 
   std::unique_ptr<mrio::hw::RosOdometry> odometry_;
+  ros::Publisher revised_pub_;
   std::string world_frame_, body_frame_;
   bool publish_tf_ = true;
   int map_every_ = 10;
