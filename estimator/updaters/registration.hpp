@@ -20,7 +20,10 @@ struct RegistrationConfig {
   bool use_association = true;  ///< false: match all points (the no-association ablation)
   bool map_all_points = true;   ///< map every valid point (true) or only the associated ones
   double position_floor_m = 0.01;    ///< floor of the matcher's position sigma [m]
-  double vertical_floor_m = 0.01;    ///< floor of its world-vertical position sigma [m]
+  /// Floor of its world-vertical position sigma [m]: a point's height is its range times its elevation, whose
+  /// error (6 deg and the array's phase-mismatch bias) is decimetres at a few metres; the matcher's own
+  /// covariance claimed centimetres. 0.1 m: chosen on the shipped runs (docs/filter.md), checked on the real bag.
+  double vertical_floor_m = 0.1;
   double rotation_floor_rad = 0.005;  ///< floor of its rotation sigma [rad]
   double gate_chi2 = 22.46;           ///< chi^2, 6 dof, 99.9%
 };
