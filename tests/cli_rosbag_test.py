@@ -130,8 +130,8 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
 # The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
 # velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
 # after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m), and the
-# scans run again replace their first poses. The bag's barometer holds the height. Measured: 21.2 and 20.5 cm
-# (24.6 and 25.7 without the barometer and the replaced poses). Issue 15 asks for 20 cm, not reached yet; this
+# scans run again replace their first poses. The bag's barometer holds the height. Measured: 19.2 and 20.8 cm
+# (24.6 and 25.7 before the barometer, the replaced poses and the registration's 0.1 m vertical floor). Issue 15 asks for 20 cm, not reached yet; this
 # bound fails a change that loses the loop or the height.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
 ref = read_tum(REF)
@@ -170,9 +170,9 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
         check(ate < 0.25, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
 # The Doppler + IMU core alone (ekf_rio's idea in our filter) gains the most from the barometer (32.8 -> 19.9 cm:
-# its height was its weak axis) and is now level with the full pipeline (21.2 cm; the registration adds
-# horizontal error on this recording: 16 cm RMS against 12), within the ~4 cm one run of this recording moves
-# by. The README says so; this fails a change that makes registration cost more than that.
+# its height was its weak axis) and is now level with the full pipeline (milli-rio 19.2 cm, milli-rio-doppler
+# 20.8), within the ~4 cm one run of this recording moves by. The README says so; this fails a change that
+# makes registration cost more than that.
 check(ates["doppler-imu"] < 0.25, f"doppler-imu: ATE RMSE {ates['doppler-imu']:.3f} m against ekf_rio")
 check(ates["milli-rio"] < ates["doppler-imu"] + 0.05, f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "
       f"{ates['doppler-imu']:.3f} m")
