@@ -42,7 +42,7 @@ DatasetRecorder::DatasetRecorder(const std::string& dir, const DatasetInfo& info
 }
 
 DatasetRecorder::~DatasetRecorder() {
-  for (std::FILE* f : {imu_, frames_, radar_}) {
+  for (std::FILE* f : {imu_, frames_, radar_, baro_}) {
     if (f) std::fclose(f);
   }
 }
@@ -53,6 +53,18 @@ void DatasetRecorder::add_imu(const ImuSample& s) {
   append_imu_row(row, s);
   write_row(imu_, row, dir_ + "/imu.csv");
   last_imu_ = s.t;
+}
+
+void DatasetRecorder::add_baro(const BaroSample& s) {
+  if (s.t <= last_baro_ || !std::isfinite(s.pressure_pa) || !(s.pressure_pa > 0.0)) return;
+  std::string row;
+  if (!baro_) {
+    baro_ = open_append(dir_ + "/baro.csv");
+    row = std::string(kBaroCsvHeader) + "\n";
+  }
+  append_baro_row(row, s);
+  write_row(baro_, row, dir_ + "/baro.csv");
+  last_baro_ = s.t;
 }
 
 void DatasetRecorder::add_scan(const RadarScan& s) {
@@ -93,6 +105,12 @@ std::vector<XsensOutput> DeviceEmulator::imu_outputs() const {
   return imu_outputs_;
 }
 
+bool DeviceEmulator::wants_baro() const {
+  std::lock_guard<std::mutex> lock(imu_mutex_);
+  return imu_outputs_.empty() ||
+         std::any_of(imu_outputs_.begin(), imu_outputs_.end(), [](const XsensOutput& o) { return o.data_id == 0x3010; });
+}
+
 bool DeviceEmulator::serve_imu() {
   std::uint8_t buf[256];
   const std::size_t n = imu_.master.read_some(buf, sizeof buf, 0);
@@ -120,7 +138,9 @@ bool DeviceEmulator::serve_imu() {
         for (const auto& o : outs.value_or(std::vector<XsensOutput>{})) {
           const bool known = o.data_id == 0x1020 || o.data_id == 0x1060 || (o.data_id & 0xFFF0) == 0x4020 ||
                              (o.data_id & 0xFFF0) == 0x8020;
-          ok = ok && known && (o.rate_hz == 0xFFFF || o.rate_hz == rate);
+          // The barometer only where the dataset has one, at most 50 Hz as on an MTi.
+          const bool baro = o.data_id == 0x3010 && !ds_.baro.empty() && o.rate_hz > 0 && o.rate_hz <= 50;
+          ok = ok && (baro || (known && (o.rate_hz == 0xFFFF || o.rate_hz == rate)));
         }
         if (ok) {
           std::lock_guard<std::mutex> lock(imu_mutex_);
@@ -153,7 +173,7 @@ void DeviceEmulator::stream() {
   TimeNs first = std::numeric_limits<TimeNs>::max();
   if (!ds_.radar.empty()) first = std::min(first, ds_.radar.front().t);
   if (!ds_.imu.empty()) first = std::min(first, ds_.imu.front().t);
-  std::size_t i = 0, k = 0;
+  std::size_t i = 0, k = 0, b = 0;
   std::uint16_t counter = 0;
   try {
     while (running_ && (i < ds_.imu.size() || k < ds_.radar.size())) {
@@ -169,6 +189,16 @@ void DeviceEmulator::stream() {
         s.sample_time_fine = static_cast<std::uint32_t>((ds_.imu[i].t - first) / 100000);
         s.acceleration = ds_.imu[i].accel;
         s.rate_of_turn = ds_.imu[i].gyro;
+        // The newest barometer sample not sent yet goes with this message, if the client wants it (it asked
+        // for 0x3010, or never configured the outputs).
+        bool sent_baro = false;
+        while (b < ds_.baro.size() && ds_.baro[b].t <= ds_.imu[i].t) {
+          if (!sent_baro && wants_baro()) {
+            s.baro_pressure_pa = static_cast<std::uint32_t>(std::lround(ds_.baro[b].pressure_pa));
+            sent_baro = true;
+          }
+          ++b;
+        }
         const auto bytes = encode_mtdata2(s);
         if (!imu_.master.write_all(bytes.data(), bytes.size(), &running_)) break;
         ++i;
@@ -186,13 +216,14 @@ void DeviceEmulator::stream() {
 
 LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atomic<bool>& stop,
                     const std::function<void(const RadarScan&)>& on_scan,
-                    const std::function<void(const ImuSample&)>& on_imu) {
+                    const std::function<void(const ImuSample&)>& on_imu,
+                    const std::function<void(const BaroSample&)>& on_baro) {
   LiveResult out;
   // Data ports first, so nothing the radar sends after sensorStart is missed.
   SerialPort data(c.data_port, c.data_baud);
   std::optional<SerialPort> imu;
   if (!c.imu_port.empty()) imu.emplace(c.imu_port, c.imu_baud);
-  if (imu && c.imu_rate_hz > 0) configure_xsens(*imu, c.imu_rate_hz);
+  if (imu && c.imu_rate_hz > 0) configure_xsens(*imu, c.imu_rate_hz, 1000, c.imu_baro_rate_hz);
   SerialPort cli(c.cli_port, c.cli_baud);
   upload_config(cli, cfg);
   DatasetInfo info;
@@ -264,6 +295,12 @@ LiveResult run_live(const LiveConfig& c, const RadarConfig& cfg, const std::atom
             if (imu_times.empty() || m->t > imu_times.back()) imu_times.push_back(m->t);
             ++out.imu_samples;
             if (on_imu) on_imu(*m);
+          }
+          if (s->baro_pressure_pa && *s->baro_pressure_pa > 0) {  // the sample's own time, as the IMU's
+            const BaroSample p{stamp, static_cast<double>(*s->baro_pressure_pa)};
+            rec.add_baro(p);
+            ++out.baro_samples;
+            if (on_baro) on_baro(p);
           }
         }
       }

@@ -20,16 +20,20 @@
 
 namespace mrio::hw {
 
-/// Appends scans and IMU samples to a dataset folder, flushing every row group.
+/// Appends scans, IMU and barometer samples to a dataset folder, flushing every row group.
 class DatasetRecorder {
  public:
   /// Writes dataset.yaml and the CSV headers; throws Error if the folder cannot be written.
   DatasetRecorder(const std::string& dir, const DatasetInfo& info);
   void add_imu(const ImuSample& s);
   void add_scan(const RadarScan& s);
+  /// The first one starts baro.csv.
+  void add_baro(const BaroSample& s);
 
  private:
   std::string dir_;
+  std::FILE* baro_ = nullptr;
+  TimeNs last_baro_ = std::numeric_limits<TimeNs>::min();
   std::FILE* imu_ = nullptr;
   std::FILE* frames_ = nullptr;
   std::FILE* radar_ = nullptr;
@@ -44,7 +48,8 @@ class DatasetRecorder {
 };
 
 /// Serves the radar's CLI and data ports and the IMU's port on ptys; after sensorStart it streams the
-/// dataset's scans (TLV frames) and IMU samples (MTData2) paced in real time times `speed`.
+/// dataset's scans (TLV frames) and IMU samples (MTData2) paced in real time times `speed`; a dataset's
+/// barometer rides along in the IMU's messages (XDI_BaroPressure, whole pascals), as on an MTi-100 or 600.
 class DeviceEmulator {
  public:
   DeviceEmulator(Dataset dataset, double speed = 1.0);
@@ -60,6 +65,8 @@ class DeviceEmulator {
   void stream();
   /// Answers Xbus configuration commands on the IMU port; returns false while the IMU is in config mode.
   bool serve_imu();
+  /// The client asked for the barometer (0x3010) or never configured the outputs.
+  bool wants_baro() const;
   XsensParser imu_commands_;
   bool imu_measuring_ = true;
   mutable std::mutex imu_mutex_;
@@ -81,6 +88,8 @@ struct LiveConfig {
   double idle_timeout_s = 2.0;
   /// Configure the IMU (outputs at this rate) before starting; 0 leaves its configuration alone.
   std::uint16_t imu_rate_hz = 200;
+  /// Ask the MTi for its barometer too, at this rate (0: not asked; one the device sends anyway is still used).
+  std::uint16_t imu_baro_rate_hz = 0;
   /// Stamp IMU samples from their SampleTimeFine moved onto the host clock (true), or by arrival (false).
   bool imu_sensor_clock = true;
 };
@@ -89,7 +98,7 @@ struct LiveConfig {
 /// the reference; IMU samples by their own clock moved onto it), records the dataset, and hands each scan and sample to
 /// the callbacks.
 struct LiveResult {
-  std::size_t scans = 0, imu_samples = 0;
+  std::size_t scans = 0, imu_samples = 0, baro_samples = 0;
   TlvParserStats radar;
   std::string stop_reason;
   /// Radar-IMU alignment as measured on the host clock: distance from each scan to the IMU sample nearest
@@ -102,6 +111,7 @@ struct LiveResult {
 };
 LiveResult run_live(const LiveConfig& config, const RadarConfig& cfg, const std::atomic<bool>& stop,
                     const std::function<void(const RadarScan&)>& on_scan = {},
-                    const std::function<void(const ImuSample&)>& on_imu = {});
+                    const std::function<void(const ImuSample&)>& on_imu = {},
+                    const std::function<void(const BaroSample&)>& on_baro = {});
 
 }  // namespace mrio::hw

@@ -81,6 +81,9 @@ std::optional<XsensSample> XsensParser::next() {
         s.acceleration = Eigen::Vector3d(be_f32(d), be_f32(d + 4), be_f32(d + 8));
       if ((id & 0xFFF0) == 0x8020 && size == 12)
         s.rate_of_turn = Eigen::Vector3d(be_f32(d), be_f32(d + 4), be_f32(d + 8));
+      if (id == 0x3010 && size == 4)
+        s.baro_pressure_pa = static_cast<std::uint32_t>(d[0]) << 24 | static_cast<std::uint32_t>(d[1]) << 16 |
+                             static_cast<std::uint32_t>(d[2]) << 8 | d[3];
       p += 3 + size;
     }
     if (mid != kMtData2 && control_.size() < 64) {  // bounded: a reader that never asks loses old ones only
@@ -112,11 +115,12 @@ std::vector<std::uint8_t> encode_mtdata2(const XsensSample& s) {
   };
   if (s.packet_counter)
     packet(0x1020, {static_cast<std::uint8_t>(*s.packet_counter >> 8), static_cast<std::uint8_t>(*s.packet_counter)});
-  if (s.sample_time_fine) {
-    const std::uint32_t v = *s.sample_time_fine;
-    packet(0x1060, {static_cast<std::uint8_t>(v >> 24), static_cast<std::uint8_t>(v >> 16),
-                    static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)});
-  }
+  const auto be32 = [](std::uint32_t v) {
+    return std::vector<std::uint8_t>{static_cast<std::uint8_t>(v >> 24), static_cast<std::uint8_t>(v >> 16),
+                                     static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
+  };
+  if (s.sample_time_fine) packet(0x1060, be32(*s.sample_time_fine));
+  if (s.baro_pressure_pa) packet(0x3010, be32(*s.baro_pressure_pa));
   for (const auto& [id, vec] :
        {std::pair{std::uint16_t{0x4020}, s.acceleration}, std::pair{std::uint16_t{0x8020}, s.rate_of_turn}}) {
     if (!vec) continue;
@@ -171,12 +175,14 @@ std::optional<std::vector<XsensOutput>> decode_output_configuration(const std::v
   return out;
 }
 
-std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz) {
+std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz, std::uint16_t baro_rate_hz) {
   // Counter and sample time go with every message (0xFFFF: "with each packet").
-  return {{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x4020, rate_hz}, {0x8020, rate_hz}};
+  std::vector<XsensOutput> out = {{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x4020, rate_hz}, {0x8020, rate_hz}};
+  if (baro_rate_hz > 0) out.push_back({0x3010, baro_rate_hz});
+  return out;
 }
 
-void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms) {
+void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms, std::uint16_t baro_rate_hz) {
   XsensParser parser;
   auto command = [&](const char* step, std::uint8_t mid, const std::vector<std::uint8_t>& data) {
     const auto bytes = encode_xbus(mid, data);
@@ -199,7 +205,7 @@ void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms) {
     throw Error(port.name() + ": Xsens " + step + ": no acknowledgement within " + std::to_string(timeout_ms) + " ms");
   };
   command("GoToConfig", xbus::kGoToConfig, {});
-  const auto wanted = milli_rio_outputs(rate_hz);
+  const auto wanted = milli_rio_outputs(rate_hz, baro_rate_hz);
   const auto ack =
       command("SetOutputConfiguration", xbus::kSetOutputConfiguration, encode_output_configuration(wanted));
   const auto got = decode_output_configuration(ack);

@@ -18,6 +18,7 @@ struct XsensSample {
   std::optional<std::uint32_t> sample_time_fine;  ///< 0x1060, 10 kHz ticks
   std::optional<Eigen::Vector3d> acceleration;    ///< 0x4020 [m/s^2]
   std::optional<Eigen::Vector3d> rate_of_turn;    ///< 0x8020 [rad/s]
+  std::optional<std::uint32_t> baro_pressure_pa;  ///< 0x3010 (XDI_BaroPressure, uint32) [Pa]
   std::uint64_t byte_offset = 0;
 };
 
@@ -73,15 +74,16 @@ std::vector<std::uint8_t> encode_xbus(std::uint8_t mid, const std::vector<std::u
 std::vector<std::uint8_t> encode_output_configuration(const std::vector<XsensOutput>& outputs);
 std::optional<std::vector<XsensOutput>> decode_output_configuration(const std::vector<std::uint8_t>& payload);
 
-/// The outputs milli-rio needs: packet counter, sample time fine, acceleration, rate of turn, at rate_hz.
-std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz);
+/// The outputs milli-rio needs: packet counter, sample time fine, acceleration, rate of turn, at rate_hz; and
+/// the barometer (0x3010) at baro_rate_hz when that is not 0 (MTi-100 and 600 series; at most 50 Hz).
+std::vector<XsensOutput> milli_rio_outputs(std::uint16_t rate_hz, std::uint16_t baro_rate_hz = 0);
 
 class SerialPort;
 /// Configures an MTi over its port: GoToConfig, SetOutputConfiguration(milli_rio_outputs(rate_hz)),
 /// GoToMeasurement, each waiting up to timeout_ms for its acknowledgement (measurement data still arriving
 /// is skipped). Throws Error naming the step on a timeout, an Xbus error reply (with its code) or an
 /// acknowledged configuration that differs from the one sent.
-void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms = 1000);
+void configure_xsens(SerialPort& port, std::uint16_t rate_hz, int timeout_ms = 1000, std::uint16_t baro_rate_hz = 0);
 
 /// An IMU sample from a message carrying acceleration and rate of turn, at host time t.
 std::optional<ImuSample> to_imu_sample(const XsensSample& s, TimeNs t);

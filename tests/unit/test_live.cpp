@@ -94,6 +94,43 @@ TEST(Live, ConfiguresTheImuAndReportsWhatTheDeviceRefuses) {
   }
 }
 
+TEST(Live, RecordsTheImusBarometerWhenAskedFor) {
+  // GIVEN a second of the default scenario with a barometer, served by the emulated MTi in its messages
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  s.duration_s = 1.0;
+  s.baro.enabled = true;
+  const Dataset sent = sim::simulate(s, 2).dataset;
+  ASSERT_GT(sent.baro.size(), 40u);
+  DeviceEmulator device(sent, 1.0);
+  // WHEN a live session asks the MTi for its barometer too
+  LiveConfig c = emulated_session(device, "test_live_baro");
+  c.imu_baro_rate_hz = 50;
+  std::atomic<bool> stop{false};
+  std::vector<BaroSample> heard;
+  const LiveResult r = run_live(c, read_radar_cfg(s.radar_config_file), stop, {}, {},
+                                [&](const BaroSample& b) { heard.push_back(b); });
+  // THEN every barometer sample arrives once, in whole pascals, on the time of the IMU sample that carried it,
+  // and baro.csv holds what the callback heard
+  EXPECT_EQ(device.imu_outputs(), milli_rio_outputs(200, 50));
+  ASSERT_EQ(r.baro_samples, sent.baro.size());
+  ASSERT_EQ(heard.size(), sent.baro.size());
+  const Dataset got = read_dataset(c.out_dir);
+  EXPECT_EQ(got.baro, heard);
+  for (std::size_t k = 0; k < heard.size(); ++k) EXPECT_EQ(heard[k].pressure_pa, std::round(sent.baro[k].pressure_pa));
+  // AND a device without a barometer refuses the request, named with the step
+  sim::Scenario plain = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
+  plain.duration_s = 0.5;
+  DeviceEmulator no_baro(sim::simulate(plain, 2).dataset, 1.0);
+  SerialPort imu(no_baro.imu_path(), 921600);
+  try {
+    configure_xsens(imu, 200, 500, 50);
+    FAIL() << "a barometer configured on a device without one";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("SetOutputConfiguration: the device answered error 33"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Live, EmulatorStopsWhenItsClientStoppedReading) {
   // GIVEN the emulator streaming much faster than real time to a client that started the sensor and then
   // read nothing: the data port's pty queue fills and takes no more bytes

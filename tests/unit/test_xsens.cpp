@@ -42,6 +42,30 @@ TEST(Xsens, EncodedMessagesDecodeWithTheirFieldsAndAValidChecksum) {
   EXPECT_TRUE(to_imu_sample(*s, 5));
 }
 
+// XDI_BaroPressure as the Xsens MT Low-Level Communication Protocol defines it: data id 0x3010, a uint32 in
+// pascals, big-endian like every MTData2 field. Built by hand here, not by our encoder.
+TEST(Xsens, BarometerPressureIsTheUint32OfDataId3010) {
+  const std::vector<std::uint8_t> payload = {0x10, 0x20, 0x02, 0x00, 0x05,               // packet counter 5
+                                             0x30, 0x10, 0x04, 0x00, 0x01, 0x87, 0x8D};  // 0x0001878D = 100237 Pa
+  XsensParser p;
+  const auto m = encode_xbus(0x36, payload);
+  p.feed(m.data(), m.size());
+  const auto s = p.next();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(*s->packet_counter, 5);
+  ASSERT_TRUE(s->baro_pressure_pa);
+  EXPECT_EQ(*s->baro_pressure_pa, 100237u);
+  EXPECT_FALSE(to_imu_sample(*s, 1));  // no acceleration or rate: not an IMU sample
+  // Our encoder writes the same bytes.
+  XsensSample e;
+  e.packet_counter = 5;
+  e.baro_pressure_pa = 100237;
+  EXPECT_EQ(encode_mtdata2(e), m);
+  // The outputs ask for it only when a rate is given.
+  EXPECT_EQ(milli_rio_outputs(200).size(), 4u);
+  EXPECT_EQ(milli_rio_outputs(200, 50).back(), (XsensOutput{0x3010, 50}));
+}
+
 TEST(Xsens, ResyncsAfterGarbageAndBadChecksumsLosingOnlyTheDamagedMessage) {
   auto bytes = stream(10);
   const std::size_t msg = encode_mtdata2(sample(0)).size();

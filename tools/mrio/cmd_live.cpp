@@ -72,9 +72,15 @@ Runner register_live(CLI::App& app) {
                   "Configure the Xsens outputs (counter, sample time, acceleration, rate of turn) at this rate "
                   "[Hz]; 0 leaves the device as it is")
       ->capture_default_str();
+  cmd->add_option("--imu-baro-rate", opt->live.imu_baro_rate_hz,
+                  "Also configure the MTi's barometer (XDI_BaroPressure) at this rate [Hz, at most 50], record it to "
+                  "baro.csv and give the estimator its height update; 0: no barometer")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
   return [opt]() {
     const RadarConfig cfg = read_radar_cfg(opt->cfg);
     PipelineConfig pc = variant_config(opt->variant);
+    pc.baro.enabled = opt->live.imu_baro_rate_hz > 0;  // the filter's barometer bias only with a barometer
     if (!opt->rig.empty()) pc.rig = read_dataset_info(opt->rig).rig;
     OdometryPipeline pipe(pc);
     std::signal(SIGINT, on_signal);
@@ -100,9 +106,9 @@ Runner register_live(CLI::App& app) {
           }
           std::fflush(stdout);
         },
-        [&](const ImuSample& m) { pipe.feed_imu(m); });
-    std::printf("%s: %zu scans, %zu IMU samples recorded in %s (%llu bad radar frames, %llu frame gaps)\n",
-                r.stop_reason.c_str(), r.scans, r.imu_samples, opt->live.out_dir.c_str(),
+        [&](const ImuSample& m) { pipe.feed_imu(m); }, [&](const BaroSample& m) { pipe.feed_baro(m); });
+    std::printf("%s: %zu scans, %zu IMU samples, %zu barometer samples recorded in %s (%llu bad radar frames, %llu frame gaps)\n",
+                r.stop_reason.c_str(), r.scans, r.imu_samples, r.baro_samples, opt->live.out_dir.c_str(),
                 static_cast<unsigned long long>(r.radar.bad_frames),
                 static_cast<unsigned long long>(r.radar.frame_gaps));
     if (r.imu_samples > 0) {
