@@ -206,6 +206,8 @@ std::vector<ConfigKey> build_schema() {
              kNonNegative, "true yaw rate at standstill, on top of the gyro's white noise"));
   add(number("standstill", "gate_chi2", "", MRIO_MEMBER(standstill.gate_chi2), kPositive,
              "chi^2 gate of each standstill update"));
+  add(flag("standstill", "turn_in_place", MRIO_MEMBER(standstill.turn_in_place),
+           "zero Doppler while the gyro turns faster: a turn in place (position held, zero velocity)"));
   // association
   add(number("association", "max_value_m2", "m^2", MRIO_MEMBER(association.max_value_m2), kNonNegative,
              "MaxValue: pairs farther apart (squared) are rejected"));

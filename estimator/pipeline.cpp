@@ -255,7 +255,10 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   c.T_body_radar = initialised_ ? ukf_.state().T_body_radar() : config_.rig.T_body_radar;
   // At standstill the position holds instead of following the motion model: the learned one was trained on
   // motion and drifts 4.5 cm/s at rest.
-  c.standstill = initialised_ && standstill_->detect(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2);
+  const Stillness still = initialised_ ? standstill_->classify(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2)
+                                       : Stillness::kMoving;
+  c.standstill = still == Stillness::kStandstill;
+  c.turning_in_place = still == Stillness::kTurningInPlace;
   if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
   if (initialised_) c.baro = baro_.mean(c.t0, c.t1, baro_reference_height_);
   return c;
@@ -375,7 +378,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   if (!initialised_) {
     initialise(ctx.t1);
   } else {
-    propagator_.propagate(ukf_, ctx.t0, ctx.t1, ctx.standstill);
+    propagator_.propagate(ukf_, ctx.t0, ctx.t1, ctx.standstill || ctx.turning_in_place);
     const std::optional<BodyVelocityObservation> predicted =
         motion_check_ ? propagator_.model().velocity_observation() : std::nullopt;
     if (predicted) {

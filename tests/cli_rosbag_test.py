@@ -130,9 +130,11 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
 # The handheld platform moves unlike the learned model's training runs; the motion check sees the model's
 # velocity contradict the Doppler once the walk starts and falls back to strapdown with the Doppler velocity
 # after going back to the first disagreeing scan (before it, every variant lost the loop: 1.3-1.7 m), and the
-# scans run again replace their first poses. The bag's barometer holds the height. Measured: 19.2 and 20.8 cm
-# (24.6 and 25.7 before the barometer, the replaced poses and the registration's 0.1 m vertical floor). Issue 15 asks for 20 cm, not reached yet; this
-# bound fails a change that loses the loop or the height.
+# scans run again replace their first poses. The bag's barometer holds the height. Measured: 18.7 and 16.8 cm
+# (24.6 and 25.7 before the barometer, the replaced poses, the registration's 0.1 m vertical floor and the
+# turn-in-place update). Issue 15's bound is 20 cm, asserted here; one run is deterministic (same code, same
+# bytes), but a change of a setting that should not matter moves it by a few cm, so a failure here after such a
+# change asks for a look at the bag before a loosening.
 REF = os.path.join(REAL, "ti_mmwave_rospkg_demo.ekf_rio.tum")
 ref = read_tum(REF)
 
@@ -167,12 +169,12 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
           fb["at_s"] > ref[0][0],
           f"{v}: the motion check did not fall back after the static start: {fb}")
     if v != "icp":
-        check(ate < 0.25, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
+        check(ate < 0.20, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
 # The Doppler + IMU core alone (ekf_rio's idea in our filter) gains the most from the barometer (32.8 -> 19.9 cm:
-# its height was its weak axis) and is now level with the full pipeline (milli-rio 19.2 cm, milli-rio-doppler
-# 20.8), within the ~4 cm one run of this recording moves by. The README says so; this fails a change that
-# makes registration cost more than that.
+# its height was its weak axis: 20.6 cm) and is close behind the full pipeline (milli-rio 18.7 cm,
+# milli-rio-doppler 16.8), within the ~4 cm one run of this recording moves by. The README says so; this fails
+# a change that makes registration cost more than that.
 check(ates["doppler-imu"] < 0.25, f"doppler-imu: ATE RMSE {ates['doppler-imu']:.3f} m against ekf_rio")
 check(ates["milli-rio"] < ates["doppler-imu"] + 0.05, f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "
       f"{ates['doppler-imu']:.3f} m")

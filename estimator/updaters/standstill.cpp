@@ -14,23 +14,27 @@ bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
   return n >= c.min_points && still >= c.min_fraction * n;
 }
 
-bool StandstillUpdater::detect(const RadarScan& scan, const ImuMean& imu, const NavState& x, double g) const {
-  if (!config_.enabled || imu.n == 0) return false;
+Stillness StandstillUpdater::classify(const RadarScan& scan, const ImuMean& imu, const NavState& x, double g) const {
+  if (!config_.enabled || imu.n == 0) return Stillness::kMoving;
   const Eigen::Vector3d a_world = x.q_world_body * (imu.accel - x.b_a) - Eigen::Vector3d(0.0, 0.0, g);
   const double yaw_rate = (x.q_world_body * (imu.gyro - x.b_g)).z();
-  return a_world.head<2>().norm() <= config_.max_horizontal_accel_mps2 &&
-         std::abs(yaw_rate) <= config_.max_yaw_rate_radps && shows_standstill(scan, config_);
+  if (a_world.head<2>().norm() > config_.max_horizontal_accel_mps2 || !shows_standstill(scan, config_))
+    return Stillness::kMoving;
+  if (std::abs(yaw_rate) <= config_.max_yaw_rate_radps) return Stillness::kStandstill;
+  return config_.turn_in_place ? Stillness::kTurningInPlace : Stillness::kMoving;
 }
 
 UpdaterResult StandstillUpdater::update(Ukf& ukf, const ScanContext& ctx) {
-  if (!ctx.standstill) return not_attempted(name());
+  if (!ctx.standstill && !ctx.turning_in_place) return not_attempted(name());
   const StandstillConfig& c = config_;
   const auto hv = [](const NavState& x) -> Eigen::VectorXd { return x.v_world; };
   const double sv2 = c.velocity_sigma_mps * c.velocity_sigma_mps;
-  UpdaterResult r = result_of(name(), ukf.update_vector(hv, Eigen::VectorXd(Eigen::Vector3d::Zero()),
+  // A turn in place reports under its own name, so that the health report and the poses tell it from standstill.
+  UpdaterResult r = result_of(ctx.standstill ? name() : std::string_view("turn_in_place"),
+                              ukf.update_vector(hv, Eigen::VectorXd(Eigen::Vector3d::Zero()),
                                                         Eigen::MatrixXd(sv2 * Eigen::Matrix3d::Identity()),
                                                         c.gate_chi2));
-  if (!r.accepted || ctx.imu_mean.duration_s <= 0.0) return r;
+  if (!r.accepted || !ctx.standstill || ctx.imu_mean.duration_s <= 0.0) return r;
   // At standstill the mean rate about world-vertical is the bias seen through the attitude.
   const Eigen::Vector3d mean_gyro = ctx.imu_mean.gyro;
   const auto hw = [&](const NavState& x) -> Eigen::VectorXd {

@@ -3,7 +3,9 @@
 /// acceleration, no yaw rate), the position holds through the prediction, and the filter takes a
 /// zero-velocity update (body velocity 0) and a zero-yaw-rate update (the gyro's mean rate about
 /// world-vertical is its bias). They hold the pose while registration against a young map would wander,
-/// and the last observes the yaw-rate bias, which nothing else does.
+/// and the last observes the yaw-rate bias, which nothing else does. Turning in place (the same zero Doppler and
+/// no horizontal acceleration, but the gyro turning) holds the position and takes the zero-velocity update
+/// alone.
 
 #include "estimator/updaters/updater.hpp"
 
@@ -21,7 +23,13 @@ struct StandstillConfig {
   double velocity_sigma_mps = 0.03;     ///< standing still to within this (vibration; speeds under a bin) [m/s]
   double yaw_rate_sigma_radps = 0.002;  ///< true yaw rate at standstill, on top of the gyro's white noise [rad/s]
   double gate_chi2 = 11.34;             ///< chi^2, 3 dof, 99%: a scan whose Doppler hides slow motion is refused
+  /// Zero Doppler while the gyro turns faster than max_yaw_rate_radps is a turn in place: the radar's lever
+  /// arm is too short for its speed to leave the zero bin, so the body stands while it turns.
+  bool turn_in_place = true;
 };
+
+/// What a scan and its interval's IMU say of the platform.
+enum class Stillness { kMoving, kStandstill, kTurningInPlace };
 
 /// True when at least min_points points of the scan pass min_snr_db and min_fraction of them show no Doppler.
 bool shows_standstill(const RadarScan& scan, const StandstillConfig& config);
@@ -36,10 +44,16 @@ class StandstillUpdater : public Updater {
   /// from rest shows no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped .cfg,
   /// 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree; turning in place shows no Doppler
   /// either (the radar's lever arm is short), so the gyro must agree too.
-  bool detect(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const;
+  bool detect(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const {
+    return classify(scan, imu, mean, gravity_mps2) == Stillness::kStandstill;
+  }
+  /// The same, telling a turn in place (zero Doppler, no horizontal acceleration, a yaw rate above
+  /// max_yaw_rate_radps; with turn_in_place on) from motion.
+  Stillness classify(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const;
   /// On a standstill scan (ctx.standstill): zero velocity, then the yaw rate as the gyro's bias. The result
   /// is the zero-velocity update's acceptance, with the two innovations' NIS summed (3 + 1 dof: the joint
-  /// NIS of independent measurements taken in sequence).
+  /// NIS of independent measurements taken in sequence). Turning in place (ctx.turning_in_place): the
+  /// zero-velocity update alone.
   UpdaterResult update(Ukf& ukf, const ScanContext& ctx) override;
 
  private:

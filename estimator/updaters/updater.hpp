@@ -40,6 +40,7 @@ struct ScanContext {
   BodyImu imu_now;                  ///< the sample in force at t1 (body frame)
   double gravity_mps2 = 9.81;       ///< [m/s^2]
   bool standstill = false;          ///< the standstill detector's decision for this scan
+  bool turning_in_place = false;    ///< its other decision: zero Doppler while the gyro turns
   Eigen::Isometry3d T_world_body_prev = Eigen::Isometry3d::Identity();  ///< the filter's pose at t0
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();       ///< the extrinsic mean at t1
   /// The scan's Doppler ego-velocity, estimated once when an updater or the motion check needs it.

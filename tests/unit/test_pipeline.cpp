@@ -361,17 +361,31 @@ TEST(Standstill, ZeroDopplerOnNearlyEveryPointIsStandstill) {
 struct StillRun {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), b_g = Eigen::Vector3d::Zero();
   double yaw = 0.0;
-  std::vector<bool> standstill;  // per scan
+  std::vector<bool> standstill, turning;  // per scan
+  double max_move_while_turning = 0.0;    // [m], from the position when the turn began
 };
 
 // A platform 10 s in front of a static scene (zero Doppler) with a 0.004 rad/s yaw-rate bias. From 2 s to
 // `until` the gyro also reads `turn` rad/s of yaw rate and the accelerometer `accel` m/s^2 forward.
-StillRun still_run(bool standstill, double turn = 0.0, double accel = 0.0, TimeNs until = 0) {
+StillRun still_run(bool standstill, double turn = 0.0, double accel = 0.0, TimeNs until = 0,
+                   bool turn_in_place = true, bool registration = true) {
   PipelineConfig c;
   c.standstill.enabled = standstill;
+  c.standstill.turn_in_place = turn_in_place;
+  c.registration.enabled = registration;
   OdometryPipeline pipe(c);
   StillRun r;
   const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;
+  std::optional<Eigen::Vector3d> turn_start;  // the position at the turn's first scan
+  const auto take = [&](const PoseEstimate& e) {
+    r.standstill.push_back(e.standstill);
+    r.turning.push_back(std::any_of(e.updates.begin(), e.updates.end(), [](const UpdaterResult& u) {
+      return u.name == "turn_in_place" && u.accepted;
+    }));
+    if (e.t <= 2'000'000'000 || e.t > until) return;
+    if (!turn_start) turn_start = e.T_world_body.translation();
+    r.max_move_while_turning = std::max(r.max_move_while_turning, (e.T_world_body.translation() - *turn_start).norm());
+  };
   for (int k = 0; k <= 200; ++k) {
     const TimeNs t = k * dt_radar;
     for (TimeNs ti = t - dt_radar + dt_imu; ti <= t; ti += dt_imu) {
@@ -382,9 +396,9 @@ StillRun still_run(bool standstill, double turn = 0.0, double accel = 0.0, TimeN
       s.accel = Eigen::Vector3d(on ? accel : 0.0, 0.0, 9.81);
       pipe.feed_imu(s);
     }
-    for (const auto& e : pipe.feed_radar(still_scan(t + 1, 24, 0))) r.standstill.push_back(e.standstill);
+    for (const auto& e : pipe.feed_radar(still_scan(t + 1, 24, 0))) take(e);
   }
-  for (const auto& e : pipe.flush()) r.standstill.push_back(e.standstill);
+  for (const auto& e : pipe.flush()) take(e);
   r.p = pipe.filter().state().p_world;
   r.b_g = pipe.filter().state().b_g;
   const Eigen::Vector3d x = pipe.filter().state().q_world_body * Eigen::Vector3d::UnitX();
@@ -419,6 +433,22 @@ TEST(Standstill, TurningInPlaceOrAcceleratingIsNotStandstill) {
   const StillRun start = still_run(true, 0.0, 0.5, 2'300'000'000);
   ASSERT_EQ(start.standstill.size(), 201u);
   EXPECT_EQ(count(start.standstill, 41, 47), 0);
+  EXPECT_EQ(count(start.turning, 41, 47), 0);  // accelerating is no turn in place either
+}
+
+TEST(Standstill, TurningInPlaceHoldsThePosition) {
+  // The same turn in place: zero Doppler, no horizontal acceleration, the gyro at 0.3 rad/s for 2 s. The
+  // synthetic scan does not turn with the platform, so registration is left out: the hold is the filter's.
+  const StillRun on = still_run(true, 0.3, 0.0, 4'000'000'000, true, false);
+  const StillRun off = still_run(true, 0.3, 0.0, 4'000'000'000, false, false);
+  // THEN it is told from standstill and from motion, and the position holds through it
+  EXPECT_GT(count(on.turning, 41, 81), 35);
+  EXPECT_EQ(count(on.turning, 0, 40), 0);
+  EXPECT_EQ(count(off.turning, 0, 201), 0);
+  std::printf("largest move while turning in place: %.4f m detected, %.4f m not\n", on.max_move_while_turning,
+              off.max_move_while_turning);
+  EXPECT_LT(on.max_move_while_turning, 0.005);
+  EXPECT_LT(on.max_move_while_turning, 0.5 * off.max_move_while_turning);
 }
 
 }  // namespace
