@@ -448,7 +448,7 @@ void write_dataset(const std::string& dir, const Dataset& ds) {
   }
   for (std::size_t i = 0; i < ds.baro.size(); ++i) {
     const BaroSample& b = ds.baro[i];
-    if (!std::isfinite(b.pressure_pa) || !(b.pressure_pa > 0.0))
+    if (!b.valid())
       throw Error("write_dataset: barometer sample " + std::to_string(i) + " has pressure " +
                   format_double(b.pressure_pa) + " Pa (finite and positive expected)");
     if (i > 0 && b.t <= ds.baro[i - 1].t) {

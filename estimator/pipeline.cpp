@@ -138,13 +138,9 @@ void OdometryPipeline::feed_imu(const ImuSample& s) {
 
 void OdometryPipeline::feed_baro(const BaroSample& s) {
   if (!config_.baro.enabled) return;
-  if (!std::isfinite(s.pressure_pa) || !(s.pressure_pa > 0.0)) {
-    ++stats_.non_finite_baro;
-    return;
-  }
   const bool had_reference = baro_.reference_pa().has_value();
   if (!baro_.insert(s)) {
-    ++stats_.out_of_order_baro;
+    ++(s.valid() ? stats_.out_of_order_baro : stats_.non_finite_baro);
     return;
   }
   // Height 0 of the barometer is the filter's height where its reference was taken (0 before the filter starts).

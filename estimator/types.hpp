@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,6 +27,8 @@ struct ImuSample {
 struct BaroSample {
   TimeNs t = 0;              ///< sample time [ns]
   double pressure_pa = 0.0;  ///< [Pa]
+  /// A pressure a barometer can read: finite and positive.
+  bool valid() const { return std::isfinite(pressure_pa) && pressure_pa > 0.0; }
   bool operator==(const BaroSample&) const = default;
 };
 

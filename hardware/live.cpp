@@ -56,7 +56,7 @@ void DatasetRecorder::add_imu(const ImuSample& s) {
 }
 
 void DatasetRecorder::add_baro(const BaroSample& s) {
-  if (s.t <= last_baro_ || !std::isfinite(s.pressure_pa) || !(s.pressure_pa > 0.0)) return;
+  if (s.t <= last_baro_ || !s.valid()) return;
   std::string row;
   if (!baro_) {
     baro_ = open_append(dir_ + "/baro.csv");

@@ -296,10 +296,10 @@ Dataset import_rosbag_contents(const rosbag_raw::Contents& in, const RosbagImpor
   SampleFilter baro_keep{o.baro_topic, rep.baro, rep.problems};
   for (std::size_t i = 0; i < in.baro.size(); ++i) {
     const rosbag_raw::Pressure& m = in.baro[i];
+    const BaroSample b{baro_t[i], m.pressure_pa};
     std::string problem = m.error;
-    if (problem.empty() && !(std::isfinite(m.pressure_pa) && m.pressure_pa > 0.0))
-      problem = "pressure " + format_double(m.pressure_pa) + " Pa is not finite and positive";
-    if (baro_keep.take(i, m.bag_t, problem, baro_t[i])) ds.baro.push_back(BaroSample{baro_t[i], m.pressure_pa});
+    if (problem.empty() && !b.valid()) problem = "pressure " + format_double(m.pressure_pa) + " Pa is not finite and positive";
+    if (baro_keep.take(i, m.bag_t, problem, b.t)) ds.baro.push_back(b);
   }
   rep.baro.imported = ds.baro.size();
   if (ds.radar.empty()) throw Error(o.bag + ": topic '" + o.radar_topic + "' holds no usable scan");

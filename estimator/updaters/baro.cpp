@@ -1,5 +1,6 @@
 #include "estimator/updaters/baro.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mrio {
@@ -22,8 +23,7 @@ double pressure_at_height_pa(double height_m, double reference_pa) {
 }
 
 bool BaroBuffer::insert(const BaroSample& s) {
-  if (!std::isfinite(s.pressure_pa) || !(s.pressure_pa > 0.0)) return false;
-  if (!samples_.empty() && s.t <= samples_.back().t) return false;
+  if (!s.valid() || (!samples_.empty() && s.t <= samples_.back().t)) return false;
   samples_.push_back(s);
   if (!reference_pa_) {
     reference_sum_ += s.pressure_pa;
@@ -40,9 +40,10 @@ std::optional<BaroMean> BaroBuffer::mean(TimeNs t0, TimeNs t1, double reference_
   if (!reference_pa_) return std::nullopt;
   BaroMean m;
   double h = 0.0, dt = 0.0;
-  for (const BaroSample& s : samples_) {
-    if (s.t <= t0) continue;
-    if (s.t > t1) break;
+  const auto first =
+      std::upper_bound(samples_.begin(), samples_.end(), t0, [](TimeNs t, const BaroSample& s) { return t < s.t; });
+  for (auto it = first; it != samples_.end() && it->t <= t1; ++it) {
+    const BaroSample& s = *it;
     h += barometric_height_m(s.pressure_pa, *reference_pa_);
     dt += static_cast<double>(s.t - t1);
     ++m.n;

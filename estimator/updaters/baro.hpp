@@ -29,8 +29,7 @@ struct BaroConfig {
 class BaroBuffer {
  public:
   explicit BaroBuffer(int reference_samples) : reference_samples_(reference_samples) {}
-  /// A sample; false (and nothing kept) when its pressure is not finite and positive or its time does not
-  /// increase.
+  /// A sample; false (and nothing kept) when its pressure is not valid() or its time does not increase.
   bool insert(const BaroSample& s);
   bool empty() const { return samples_.empty(); }
   /// The reference pressure, once `reference_samples` samples have come.

@@ -40,15 +40,11 @@ class StandstillUpdater : public Updater {
   StandstillUpdater(const StandstillConfig& config, double gyro_noise_density)
       : config_(config), gyro_noise_density_(gyro_noise_density) {}
   std::string_view name() const override { return "standstill"; }
-  /// Whether the scan and the IMU over its interval (with the filter's mean state) show standstill. A start
-  /// from rest shows no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped .cfg,
-  /// 0.3 s into a 0.5 m/s^2 start), so the accelerometer must agree; turning in place shows no Doppler
-  /// either (the radar's lever arm is short), so the gyro must agree too.
-  bool detect(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const {
-    return classify(scan, imu, mean, gravity_mps2) == Stillness::kStandstill;
-  }
-  /// The same, telling a turn in place (zero Doppler, no horizontal acceleration, a yaw rate above
-  /// max_yaw_rate_radps; with turn_in_place on) from motion.
+  /// What the scan and the IMU over its interval (with the filter's mean state) show. A start from rest shows
+  /// no Doppler until the speed passes half a Doppler bin (0.14 m/s on the shipped .cfg, 0.3 s into a
+  /// 0.5 m/s^2 start), so the accelerometer must agree; turning in place shows no Doppler either (the radar's
+  /// lever arm is short), so the gyro tells standstill (yaw rate under max_yaw_rate_radps) from a turn in
+  /// place (above it, with turn_in_place on).
   Stillness classify(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const;
   /// On a standstill scan (ctx.standstill): zero velocity, then the yaw rate as the gyro's bias. The result
   /// is the zero-velocity update's acceptance, with the two innovations' NIS summed (3 + 1 dof: the joint
