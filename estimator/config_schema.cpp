@@ -103,6 +103,14 @@ std::vector<ConfigKey> build_schema() {
              "unmodelled acceleration in the gravity update"));
   add(number("pipeline", "gravity_gate_chi2", "", MRIO_MEMBER(gravity.gate_chi2), kPositive,
              "chi^2 gate of the gravity update (3 dof)"));
+  add(number("pipeline", "gravity_acceleration_window_s", "s", MRIO_MEMBER(gravity.acceleration_window_s),
+             kNonNegative,
+             "the platform's acceleration in the gravity update from the filter's velocities this far apart (0: "
+             "unmodelled)"));
+  add(flag("pipeline", "gravity_compensate_acceleration", MRIO_MEMBER(gravity.compensate_acceleration),
+           "subtract that acceleration (false: only widen the noise by it)"));
+  add(number("pipeline", "gravity_acceleration_share", "", MRIO_MEMBER(gravity.acceleration_share), kNonNegative,
+             "the gravity noise widens by this share of that acceleration's size"));
   add(flag("pipeline", "map_all_points", MRIO_MEMBER(registration.map_all_points),
            "map every valid point (false: only the associated ones)"));
   add(choice("pipeline", "motion_model", MRIO_MEMBER(motion_model),
@@ -223,6 +231,14 @@ std::vector<ConfigKey> build_schema() {
              "assigned pairs with a score 1 / (1 + d^2) above this are kept"));
   add(flag("association", "use_predicted_motion", MRIO_MEMBER(association.use_predicted_motion),
            "gate on the previous scan moved by the predicted motion"));
+  add(number("association", "fallback_min_points", "", MRIO_MEMBER(registration.fallback_min_points), at_least(0),
+             "fewer associated points: the fallback, a wider gate or all points (0: never)"));
+  add(number("association", "fallback_min_spread_m", "m", MRIO_MEMBER(registration.fallback_min_spread_m),
+             kNonNegative,
+             "smaller horizontal spread of the associated points below this: the fallback (0: never)"));
+  add(number("association", "fallback_gate_scale", "", MRIO_MEMBER(registration.fallback_gate_scale), kPositive,
+             "the fallback first associates again with distance gates this many times wider (1: all points at "
+             "once)"));
   // matcher
   add(choice("matcher", "type", MRIO_MEMBER(matcher.type),
              std::vector<std::pair<std::string, MatcherType>>{{"ndt", MatcherType::kNdt}, {"icp", MatcherType::kIcp}},

@@ -82,6 +82,7 @@ void HealthMonitor::add(const UpdaterResult& r) {
   UpdaterHealth& u = entry(r.name);
   if (!r.attempted) return;
   ++u.attempted;
+  if (!r.fallback.empty()) ++u.fallbacks[std::string(r.fallback)];
   if (r.accepted) {
     ++u.accepted;
     u.refused_in_a_row = 0;

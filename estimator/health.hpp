@@ -30,6 +30,7 @@ struct UpdaterHealth {
   std::string name;
   int attempted = 0, accepted = 0;
   std::map<std::string, int> refused;  ///< by reason
+  std::map<std::string, int> fallbacks;  ///< attempts formed the weaker way (UpdaterResult::fallback), by reason
   int nis_count = 0;                   ///< innovations formed (accepted or gated)
   double nis_sum = 0.0, dof_sum = 0.0;
   int nis_inside_95 = 0;  ///< innovations whose NIS lies inside its two-sided 95% chi-square interval

@@ -257,6 +257,19 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   c.turning_in_place = still == Stillness::kTurningInPlace;
   if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
   if (initialised_) c.baro = baro_.mean(c.t0, c.t1, baro_reference_height_);
+  const double window = config_.gravity.acceleration_window_s;
+  if (window > 0.0 && !body_velocity_.empty()) {
+    // The newest entry is the filter's velocity at t0; the oldest one at least a window before it, when the run
+    // reaches that far back.
+    const auto& [t_new, v_new] = body_velocity_.back();
+    const TimeNs t_want = t_new - seconds_to_ns(window);
+    auto it = std::upper_bound(body_velocity_.begin(), body_velocity_.end(), t_want,
+                               [](TimeNs t, const auto& e) { return t < e.first; });
+    if (it != body_velocity_.begin()) {
+      --it;
+      c.velocity_rate_body = (v_new - it->second) / ns_to_seconds(t_new - it->first);
+    }
+  }
   return c;
 }
 
@@ -327,6 +340,7 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   ukf_ = to.ukf;
   last_time_ = to.last_time;
   last_stamp_ = to.last_stamp;
+  while (!body_velocity_.empty() && body_velocity_.back().first > last_time_) body_velocity_.pop_back();
   char buf[96];
   std::snprintf(buf, sizeof buf, "; the filter went back %zu scans (to t = %.3f s) and ran them again",
                 history_.size() - std::min(start, history_.size()), ns_to_seconds(to.last_time));
@@ -401,6 +415,12 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
   const TimeNs oldest = history_.empty() ? last_time_ : std::min(last_time_, history_.front().last_time);
   propagator_.trim_before(oldest - kNsPerSecond);
   baro_.trim_before(oldest - kNsPerSecond);
+  if (config_.gravity.acceleration_window_s > 0.0) {
+    body_velocity_.emplace_back(ctx.t1, ukf_.state().q_world_body.conjugate() * ukf_.state().v_world);
+    // One entry at least a window older than the oldest time a rewind may return to stays.
+    const TimeNs keep = oldest - seconds_to_ns(config_.gravity.acceleration_window_s);
+    while (body_velocity_.size() > 2 && body_velocity_[1].first <= keep) body_velocity_.pop_front();
+  }
   est.T_world_body = ukf_.state().T_world_body();
   est.covariance = ukf_.covariance().topLeftCorner<6, 6>();
   est.v_world = ukf_.state().v_world;

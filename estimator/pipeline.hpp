@@ -151,6 +151,8 @@ class OdometryPipeline {
   std::deque<Rewind> history_;  // the last window's scans while the model is checked
   bool replaying_ = false;      // running remembered scans again after a rewind
   std::vector<PoseEstimate> revised_;  // their poses, until take_revised()
+  /// The filter's body-frame velocity after each scan (IMU time), for the gravity update's acceleration.
+  std::deque<std::pair<TimeNs, Eigen::Vector3d>> body_velocity_;
   BaroBuffer baro_;
   double baro_reference_height_ = 0.0;  // the filter's height where the barometer's reference was taken
   HealthMonitor health_;

@@ -8,11 +8,20 @@ UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   // The centripetal term takes the gyro bias at its mean: through it a lateral specific force of
   // 0.003 m/s^2 (a 0.02 deg roll error) would read as 0.0075 rad/s of yaw-rate bias at 0.4 m/s.
   const Eigen::Vector3d w_true = ctx.imu_mean.gyro - ukf.state().b_g;
+  // The platform's own acceleration: in the body frame a = dv_body/dt + omega x v_body; the first term from the
+  // filter's velocities (lagged by half its window, so it also widens the noise), the second from the state.
+  Eigen::Vector3d dv_body = Eigen::Vector3d::Zero();
+  double s2 = config_.sigma_mps2 * config_.sigma_mps2;
+  if (config_.acceleration_window_s > 0.0 && ctx.velocity_rate_body) {
+    if (config_.compensate_acceleration) dv_body = *ctx.velocity_rate_body;
+    const double widen = config_.acceleration_share * ctx.velocity_rate_body->norm();
+    s2 += widen * widen;
+  }
   const auto h = [&](const NavState& x) -> Eigen::VectorXd {
     const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
-    return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + w_true.cross(v_body) + x.b_a);
+    return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + dv_body +
+                           w_true.cross(v_body) + x.b_a);
   };
-  const double s2 = config_.sigma_mps2 * config_.sigma_mps2;
   return result_of(name(), ukf.update_vector(h, Eigen::VectorXd(ctx.imu_mean.accel),
                                              Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()), config_.gate_chi2));
 }

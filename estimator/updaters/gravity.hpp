@@ -1,8 +1,11 @@
 #pragma once
 /// Gravity: the interval's mean specific force, modelled as gravity seen in the body, plus the centripetal
 /// term omega x v, plus the accelerometer bias. Roll and pitch stay tied to gravity (radar alone observes
-/// them weakly, and every degree of tilt lifts points 9 cm at 5 m). Longitudinal acceleration is left as
-/// noise.
+/// them weakly, and every degree of tilt lifts points 9 cm at 5 m). The platform's own acceleration, which
+/// the interval's mean specific force holds too and which read as tilt would pitch the filter at every start
+/// and stop, is the filter's body-frame velocity change over the last window (ScanContext::velocity_rate_body):
+/// with pipeline.gravity_acceleration_window_s set it widens the noise by its size, or is subtracted and widens
+/// it by what the window's lag may leave of it.
 
 #include "estimator/updaters/updater.hpp"
 
@@ -12,6 +15,17 @@ struct GravityUpdateConfig {
   bool enabled = true;
   double sigma_mps2 = 0.3;   ///< unmodelled acceleration in the measurement [m/s^2]
   double gate_chi2 = 16.27;  ///< chi^2, 3 dof, 99.9%
+  /// The platform's acceleration is taken from the filter's velocities this long apart (0: not at all, the
+  /// acceleration stays unmodelled) [s]. Off by default: 0.5 s (widening, share 1) makes the update consistent on
+  /// the real bag (NIS mean 9.7 -> 3.5 for 3 dof) but leaves the ATE where it was on the eighteen tuning runs
+  /// and on the bag, and costs the figure-eight 0.3-0.5 deg of yaw (docs/filter.md).
+  double acceleration_window_s = 0.0;
+  /// Subtract that acceleration from the measurement (false: only widen the noise by it). Subtracting was the
+  /// better on the t1-t6 runs (9.0 -> 7.0 cm, widening 7.9) but, with the registration's fallback, the worse on
+  /// the real bag (24 cm against 19 over four runs): a hand's sway is faster than the window.
+  bool compensate_acceleration = false;
+  /// The noise widens by this share of the acceleration's size (sigma^2 += (share |a|)^2): the window's lag.
+  double acceleration_share = 1.0;
 };
 
 class GravityUpdater : public Updater {

@@ -1,6 +1,7 @@
 #include "estimator/updaters/registration.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mrio {
 
@@ -24,20 +25,53 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
     cov.push_back(T_br.linear() * radar_point_covariance(d.p_radar, matcher_config_.point_noise) *
                   T_br.linear().transpose());
   };
-  if (config_.use_association && previous_) {
+  std::string_view fallback;
+  bool all_points = !config_.use_association || !previous_;
+  if (!all_points) {
     const Eigen::Isometry3d T_wr_prev = ctx.T_world_body_prev * T_br;
     const Eigen::Isometry3d T_wr_pred = ukf.state().T_world_body() * T_br;
-    const AssociationResult a = associate_scans(*previous_, scan, association_, T_wr_pred.inverse() * T_wr_prev);
-    matches_ = a.matches;
-    for (const auto& m : a.matches) use_point(scan.detections[static_cast<std::size_t>(m.current)]);
-  } else {
+    const Eigen::Isometry3d T_curr_prev = T_wr_pred.inverse() * T_wr_prev;
+    const Eigen::Matrix3d R_wb = ukf.state().q_world_body.toRotationMatrix();
+    const auto associate = [&](const AssociationConfig& ac) {
+      used_body_.clear();
+      cov.clear();
+      matches_ = associate_scans(*previous_, scan, ac, T_curr_prev).matches;
+      for (const auto& m : matches_) use_point(scan.detections[static_cast<std::size_t>(m.current)]);
+      return weak_point_set(used_body_, R_wb, config_);
+    };
+    // A starved association (a sparse hall, a fast turn) leaves the matcher too little to hold the pose: the
+    // association again with wider gates, then all the scan's points, and the health report says which and why.
+    const WeakPointSet why = associate(association_);
+    if (why != WeakPointSet::kNo) {
+      bool wider = false;
+      if (config_.fallback_gate_scale > 1.0) {
+        AssociationConfig wide = association_;
+        const double k = config_.fallback_gate_scale;
+        wide.max_value_m2 *= k * k;
+        wide.max_lateral_m2 *= k * k;
+        wide.forward_margin_m *= k;
+        std::vector<AssociationMatch> first = matches_;
+        wider = associate(wide) == WeakPointSet::kNo;
+        if (!wider) matches_ = std::move(first);  // the pairs reported are the paper's gate's
+      }
+      all_points = !wider;
+      fallback = fallback_reason(why, wider);
+    }
+  }
+  if (all_points) {
+    used_body_.clear();
+    cov.clear();
     for (const auto& d : scan.detections) use_point(d);
   }
   const ScanMatchResult r = matcher_->match(used_body_, ukf.state().T_world_body(), cov);
+  const auto with_fallback = [&](UpdaterResult u) {
+    u.fallback = fallback;
+    return u;
+  };
   if (!r.converged)
-    return refused(name(), !matcher_->has_map()                      ? "no map"
-                           : r.points < matcher_config_.min_points ? "too few points"
-                                                                   : "not converged");
+    return with_fallback(refused(name(), !matcher_->has_map()                      ? "no map"
+                                         : r.points < matcher_config_.min_points ? "too few points"
+                                                                                 : "not converged"));
   Matrix6d R = r.covariance;
   const double pf = config_.position_floor_m, rf = config_.rotation_floor_rad, vf = config_.vertical_floor_m;
   for (int i = 0; i < 3; ++i) {
@@ -48,13 +82,13 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   R(2, 2) = std::max(R(2, 2), vf * vf);
   const StateLayout& L = ukf.layout();
   if (!L.has(StateBlock::kTimeOffset) && !L.has(StateBlock::kExtrinsicRotation))
-    return result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_world_body(); }, r.T_world_body, R,
-                                             config_.gate_chi2));
+    return with_fallback(result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_world_body(); },
+                                                           r.T_world_body, R, config_.gate_chi2)));
   const Eigen::Isometry3d T_rb_used = T_br.inverse();
   const auto h = [&](const NavState& s) -> Eigen::Isometry3d {
     return at_scan_time(s, ctx).T_world_body() * s.T_body_radar() * T_rb_used;
   };
-  return result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2));
+  return with_fallback(result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2)));
 }
 
 void RegistrationUpdater::finish_scan(const RadarScan& scan, const Eigen::Isometry3d& T_world_body,
@@ -75,6 +109,38 @@ void RegistrationUpdater::finish_scan(const RadarScan& scan, const Eigen::Isomet
     if (matcher_->maybe_add_keyframe(all, T_world_body, t_s)) ++keyframes_;
   }
   previous_ = scan;
+}
+
+WeakPointSet weak_point_set(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Matrix3d& R_world_body,
+                            const RegistrationConfig& c) {
+  if (static_cast<int>(points_body.size()) < c.fallback_min_points) return WeakPointSet::kTooFew;
+  if (c.fallback_min_spread_m <= 0.0) return WeakPointSet::kNo;
+  if (points_body.size() < 2) return WeakPointSet::kBadlySpread;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points_body) mean += (R_world_body * p).head<2>();
+  mean /= static_cast<double>(points_body.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : points_body) {
+    const Eigen::Vector2d d = (R_world_body * p).head<2>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(points_body.size());
+  // The smaller eigenvalue of a symmetric 2x2, in closed form.
+  const double half_trace = 0.5 * cov.trace(), det = cov.determinant();
+  const double minor = half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det));
+  return std::sqrt(std::max(0.0, minor)) < c.fallback_min_spread_m ? WeakPointSet::kBadlySpread : WeakPointSet::kNo;
+}
+
+std::string_view fallback_reason(WeakPointSet why, bool wider_gate) {
+  switch (why) {
+    case WeakPointSet::kNo:
+      return {};
+    case WeakPointSet::kTooFew:
+      return wider_gate ? "too few associated points: wider gate" : "too few associated points: all points";
+    case WeakPointSet::kBadlySpread:
+      return wider_gate ? "associated points badly spread: wider gate" : "associated points badly spread: all points";
+  }
+  return {};
 }
 
 }  // namespace mrio

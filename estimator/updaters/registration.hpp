@@ -26,7 +26,31 @@ struct RegistrationConfig {
   double vertical_floor_m = 0.1;
   double rotation_floor_rad = 0.005;  ///< floor of its rotation sigma [rad]
   double gate_chi2 = 22.46;           ///< chi^2, 6 dof, 99.9%
+  /// The associated set must hold this many points, or the scan is matched another way (the fallback, counted
+  /// in the health report by fallback_reason); 0: never, the default. Measured (docs/filter.md): on the
+  /// simulated tuning runs 8 lowers the ATE (8.6 -> 7.7 cm over eighteen runs) but doubles the rotation error on
+  /// the lab loops and the figure-eight (0.45 -> 1.2 deg), and on the real bag larger thresholds were worse: it
+  /// is there to be switched on, not on.
+  int fallback_min_points = 0;
+  /// And its horizontal spread (the smaller principal standard deviation of the points' world-horizontal
+  /// positions) must reach this, or the scan is matched another way: points along one wall leave the pose along
+  /// that wall to the prior [m]; 0: never (the default: on the shipped runs its gain was inside their noise).
+  double fallback_min_spread_m = 0.0;
+  /// Before all points: the association once more with its distance gates (MaxValue, MaxLateral, the forward
+  /// margin) this many times wider, kept if that set passes both tests ("wider gate"); 1 or less: straight to all
+  /// points (the default: 3 was as good on the shipped runs, worse on the bag).
+  double fallback_gate_scale = 1.0;
 };
+
+/// Whether a set of points is strong enough to register alone.
+enum class WeakPointSet { kNo, kTooFew, kBadlySpread };
+/// The test of RegistrationConfig's fallback_min_points and fallback_min_spread_m on points in the body frame;
+/// R_world_body levels them for the spread.
+WeakPointSet weak_point_set(const std::vector<Eigen::Vector3d>& points_body, const Eigen::Matrix3d& R_world_body,
+                            const RegistrationConfig& config);
+/// The health report's words for a fallback: why, and what the scan was matched with instead ("too few associated
+/// points: wider gate", "associated points badly spread: all points", ...); empty for kNo.
+std::string_view fallback_reason(WeakPointSet why, bool wider_gate);
 
 class RegistrationUpdater : public Updater {
  public:

@@ -22,6 +22,10 @@ struct UpdaterResult {
   double nis = std::numeric_limits<double>::quiet_NaN();  ///< innovation' S^-1 innovation (NaN: none formed)
   int dof = 0;                ///< measurement dimension
   std::string_view reason;    ///< why an attempted update was refused ("gated", "numerical", ...); empty otherwise
+  /// Why and how the measurement was formed another way this scan (registration: a wider association gate or all
+  /// points instead of the associated ones, "too few associated points: all points" and the like); empty when
+  /// it was not.
+  std::string_view fallback;
 };
 
 /// A filter interval's barometer samples, reduced to one height.
@@ -45,6 +49,10 @@ struct ScanContext {
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();       ///< the extrinsic mean at t1
   /// The scan's Doppler ego-velocity, estimated once when an updater or the motion check needs it.
   std::optional<EgoVelocityResult> ego;
+  /// The rate of the body-frame velocity (d v_body / dt: the platform's acceleration less the turn's centripetal
+  /// part, which the gravity update models on its own), from the filter's velocities a window apart (the later
+  /// at t0), when the gravity update asks for it and the run is that old [m/s^2].
+  std::optional<Eigen::Vector3d> velocity_rate_body;
   /// The barometer's samples over (t0, t1], when the pipeline has a barometer and its reference.
   std::optional<BaroMean> baro;
 };

@@ -125,6 +125,47 @@ TEST(GravityUpdater, LevelsTheAttitudeAndRefusesAnOutlier) {
   EXPECT_EQ(o.reason, "gated");
 }
 
+TEST(GravityUpdater, AnAccelerationTheFilterMeasuredIsNotReadAsTilt) {
+  // GIVEN a level platform, level in the filter too, pushed forward at 1 m/s^2 (straight, no turn): its mean
+  // specific force is g plus the acceleration, which read as gravity means 5.8 deg of pitch
+  NavState truth;
+  truth.q_world_body = Eigen::Quaterniond::Identity();
+  const StateLayout L;
+  StateCov P = prior(L);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * deg_to_rad(3.0) * deg_to_rad(3.0);
+  const Eigen::Vector3d accel_body(1.0, 0.0, 0.0);
+  ScanContext c = context();
+  c.imu_mean.gyro = Eigen::Vector3d::Zero();
+  c.imu_mean.accel = Eigen::Vector3d(0, 0, 9.81) + accel_body;
+  c.velocity_rate_body = accel_body;  // what the filter's own velocities say
+  const auto pitch_after = [&](const GravityUpdateConfig& cfg) {
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(truth, P);
+    GravityUpdater(cfg).update(ukf, c);
+    const Eigen::Vector3d up = ukf.state().q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+    return std::acos(std::min(1.0, up.z()));
+  };
+  GravityUpdateConfig unmodelled;  // the acceleration left as noise
+  unmodelled.acceleration_window_s = 0.0;
+  GravityUpdateConfig compensated = unmodelled;
+  compensated.acceleration_window_s = 0.5;
+  compensated.compensate_acceleration = true;
+  compensated.acceleration_share = 0.5;
+  GravityUpdateConfig widened = compensated;
+  widened.compensate_acceleration = false;
+  widened.acceleration_share = 1.0;
+  // THEN left unmodelled it tilts the filter by degrees; subtracted it leaves the attitude level; only widening
+  // the noise by it tilts less than leaving it unmodelled
+  const double tilt_unmodelled = pitch_after(unmodelled), tilt_compensated = pitch_after(compensated),
+               tilt_widened = pitch_after(widened);
+  EXPECT_GT(tilt_unmodelled, deg_to_rad(2.0));
+  EXPECT_LT(tilt_compensated, deg_to_rad(0.05));
+  EXPECT_LT(tilt_widened, 0.7 * tilt_unmodelled);
+  // AND without the filter's acceleration (the run's first window) the update is the unmodelled one
+  c.velocity_rate_body.reset();
+  EXPECT_DOUBLE_EQ(pitch_after(compensated), tilt_unmodelled);
+}
+
 TEST(GravityUpdater, NisIsChiSquareOverMonteCarlo) {
   std::mt19937 rng(11);
   const NavState est = nominal();
@@ -407,6 +448,14 @@ RadarScan scan_of(const std::vector<Eigen::Vector3d>& world, const Eigen::Isomet
   return s;
 }
 
+// A scan's context for the registration: the previous pose at the origin, the extrinsic given.
+ScanContext registration_context(const RadarScan& scan, const Eigen::Isometry3d& T_br) {
+  ScanContext c = context(&scan);
+  c.T_world_body_prev = Eigen::Isometry3d::Identity();
+  c.T_body_radar = T_br;
+  return c;
+}
+
 TEST(RegistrationUpdater, RecoversThePoseAgainstTheMapAndRefusesAnOutlier) {
   std::mt19937 rng(17);
   const std::vector<Eigen::Vector3d> world = room(rng);
@@ -429,9 +478,7 @@ TEST(RegistrationUpdater, RecoversThePoseAgainstTheMapAndRefusesAnOutlier) {
   StateCov P = prior(L);
   P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 0.04 * 0.04;
   const RadarScan scan = scan_of(world, truth.T_world_body() * T_br);
-  ScanContext c = context(&scan);
-  c.T_world_body_prev = Eigen::Isometry3d::Identity();
-  c.T_body_radar = T_br;
+  ScanContext c = registration_context(scan, T_br);
   Ukf ukf(UkfConfig{}, L);
   ukf.reset(est, P);
   const UpdaterResult r = u.update(ukf, c);
@@ -453,6 +500,109 @@ TEST(RegistrationUpdater, RecoversThePoseAgainstTheMapAndRefusesAnOutlier) {
   few.detections.resize(2);
   c.scan = &few;
   EXPECT_EQ(u.update(ukf, c).reason, "too few points");
+}
+
+TEST(RegistrationUpdater, FallsBackToAllPointsWhenTheAssociationStarves) {
+  // GIVEN the room seen twice by a sparse radar (every 8th point: 80), and a prediction 10 cm off along the
+  // radar's axis: the association's forward gate (|dx| within 5 cm of the predicted motion) then rejects most pairs
+  std::mt19937 rng(23);
+  std::vector<Eigen::Vector3d> world;
+  const std::vector<Eigen::Vector3d> dense = room(rng);
+  for (std::size_t i = 0; i < dense.size(); i += 8) world.push_back(dense[i]);
+  MatcherConfig mc;
+  mc.keyframe_interval_s = 0.0;
+  const StateLayout L;
+  NavState truth;
+  const Eigen::Isometry3d T_br = truth.T_body_radar();
+  const RadarScan mapped = scan_of(dense, truth.T_world_body() * T_br);  // the map: many scans' points
+  const RadarScan first = scan_of(world, truth.T_world_body() * T_br);
+  truth.p_world = {0.3, 0.0, 0.0};
+  NavState est = truth;
+  est.p_world += Eigen::Vector3d(0.1, 0.0, 0.0);
+  StateCov P = prior(L);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 0.15 * 0.15;
+  const RadarScan scan = scan_of(world, truth.T_world_body() * T_br);
+  ScanContext c = registration_context(scan, T_br);
+  const auto run = [&](const RegistrationConfig& rc) {
+    RegistrationUpdater u(rc, AssociationConfig{}, mc);
+    u.finish_scan(mapped, Eigen::Isometry3d::Identity(), T_br, false);
+    u.finish_scan(first, Eigen::Isometry3d::Identity(), T_br, false);  // the scan to associate with
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(est, P);
+    const UpdaterResult r = u.update(ukf, c);
+    return std::make_tuple(r, u.matches().size(), (ukf.state().p_world - truth.p_world).norm());
+  };
+  RegistrationConfig strict;  // the fallback off
+  strict.fallback_min_points = 0;
+  strict.fallback_min_spread_m = 0.0;
+  RegistrationConfig starved = strict;
+  starved.fallback_min_points = 40;
+  // WHEN registered on the associated points alone
+  const auto [r0, matched, err0] = run(strict);
+  ASSERT_LT(matched, 40u) << "the prediction error should starve the association";
+  EXPECT_TRUE(r0.fallback.empty());
+  // THEN with the fallback the scan is matched with all its points, says so, and recovers the pose
+  const auto [r1, matched1, err1] = run(starved);
+  EXPECT_EQ(matched1, matched);  // the association itself is unchanged
+  EXPECT_EQ(r1.fallback, "too few associated points: all points");
+  ASSERT_TRUE(r1.accepted) << r1.reason;
+  EXPECT_LT(err1, 0.03);
+  EXPECT_LT(err1, 0.5 * err0 + 1e-9) << "all points should fix the pose better than the starved set";
+  // AND a gate three times wider lets the 10 cm through: the association again, with enough pairs
+  RegistrationConfig wider = starved;
+  wider.fallback_gate_scale = 3.0;
+  const auto [r2, matched2, err2] = run(wider);
+  EXPECT_EQ(r2.fallback, "too few associated points: wider gate");
+  EXPECT_GE(matched2, 40u);
+  ASSERT_TRUE(r2.accepted) << r2.reason;
+  EXPECT_LT(err2, 0.03);
+}
+
+TEST(RegistrationUpdater, WeakPointSetsAreTooFewOrSpreadAlongOneLine) {
+  RegistrationConfig c;
+  c.fallback_min_points = 10;
+  c.fallback_min_spread_m = 0.5;
+  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector3d> grid, wall, few;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) grid.push_back({0.5 * i, 0.5 * j, 0.0});
+  for (int i = 0; i < 36; ++i) wall.push_back({0.2 * i, 3.0 + 0.01 * (i % 3), 0.1 * (i % 5)});
+  for (int i = 0; i < 9; ++i) few.push_back(grid[static_cast<std::size_t>(4 * i)]);
+  EXPECT_EQ(weak_point_set(grid, level, c), WeakPointSet::kNo);
+  EXPECT_EQ(weak_point_set(few, level, c), WeakPointSet::kTooFew);
+  EXPECT_EQ(weak_point_set(wall, level, c), WeakPointSet::kBadlySpread);
+  // The spread is taken level in the world: a body pitched 90 deg sees the grid's x axis as vertical, so its
+  // horizontal footprint is one line.
+  const Eigen::Matrix3d pitched = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_EQ(weak_point_set(grid, pitched, c), WeakPointSet::kBadlySpread);
+  c.fallback_min_spread_m = 0.0;
+  c.fallback_min_points = 0;
+  EXPECT_EQ(weak_point_set(wall, level, c), WeakPointSet::kNo);
+  EXPECT_EQ(weak_point_set({}, level, c), WeakPointSet::kNo);
+  EXPECT_EQ(fallback_reason(WeakPointSet::kNo, false), "");
+  EXPECT_EQ(fallback_reason(WeakPointSet::kBadlySpread, true), "associated points badly spread: wider gate");
+}
+
+TEST(HealthMonitor, CountsFallbacksByReason) {
+  HealthMonitor h;
+  UpdaterResult r = refused("registration", "not converged");
+  r.fallback = "too few associated points: all points";
+  h.add(r);
+  r = refused("registration", "gated");
+  h.add(r);
+  r.accepted = true;
+  r.reason = {};
+  r.fallback = "associated points badly spread: wider gate";
+  h.add(r);
+  h.add(not_attempted("registration"));
+  const HealthReport rep = h.report();
+  ASSERT_EQ(rep.updaters.size(), 1u);
+  const UpdaterHealth& u = rep.updaters[0];
+  EXPECT_EQ(u.attempted, 3);
+  EXPECT_EQ(u.accepted, 1);
+  EXPECT_EQ(u.fallbacks.at("too few associated points: all points"), 1);
+  EXPECT_EQ(u.fallbacks.at("associated points badly spread: wider gate"), 1);
+  EXPECT_EQ(u.fallbacks.size(), 2u);
 }
 
 TEST(HealthMonitor, FlagsAnInconsistentNoiseModelAndABlowUp) {

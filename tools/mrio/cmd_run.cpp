@@ -33,6 +33,8 @@ nlohmann::json health_json(const HealthReport& h) {
   for (const auto& u : h.updaters) {
     nlohmann::json refused = nlohmann::json::object();
     for (const auto& [reason, n] : u.refused) refused[reason] = n;
+    nlohmann::json fallbacks = nlohmann::json::object();
+    for (const auto& [reason, n] : u.fallbacks) fallbacks[reason] = n;
     nlohmann::json nis = nullptr;
     if (u.nis_count > 0)
       nis = {{"count", u.nis_count},
@@ -44,6 +46,7 @@ nlohmann::json health_json(const HealthReport& h) {
     updaters[u.name] = {{"attempted", u.attempted},
                         {"accepted", u.accepted},
                         {"refused", refused},
+                        {"fallbacks", fallbacks},
                         {"max_refused_in_a_row", u.max_refused_in_a_row},
                         {"nis", nis}};
   }
@@ -172,22 +175,27 @@ void write_run_report(const std::string& out, const std::string& input, const st
   }
   r << "\nFilter health: per updater, updates accepted of attempted, refusals by reason, and the mean NIS "
        "(normalised innovation squared) against its 99% interval for a consistent filter, with the share of "
-       "innovations inside their 95% interval.\n\n"
-    << "| variant | updater | accepted / attempted | refused | NIS mean | 99% interval | inside 95% |\n"
-    << "|---|---|---|---|---|---|---|\n";
+       "innovations inside their 95% interval; \"formed weaker\" counts the attempts made the fallback way (the "
+       "registration on all points where the associated ones were too few or badly spread).\n\n"
+    << "| variant | updater | accepted / attempted | refused | formed weaker | NIS mean | 99% interval | inside 95% |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& v : runs) {
     for (const auto& u : v.health.updaters) {
-      std::string refused;
-      for (const auto& [reason, n] : u.refused) refused += (refused.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-      char buf[320];
+      const auto counts = [](const std::map<std::string, int>& by_reason) {
+        std::string out;
+        for (const auto& [reason, n] : by_reason) out += (out.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+        return out.empty() ? std::string("-") : out;
+      };
+      const std::string refused = counts(u.refused), weaker = counts(u.fallbacks);
+      char buf[480];
       if (u.nis_count > 0)
-        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | %.2f%s | %.2f-%.2f | %.0f%% |\n", v.variant.c_str(),
-                      u.name.c_str(), u.accepted, u.attempted, refused.empty() ? "-" : refused.c_str(), u.nis_mean(),
-                      u.nis_inconsistent() ? " (!)" : "", u.nis_mean_low_99(), u.nis_mean_high_99(),
+        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | %s | %.2f%s | %.2f-%.2f | %.0f%% |\n",
+                      v.variant.c_str(), u.name.c_str(), u.accepted, u.attempted, refused.c_str(), weaker.c_str(),
+                      u.nis_mean(), u.nis_inconsistent() ? " (!)" : "", u.nis_mean_low_99(), u.nis_mean_high_99(),
                       100 * u.fraction_inside_95());
       else
-        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | - | - | - |\n", v.variant.c_str(), u.name.c_str(),
-                      u.accepted, u.attempted, refused.empty() ? "-" : refused.c_str());
+        std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %s | %s | - | - | - |\n", v.variant.c_str(),
+                      u.name.c_str(), u.accepted, u.attempted, refused.c_str(), weaker.c_str());
       r << buf;
     }
   }
