@@ -147,6 +147,54 @@ TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
   }
 }
 
+TEST(Pipeline, ARegistrationThatAlwaysFallsBackIsTheNoAssociationAblationAndSaysSo) {
+  // GIVEN milli-rio whose fallback threshold no association reaches, and the all-points ablation
+  const Dataset ds = short_run();
+  PipelineConfig always = config_for(ds, "milli-rio");
+  always.registration.fallback_min_points = 1000;
+  const RunResult fell_back = run_dataset(ds, always);
+  const RunResult all_points = run_dataset(ds, config_for(ds, "no-association"));
+  // THEN every scan is matched with all its points, so the poses are the ablation's, bit for bit
+  ASSERT_EQ(fell_back.poses.size(), all_points.poses.size());
+  for (std::size_t k = 0; k < fell_back.poses.size(); ++k)
+    ASSERT_TRUE(fell_back.poses[k].T_world_body.isApprox(all_points.poses[k].T_world_body, 0.0)) << "scan " << k;
+  // AND the health report counts a fallback on every registration attempt, and none in the ablation
+  const auto registration = [](const HealthReport& h) {
+    for (const auto& u : h.updaters)
+      if (u.name == "registration") return u;
+    ADD_FAILURE() << "no registration in the health report";
+    return UpdaterHealth{};
+  };
+  const UpdaterHealth r = registration(fell_back.health);
+  ASSERT_GT(r.attempted, 20);
+  ASSERT_EQ(r.fallbacks.size(), 1u);
+  EXPECT_EQ(r.fallbacks.at("too few associated points: all points"), r.attempted);
+  EXPECT_TRUE(registration(all_points.health).fallbacks.empty());
+  // AND the association itself still ran and is reported
+  EXPECT_GT(fell_back.association.matches_per_frame, 0.0);
+}
+
+TEST(Pipeline, TheGravityUpdateWidensByTheFiltersOwnAcceleration) {
+  // GIVEN a run that starts, turns and stops, with the gravity update's acceleration window off and on
+  const Dataset ds = short_run();
+  PipelineConfig off = config_for(ds, "milli-rio");
+  off.gravity.acceleration_window_s = 0.0;
+  PipelineConfig on = off;
+  on.gravity.acceleration_window_s = 0.5;
+  const auto gravity = [&](const PipelineConfig& c) {
+    for (const auto& u : run_dataset(ds, c).health.updaters)
+      if (u.name == "gravity") return u;
+    ADD_FAILURE() << "no gravity in the health report";
+    return UpdaterHealth{};
+  };
+  const UpdaterHealth g_off = gravity(off), g_on = gravity(on);
+  // THEN the pipeline hands the update the acceleration its velocities show: the readings taken while the
+  // platform accelerates are no longer surprises (the NIS mean falls) and fewer are refused
+  ASSERT_EQ(g_on.attempted, g_off.attempted);
+  EXPECT_LT(g_on.nis_mean(), 0.9 * g_off.nis_mean());
+  EXPECT_GE(g_on.accepted, g_off.accepted);
+}
+
 TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   PipelineConfig c = variant_config("icp");
   c.doppler.enabled = true;
