@@ -6,6 +6,14 @@
 
 namespace mrio {
 
+AssociationConfig AssociationConfig::with_gates_widened(double k) const {
+  AssociationConfig c = *this;
+  c.max_value_m2 *= k * k;
+  c.max_lateral_m2 *= k * k;
+  c.forward_margin_m *= k;
+  return c;
+}
+
 AssociationResult associate_scans(const RadarScan& previous, const RadarScan& current, const AssociationConfig& c,
                                   const Eigen::Isometry3d& T_curr_prev) {
   AssociationResult out;

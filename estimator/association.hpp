@@ -20,6 +20,9 @@ struct AssociationConfig {
   double min_intensity_db = 10.0;    ///< MinIntensity: reject points weaker than this SNR [dB]
   double d_tau = 0.6;                ///< keep assigned pairs with score above this (1 / (1 + d^2))
   bool use_predicted_motion = true;  ///< gate on the previous scan moved by the predicted motion
+
+  /// The same policy with its distance gates (MaxValue, MaxLateral, the forward margin) k times wider.
+  AssociationConfig with_gates_widened(double k) const;
 };
 
 /// One accepted pair: index into the previous scan, index into the current scan, and its score.

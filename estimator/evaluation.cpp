@@ -197,14 +197,19 @@ EvalResult evaluate_pairs(const AlignedPairs& ap, std::size_t reference_poses, s
   r.times = ap.times;
   r.trans_errors_m.reserve(r.matched);
   r.rot_errors_deg.reserve(r.matched);
+  std::vector<double> vertical_m;
+  vertical_m.reserve(r.matched);
   for (std::size_t k = 0; k < r.matched; ++k) {
-    r.trans_errors_m.push_back((ap.T_world_est[k].translation() - ap.T_world_ref[k].translation()).norm());
+    const Eigen::Vector3d dp = ap.T_world_est[k].translation() - ap.T_world_ref[k].translation();
+    r.trans_errors_m.push_back(dp.norm());
+    vertical_m.push_back(std::abs(dp.z()));
     r.rot_errors_deg.push_back(
         rad_to_deg(rotation_angle(ap.T_world_ref[k].linear().transpose() * ap.T_world_est[k].linear())));
     if (k > 0) r.reference_length_m += (ap.T_world_ref[k].translation() - ap.T_world_ref[k - 1].translation()).norm();
   }
   r.ate_trans_m = compute_stats(r.trans_errors_m);
   r.ate_rot_deg = compute_stats(r.rot_errors_deg);
+  r.ate_vertical_m = compute_stats(std::move(vertical_m));
   for (double seg : config.rpe_segments_m) {
     if (!(seg > 0.0)) throw Error("evaluation: RPE segment length must be positive, got " + std::to_string(seg));
     r.rpe.push_back(relative_error(ap.T_world_ref, ap.T_world_est, seg));

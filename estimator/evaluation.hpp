@@ -77,6 +77,7 @@ struct EvalResult {
   AlignmentResult T_ref_est;           ///< alignment applied to the estimate
   ErrorStats ate_trans_m;              ///< |p_est - p_ref| [m]
   ErrorStats ate_rot_deg;              ///< angle(R_ref^-1 R_est) [deg]
+  ErrorStats ate_vertical_m;           ///< |z_est - z_ref|, the height part of ate_trans_m [m]
   std::vector<RpeResult> rpe;          ///< one per configured segment length
   double reference_length_m = 0.0;     ///< path length of the matched reference poses [m]
   std::vector<TimeNs> times;           ///< times of the matched reference poses

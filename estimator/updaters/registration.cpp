@@ -19,11 +19,11 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   const Eigen::Isometry3d& T_br = ctx.T_body_radar;
   matches_.clear();
   used_body_.clear();
-  std::vector<Eigen::Matrix3d> cov;
+  used_cov_.clear();
   const auto use_point = [&](const RadarDetection& d) {
     used_body_.push_back(T_br * d.p_radar);
-    cov.push_back(T_br.linear() * radar_point_covariance(d.p_radar, matcher_config_.point_noise) *
-                  T_br.linear().transpose());
+    used_cov_.push_back(T_br.linear() * radar_point_covariance(d.p_radar, matcher_config_.point_noise) *
+                        T_br.linear().transpose());
   };
   std::string_view fallback;
   bool all_points = !config_.use_association || !previous_;
@@ -34,7 +34,7 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
     const Eigen::Matrix3d R_wb = ukf.state().q_world_body.toRotationMatrix();
     const auto associate = [&](const AssociationConfig& ac) {
       used_body_.clear();
-      cov.clear();
+      used_cov_.clear();
       matches_ = associate_scans(*previous_, scan, ac, T_curr_prev).matches;
       for (const auto& m : matches_) use_point(scan.detections[static_cast<std::size_t>(m.current)]);
       return weak_point_set(used_body_, R_wb, config_);
@@ -45,13 +45,8 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
     if (why != WeakPointSet::kNo) {
       bool wider = false;
       if (config_.fallback_gate_scale > 1.0) {
-        AssociationConfig wide = association_;
-        const double k = config_.fallback_gate_scale;
-        wide.max_value_m2 *= k * k;
-        wide.max_lateral_m2 *= k * k;
-        wide.forward_margin_m *= k;
         std::vector<AssociationMatch> first = matches_;
-        wider = associate(wide) == WeakPointSet::kNo;
+        wider = associate(association_.with_gates_widened(config_.fallback_gate_scale)) == WeakPointSet::kNo;
         if (!wider) matches_ = std::move(first);  // the pairs reported are the paper's gate's
       }
       all_points = !wider;
@@ -60,18 +55,21 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   }
   if (all_points) {
     used_body_.clear();
-    cov.clear();
+    used_cov_.clear();
     for (const auto& d : scan.detections) use_point(d);
   }
-  const ScanMatchResult r = matcher_->match(used_body_, ukf.state().T_world_body(), cov);
-  const auto with_fallback = [&](UpdaterResult u) {
-    u.fallback = fallback;
-    return u;
-  };
+  UpdaterResult out = match(ukf, ctx);
+  out.fallback = fallback;
+  return out;
+}
+
+UpdaterResult RegistrationUpdater::match(Ukf& ukf, const ScanContext& ctx) {
+  const Eigen::Isometry3d& T_br = ctx.T_body_radar;
+  const ScanMatchResult r = matcher_->match(used_body_, ukf.state().T_world_body(), used_cov_);
   if (!r.converged)
-    return with_fallback(refused(name(), !matcher_->has_map()                      ? "no map"
-                                         : r.points < matcher_config_.min_points ? "too few points"
-                                                                                 : "not converged"));
+    return refused(name(), !matcher_->has_map()                      ? "no map"
+                           : r.points < matcher_config_.min_points ? "too few points"
+                                                                   : "not converged");
   Matrix6d R = r.covariance;
   const double pf = config_.position_floor_m, rf = config_.rotation_floor_rad, vf = config_.vertical_floor_m;
   for (int i = 0; i < 3; ++i) {
@@ -82,13 +80,13 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   R(2, 2) = std::max(R(2, 2), vf * vf);
   const StateLayout& L = ukf.layout();
   if (!L.has(StateBlock::kTimeOffset) && !L.has(StateBlock::kExtrinsicRotation))
-    return with_fallback(result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_world_body(); },
-                                                           r.T_world_body, R, config_.gate_chi2)));
+    return result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_world_body(); }, r.T_world_body, R,
+                                             config_.gate_chi2));
   const Eigen::Isometry3d T_rb_used = T_br.inverse();
   const auto h = [&](const NavState& s) -> Eigen::Isometry3d {
     return at_scan_time(s, ctx).T_world_body() * s.T_body_radar() * T_rb_used;
   };
-  return with_fallback(result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2)));
+  return result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2));
 }
 
 void RegistrationUpdater::finish_scan(const RadarScan& scan, const Eigen::Isometry3d& T_world_body,
@@ -116,15 +114,14 @@ WeakPointSet weak_point_set(const std::vector<Eigen::Vector3d>& points_body, con
   if (static_cast<int>(points_body.size()) < c.fallback_min_points) return WeakPointSet::kTooFew;
   if (c.fallback_min_spread_m <= 0.0) return WeakPointSet::kNo;
   if (points_body.size() < 2) return WeakPointSet::kBadlySpread;
+  std::vector<Eigen::Vector2d> level;  // the points' world-horizontal positions
+  level.reserve(points_body.size());
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : points_body) mean += (R_world_body * p).head<2>();
-  mean /= static_cast<double>(points_body.size());
+  for (const auto& p : points_body) mean += level.emplace_back((R_world_body * p).head<2>());
+  mean /= static_cast<double>(level.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : points_body) {
-    const Eigen::Vector2d d = (R_world_body * p).head<2>() - mean;
-    cov += d * d.transpose();
-  }
-  cov /= static_cast<double>(points_body.size());
+  for (const auto& q : level) cov += (q - mean) * (q - mean).transpose();
+  cov /= static_cast<double>(level.size());
   // The smaller eigenvalue of a symmetric 2x2, in closed form.
   const double half_trace = 0.5 * cov.trace(), det = cov.determinant();
   const double minor = half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det));

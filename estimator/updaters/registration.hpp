@@ -75,7 +75,10 @@ class RegistrationUpdater : public Updater {
   std::unique_ptr<ScanMatcher> matcher_;
   std::optional<RadarScan> previous_;
   std::vector<AssociationMatch> matches_;
+  /// The matcher's measurement from used_body_ on the filter (the update after the points are chosen).
+  UpdaterResult match(Ukf& ukf, const ScanContext& ctx);
   std::vector<Eigen::Vector3d> used_body_;  // the points the last update matched, body frame
+  std::vector<Eigen::Matrix3d> used_cov_;   // and their covariances
   int keyframes_ = 0;
 };
 

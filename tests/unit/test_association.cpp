@@ -119,6 +119,22 @@ TEST(Association, PolicyGatesRejectWhatTheyShould) {
   EXPECT_TRUE(associate_scans(RadarScan{}, prev, c).matches.empty());
 }
 
+TEST(Association, WidenedGatesLetThroughWhatTheDefaultsReject) {
+  const RadarScan prev = scan_of({{5, 0, 0}});
+  const AssociationConfig c;
+  const AssociationConfig wide = c.with_gates_widened(2.0);
+  EXPECT_DOUBLE_EQ(wide.max_value_m2, 4.0 * c.max_value_m2);
+  EXPECT_DOUBLE_EQ(wide.max_lateral_m2, 4.0 * c.max_lateral_m2);
+  EXPECT_DOUBLE_EQ(wide.forward_margin_m, 2.0 * c.forward_margin_m);
+  EXPECT_EQ(wide.d_tau, c.d_tau);  // the score threshold is no distance gate
+  // 0.6 m above: past MaxValue (0.5 m), inside it twice as wide
+  EXPECT_TRUE(associate_scans(prev, scan_of({{5, 0, 0.6}}), c).matches.empty());
+  EXPECT_EQ(associate_scans(prev, scan_of({{5, 0, 0.6}}), wide).matches.size(), 1u);
+  // 8 cm along the axis: past the forward margin (5 cm), inside it twice as wide
+  EXPECT_TRUE(associate_scans(prev, scan_of({{4.92, 0, 0}}), c).matches.empty());
+  EXPECT_EQ(associate_scans(prev, scan_of({{4.92, 0, 0}}), wide).matches.size(), 1u);
+}
+
 TEST(Association, PredictedMotionKeepsMatchesThroughATurn) {
   // GIVEN a 20 deg turn between scans: points swing sideways by up to ~1.7 m
   std::vector<Eigen::Vector3d> prev = {{5, 0, 0}, {4, 2, 0}, {6, -2, 0.2}, {3, -1, 0}};

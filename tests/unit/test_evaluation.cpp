@@ -112,6 +112,13 @@ TEST(Evaluate, PureOffsetGivesTheOffsetWithoutAlignmentAndZeroWithIt) {
   }
   EXPECT_NEAR(none.ate_trans_m.std, 0.0, 1e-12);
   EXPECT_NEAR(none.ate_rot_deg.max, 0.0, 1e-9);
+  EXPECT_NEAR(none.ate_vertical_m.max, 0.0, 1e-12);  // a level offset has no height part
+  // A vertical offset is all height: the vertical error is the translational one
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() = Eigen::Vector3d(0.0, 0.0, 0.2);
+  const EvalResult lifted = evaluate(ref, transformed(ref, up), c);
+  EXPECT_NEAR(lifted.ate_vertical_m.rmse, 0.2, 1e-12);
+  EXPECT_NEAR(lifted.ate_vertical_m.rmse, lifted.ate_trans_m.rmse, 1e-12);
   for (Alignment a : {Alignment::kOrigin, Alignment::kSE3, Alignment::kSim3}) {
     c.alignment = a;
     const EvalResult r = evaluate(ref, est, c);

@@ -182,9 +182,9 @@ void write_run_report(const std::string& out, const std::string& input, const st
   for (const auto& v : runs) {
     for (const auto& u : v.health.updaters) {
       const auto counts = [](const std::map<std::string, int>& by_reason) {
-        std::string out;
-        for (const auto& [reason, n] : by_reason) out += (out.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-        return out.empty() ? std::string("-") : out;
+        std::string text;
+        for (const auto& [reason, n] : by_reason) text += (text.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+        return text.empty() ? std::string("-") : text;
       };
       const std::string refused = counts(u.refused), weaker = counts(u.fallbacks);
       char buf[480];

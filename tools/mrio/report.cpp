@@ -28,6 +28,7 @@ nlohmann::json eval_json(const EvalResult& r) {
           {"reference_length_m", r.reference_length_m},
           {"ate_trans_m", stats_json(r.ate_trans_m)},
           {"ate_rot_deg", stats_json(r.ate_rot_deg)},
+          {"ate_vertical_m", stats_json(r.ate_vertical_m)},
           {"rpe", rpe},
           {"alignment_transform",
            {{"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
