@@ -7,6 +7,7 @@ add_library(sim STATIC
   imu_sim.cpp
   baro_sim.cpp
   radar_sim.cpp
+  cfar_noise.cpp
   phase_calibration.cpp
   scenario.cpp
 )

@@ -5,6 +5,7 @@
 #include <complex>
 
 #include "estimator/error.hpp"
+#include "sim/cfar_noise.hpp"
 #include "sim/rng.hpp"
 
 namespace mrio::sim {
@@ -31,7 +32,9 @@ struct Cell {
   cf x[kAnt] = {};
   float signal_power = 0.0f;  // detection value: antenna mean of 10 log10 |x|^2 [dB]
   float power = 0.0f;         // antenna mean of |x|^2, noise included
-  int first_hit = -1;         // head of this cell's list of contributions (HitLink)
+  int first_hit = -1;         // head of this cell's list of contributions (HitLink); -1: noise only
+  float tail_db = 0.0f;       // a false-alarm candidate: its noise is drawn with this detection value [dB]
+  bool tail = false;
 };
 
 // A hit's membership in one cell (a hit split between two range bins belongs to two).
@@ -50,8 +53,16 @@ struct Workspace {
   std::vector<Eigen::Vector3f> bounce_origin, bounce_dir;
   std::vector<float> bounce_max, bounce_reflect;
   std::vector<int> bounce_ray;
+  std::vector<std::uint64_t> bounce_place;
+  std::vector<Eigen::Vector3f> bounce_centre;
   std::vector<RayHit> bounce_hits;
 };
+
+// Poisson draw for any mean (Knuth's product is exact and quick for small ones).
+int poisson(Rng& rng, double lambda) {
+  if (lambda < 30.0) return rng.poisson(lambda);
+  return std::max(0, static_cast<int>(std::lround(lambda + std::sqrt(lambda) * rng.normal())));
+}
 
 // Normalised |array factor| of the 8-element azimuth array at spatial-frequency offset dw.
 float array_factor(float dw) {
@@ -97,6 +108,30 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
     const double r = std::max(m.roughness_deg, 0.5) * kPi / 180;
     max_backscatter_ = std::max(max_backscatter_, (1.0 - m.specular) * m.reflectivity + m.specular / (2 * r * r));
   }
+  cfar_.thr_r = cfg.cfar_range.present ? cfg.cfar_range.threshold_db : 15.0;
+  cfar_.thr_d = cfg.cfar_doppler.present ? cfg.cfar_doppler.threshold_db : 15.0;
+  cfar_.wr = cfg.cfar_range.present ? cfg.cfar_range.window : 8;
+  cfar_.gr = cfg.cfar_range.present ? cfg.cfar_range.guard : 4;
+  cfar_.wd = cfg.cfar_doppler.present ? cfg.cfar_doppler.window : 4;
+  cfar_.gd = cfg.cfar_doppler.present ? cfg.cfar_doppler.guard : 2;
+  cfar_.mode_r = cfg.cfar_range.present ? cfg.cfar_range.mode : 2;
+  if (config_.phenomena.false_alarms && config_.false_alarm_model == FalseAlarmModel::kCfar) {
+    // A noise cell can pass only if it clears both thresholds over its window means, which sit at the
+    // noise mean within +-0.6 dB (1 sd of a mean of 8; CASO's lesser window 0.3 dB lower on average):
+    // 3 dB under the larger threshold loses none that could pass.
+    fa_tail_ = NoiseTailSampler(NoiseDetectionValue(kAnt),
+                                NoiseDetectionValue::mean_db() + std::max(cfar_.thr_r, cfar_.thr_d) - 3.0);
+    const double res = derived_.range_resolution_m, v_res = derived_.radial_velocity_resolution_mps;
+    const double max_range = std::min(derived_.max_range_usable_m, cfg.cfar_range_max_m);
+    fa_rb_[0] = std::max(0, static_cast<int>(std::ceil((cfg.cfar_range_min_m + cfg.range_phase_comp.range_bias_m) / res)));
+    fa_rb_[1] = std::min(derived_.num_range_bins - 1,
+                         static_cast<int>(std::floor((max_range + cfg.range_phase_comp.range_bias_m) / res)));
+    const int half = derived_.num_doppler_bins / 2;
+    fa_db_[0] = std::max(-half, static_cast<int>(std::ceil(cfg.cfar_vel_min_mps / v_res - 1e-9)));
+    fa_db_[1] = std::min(half - 1, static_cast<int>(std::floor(cfg.cfar_vel_max_mps / v_res + 1e-9)));
+    const double cells = std::max(0, fa_rb_[1] - fa_rb_[0] + 1) * static_cast<double>(std::max(0, fa_db_[1] - fa_db_[0] + 1));
+    fa_rate_ = cells * fa_tail_.probability();
+  }
   // Twiddles of the zero-padded azimuth DFT: bin k looks at spatial frequency w_k = 2k/64 (wrapped to [-1, 1)).
   for (int k = 0; k < kAngleFft; ++k) {
     const double w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0 / kAngleFft;
@@ -129,6 +164,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
                                     const Eigen::Vector3d& v_radar, std::uint64_t stream,
                                     ZeroDopplerProfile* zero_doppler) const {
   Rng rng(derive_seed(seed_, 1000 + stream));
+  Rng fa(derive_seed(derive_seed(seed_, 0xFA15EULL), stream));  // receiver-noise false alarms
   const RadarPhenomena& ph = config_.phenomena;
   const double res = derived_.range_resolution_m;
   const double v_res = derived_.radial_velocity_resolution_mps;
@@ -140,6 +176,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   const Eigen::Matrix3f R_wr = T_world_radar.linear().cast<float>();
   const Eigen::Vector3f origin = T_world_radar.translation().cast<float>();
   const Eigen::Vector3f v_r = v_radar.cast<float>();
+  const Eigen::Matrix3f R_rw = R_wr.transpose();
 
   RadarFrame out;
   out.scan.t = t;
@@ -178,11 +215,47 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
                                static_cast<float>(m.specular) * std::exp(-theta * theta * lobe) * lobe);
   };
 
+  // clutterRemoval: the chip subtracts each range bin's mean over the Nl chirps of a TX before the Doppler
+  // FFT. A return at f Doppler bins keeps, in its own bin, the power left after its DC projection
+  // sin(pi f) / (Nl sin(pi f / Nl)) is taken out: all of a static one (f = 0), nearly none of a fast one.
+  const int n_loops = std::max(cfg_.frame.num_loops, 1);
+  auto clutter_pass = [n_loops](double f) {
+    if (std::lround(f) != 0) return 1.0;  // its DC leaks into bin 0, not its own
+    const double x = kPi * f;
+    const double dc = std::fabs(x) < 1e-9 ? 1.0 : std::sin(x) / (n_loops * std::sin(x / n_loops));
+    return (1.0 - dc) * (1.0 - dc);
+  };
+
+  // Geometric speckle: a patch of surface is an object's speckle_cell_m grid cell; its key seeds its phase.
+  const bool geometric = ph.fluctuation && config_.speckle == Speckle::kGeometric;
+  const float inv_cell = static_cast<float>(1.0 / config_.speckle_cell_m);
+  // A patch scatters from its centre, fixed in the world: turning the radar on the spot slides its rays
+  // across the patches but leaves each patch's phase alone; moving it changes each patch's path differently.
+  struct Patch {
+    std::uint64_t key = 0;
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  };
+  auto patch = [&](int object, const Eigen::Vector3f& p_world) {
+    Patch pa;
+    std::uint64_t x = derive_seed(seed_, 0x5EC0000ULL + static_cast<std::uint64_t>(object + 1));
+    for (int a = 0; a < 3; ++a) {
+      const float cell = std::floor(p_world[a] * inv_cell);
+      x = derive_seed(x, static_cast<std::uint64_t>(static_cast<std::int64_t>(cell)));
+      pa.centre[a] = (cell + 0.5f) / inv_cell;
+    }
+    pa.key = x;
+    return pa;
+  };
+
   // `radar_fixed`: the scatterer moves with the radar (near field): zero Doppler whatever the motion.
+  // `place`: with geometric speckle, the key of what scatters (its random phase is drawn from it).
   auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind,
-                 bool radar_fixed = false) {
+                 bool radar_fixed = false, std::uint64_t place = 0) {
     if (range <= 0.05 || range > max_range) return;
-    const double snr = k_snr * gain_sigma / (range * range);
+    // Static scatterer seen from the moving radar: v_r = -v . u.
+    const double v_rad = radar_fixed ? 0.0 : -static_cast<double>(v_r.dot(u_radar));
+    double snr = k_snr * gain_sigma / (range * range);
+    if (cfg_.clutter_removal) snr *= clutter_pass(v_rad / v_res);
     if (snr < 1e-3) return;  // far below the noise: cannot matter
     Hit h;
     h.amp = static_cast<float>(std::sqrt(snr));
@@ -195,9 +268,13 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // Two-way carrier phase, reduced in double (ranges of metres are thousands of wavelengths).
     const double cycles = 2.0 * range / lambda;
     double phase = 2.0 * kPi * (cycles - std::floor(cycles));
-    if (ph.fluctuation) phase += 2.0 * kPi * rng.uniform();
-    // Static scatterer seen from the moving radar: v_r = -v . u; quantised and wrapped at +-v_max.
-    const double v_rad = radar_fixed ? 0.0 : -static_cast<double>(v_r.dot(u_radar));
+    if (geometric) {
+      std::uint64_t x = place;
+      phase += 2.0 * kPi * static_cast<double>(splitmix64(x) >> 11) * 0x1.0p-53;
+    } else if (ph.fluctuation) {
+      phase += 2.0 * kPi * rng.uniform();
+    }
+    // Quantised and wrapped at +-v_max.
     int db = static_cast<int>(std::lround(v_rad / v_res));
     db = ((db % n_dop) + n_dop + n_dop / 2) % n_dop;  // index 0..n-1 holds -n/2..n/2-1
     // Range: split between the two nearest bins (power preserving), as the windowed FFT spreads a tone.
@@ -234,6 +311,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_max.clear();
   ws.bounce_reflect.clear();
   ws.bounce_ray.clear();
+  ws.bounce_place.clear();
+  ws.bounce_centre.clear();
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
   for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -241,7 +320,17 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     if (!r.hit) continue;
     const Material& m = scene_.materials[scene_.objects[r.object].material];
     const float cos_i = -r.normal.dot(dirs_world[i]);
-    add(r.distance, directions_[i], ray_gain_[i] * backscatter(m, cos_i), r.object, SourceKind::kDirect);
+    const double gain = ray_gain_[i] * backscatter(m, cos_i);
+    const Patch pa = geometric ? patch(r.object, origin + r.distance * dirs_world[i]) : Patch{};
+    const std::uint64_t place = pa.key;
+    if (geometric) {
+      // The patch's centre is where it scatters from: its range, its direction (the ray's gain and solid angle).
+      const Eigen::Vector3f to = pa.centre - origin;
+      const float range = to.norm();
+      add(range, R_rw * (to / range), gain, r.object, SourceKind::kDirect, false, place);
+    } else {
+      add(r.distance, directions_[i], gain, r.object, SourceKind::kDirect);
+    }
     if (!ph.multipath || m.specular < config_.multipath_min_specular) continue;
     // Mirror power reflectance: the specular fraction times the Rayleigh roughness loss
     // exp(-(4 pi h cos(theta) / lambda)^2) (Beckmann), taken on the way out and back.
@@ -255,8 +344,11 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // A rough mirror blurs its image: draw the bounce from the specular lobe (Monte Carlo over rays).
     const float rough = static_cast<float>(m.roughness_deg * kPi / 180);
     // Drawn z, y, x: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
-    const float lz = static_cast<float>(rng.normal()), ly = static_cast<float>(rng.normal()),
-                lx = static_cast<float>(rng.normal());
+    // Geometric speckle draws it from the patch: a still radar sees the same bounce every frame.
+    Rng patch_rng(place);
+    Rng& lobe_rng = geometric ? patch_rng : rng;
+    const float lz = static_cast<float>(lobe_rng.normal()), ly = static_cast<float>(lobe_rng.normal()),
+                lx = static_cast<float>(lobe_rng.normal());
     d2 += rough * Eigen::Vector3f(lx, ly, lz);
     d2.normalize();
     if (d2.dot(r.normal) <= 0.0f) continue;
@@ -268,6 +360,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     ws.bounce_max.push_back(remaining);
     ws.bounce_ray.push_back(static_cast<int>(i));
     ws.bounce_reflect.push_back(static_cast<float>(reflect));
+    ws.bounce_place.push_back(place);
+    ws.bounce_centre.push_back(pa.centre);
   }
   // The bounces, cast as one stream.
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
@@ -287,16 +381,26 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     if (along > 0.0f && along < r2.distance && (p1 + along * d2 - origin).norm() < config_.platform_radius_m) continue;
     const Material& m2 = scene_.materials[scene_.objects[r2.object].material];
     const float cos2 = -r2.normal.dot(d2);
-    add(rays[i].distance + r2.distance, directions_[i], ray_gain_[i] * backscatter(m2, cos2) * reflect * reflect,
-        r2.object, SourceKind::kMultipath);
+    const Patch pb = geometric ? patch(r2.object, p1 + r2.distance * d2) : Patch{};
+    const Eigen::Vector3f& c1 = ws.bounce_centre[static_cast<std::size_t>(b)];
+    const double gain = ray_gain_[i] * backscatter(m2, cos2) * reflect * reflect;
+    if (geometric) {
+      // The image of the second patch along the leg to the first patch, both at their centres.
+      const Eigen::Vector3f to = c1 - origin;
+      const float leg = to.norm();
+      add(leg + (pb.centre - c1).norm(), R_rw * (to / leg), gain, r2.object, SourceKind::kMultipath, false,
+          derive_seed(ws.bounce_place[static_cast<std::size_t>(b)], pb.key));
+    } else {
+      add(rays[i].distance + r2.distance, directions_[i], gain, r2.object, SourceKind::kMultipath);
+    }
   }
 
   // Point scatterers (edges, screws, fixtures): visible ones return by the point-target radar equation.
-  const Eigen::Matrix3f R_rw = R_wr.transpose();
   const float cos_half_az = static_cast<float>(std::cos(config_.fov_az_deg / 2 * kPi / 180));
   const float sin_half_el = static_cast<float>(std::sin(config_.fov_el_deg / 2 * kPi / 180));
   const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
-  for (const PointScatterer& ps : scene_.scatterers) {
+  for (std::size_t si = 0; si < scene_.scatterers.size(); ++si) {
+    const PointScatterer& ps = scene_.scatterers[si];
     const Eigen::Vector3f to = ps.p_world - origin;
     const float dist = to.norm();
     if (dist < 0.1f || dist > max_range) continue;
@@ -308,21 +412,59 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     if (caster_.cast(origin, u_w, dist - 0.02f).hit) continue;  // occluded
     const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(u.z()) * 180 / kPi;
     const double gain = std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
-    add(dist, u, gain * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect);
+    add(dist, u, gain * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect, false,
+        derive_seed(seed_, 0x5CA7000ULL + si));
   }
 
   if (ph.near_field) {
     // snr = k_snr * gain / range^2 in add(): the gain that gives each its SNR at its range.
-    for (const auto& r : near_field_)
-      add(r.range_m, r.u, r.snr * r.range_m * r.range_m / k_snr, -1, SourceKind::kNearField, true);
+    for (std::size_t ni = 0; ni < near_field_.size(); ++ni) {
+      const auto& r = near_field_[ni];
+      add(r.range_m, r.u, r.snr * r.range_m * r.range_m / k_snr, -1, SourceKind::kNearField, true,
+          derive_seed(seed_, 0x4EA2000ULL + ni));
+    }
   }
 
   // Receiver noise: unit power per antenna (complex Gaussian), so cell power reads directly as SNR.
   // The chip's detection matrix is the antenna average of log magnitudes; CFAR compares those dB values
   // (a geometric mean over the window, far less masked by one strong neighbour than a power average).
   const float noise_sigma = static_cast<float>(std::sqrt(0.5));
+  if (fa_rate_ > 0.0) {
+    // Receiver-noise false alarms: the noise cells whose detection value reaches fa_t0_db_ this frame, each
+    // with its CFAR windows and neighbours, so that the chip's tests below judge them as any other cell.
+    const int n = poisson(fa, fa_rate_);
+    for (int i = 0; i < n; ++i) {
+      const int rb = fa_rb_[0] + std::min(static_cast<int>(fa.uniform() * (fa_rb_[1] - fa_rb_[0] + 1)), fa_rb_[1] - fa_rb_[0]);
+      const int ds = fa_db_[0] + std::min(static_cast<int>(fa.uniform() * (fa_db_[1] - fa_db_[0] + 1)), fa_db_[1] - fa_db_[0]);
+      const int db = ds + n_dop / 2;
+      const double value = fa_tail_.draw(fa.uniform());
+      if (cell_index[static_cast<std::size_t>(key(rb, db))] >= 0) continue;  // a cell with a return: its own noise
+      for (int k = -(cfar_.gr + cfar_.wr); k <= cfar_.gr + cfar_.wr; ++k)
+        if (k != 0 && rb + k >= 0 && rb + k < n_range) cell_at(rb + k, db);
+      for (int k = -(cfar_.gd + cfar_.wd); k <= cfar_.gd + cfar_.wd; ++k)
+        if (k != 0) cell_at(rb, ((db + k) % n_dop + n_dop) % n_dop);
+      Cell& c = cell_at(rb, db);
+      c.tail = true;
+      c.tail_db = static_cast<float>(value);
+    }
+  }
   for (Cell& c : cells) {
     float pp = 0.0f, log_sum = 0.0f;
+    if (c.tail) {
+      // Noise conditioned on its detection value: unit exponential powers at random phases, scaled together.
+      float e[kAnt];
+      double mean_db = 0.0;
+      for (int n = 0; n < kAnt; ++n) mean_db += 10.0 * std::log10(e[n] = static_cast<float>(fa.exponential()));
+      const float scale = static_cast<float>(std::pow(10.0, (c.tail_db - mean_db / kAnt) / 10.0));
+      for (int n = 0; n < kAnt; ++n) {
+        c.x[n] = std::polar(std::sqrt(e[n] * scale), static_cast<float>(2.0 * kPi * fa.uniform()));
+        pp += std::norm(c.x[n]);
+        log_sum += std::log10(std::norm(c.x[n]) + 1e-12f);
+      }
+      c.power = pp / kAnt;
+      c.signal_power = 10.0f * log_sum / kAnt;
+      continue;
+    }
     for (int n = 0; n < kAnt; ++n) {
       // Imaginary part drawn first: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
       const float im = static_cast<float>(rng.normal()) * noise_sigma, re = static_cast<float>(rng.normal()) * noise_sigma;
@@ -353,13 +495,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     return idx < 0 ? kNoiseDb : cells[static_cast<std::size_t>(idx)].signal_power;
   };
 
-  const double thr_r = cfg_.cfar_range.present ? cfg_.cfar_range.threshold_db : 15.0;
-  const double thr_d = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.threshold_db : 15.0;
-  const int wr = cfg_.cfar_range.present ? cfg_.cfar_range.window : 8,
-            gr = cfg_.cfar_range.present ? cfg_.cfar_range.guard : 4;
-  const int wd = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.window : 4,
-            gd = cfg_.cfar_doppler.present ? cfg_.cfar_doppler.guard : 2;
-  const int mode_r = cfg_.cfar_range.present ? cfg_.cfar_range.mode : 2;
+  const double thr_r = cfar_.thr_r, thr_d = cfar_.thr_d;
+  const int wr = cfar_.wr, gr = cfar_.gr, wd = cfar_.wd, gd = cfar_.gd, mode_r = cfar_.mode_r;
 
   struct Candidate {
     RadarDetection det;
@@ -458,17 +595,22 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         const float resp = hits[hi].amp * array_factor(dw);
         if (resp > best_resp) best_resp = resp, best = hi, best_dw = dw;
       }
-      if (best < 0) continue;
-      const Hit& h = hits[best];
-      const bool sidelobe = std::fabs(best_dw) > 2.0f / kAz;
-      if (sidelobe && !ph.sidelobes) continue;
       Candidate cand;
       cand.det.p_radar = Eigen::Vector3d(y_ti, -x_ti, z);
       cand.det.doppler_mps = doppler;
       cand.det.snr_db = snr_db;
       cand.det.noise_db = config_.noise_floor_db + noise_level_db;
-      cand.det.truth = DetectionTruth{sidelobe ? SourceKind::kSidelobe : h.kind, h.object};
-      cand.p_true = h.p_radar.cast<double>();
+      if (best < 0) {
+        // A cell of receiver noise alone (FalseAlarmModel::kCfar): a false alarm, nothing is there.
+        cand.det.truth = DetectionTruth{SourceKind::kNoise, -1};
+        cand.p_true = cand.det.p_radar;
+      } else {
+        const Hit& h = hits[best];
+        const bool sidelobe = std::fabs(best_dw) > 2.0f / kAz;
+        if (sidelobe && !ph.sidelobes) continue;
+        cand.det.truth = DetectionTruth{sidelobe ? SourceKind::kSidelobe : h.kind, h.object};
+        cand.p_true = h.p_radar.cast<double>();
+      }
       cand.range_true = cand.p_true.norm();
       cand.range_bin = rb;
       found.push_back(cand);
@@ -476,9 +618,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   }
 
   // False alarms: points where nothing is, just above the threshold.
-  if (ph.false_alarms && config_.false_alarms_per_frame > 0.0) {
+  if (ph.false_alarms && config_.false_alarm_model == FalseAlarmModel::kUniform && config_.false_alarms_per_frame > 0.0) {
     const int n = rng.poisson(config_.false_alarms_per_frame);
-    const double thr_db = cfg_.cfar_range.present ? cfg_.cfar_range.threshold_db : 15.0;
+    const double thr_db = cfar_.thr_r;
     for (int i = 0; i < n; ++i) {
       const double r_min = std::max(cfg_.cfar_range_min_m, 0.3);
       const int rb = static_cast<int>(std::lround(rng.uniform(r_min, max_range) / res));

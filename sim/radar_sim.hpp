@@ -18,6 +18,7 @@
 
 #include "estimator/radar_config.hpp"
 #include "estimator/types.hpp"
+#include "sim/cfar_noise.hpp"
 #include "sim/raycaster.hpp"
 #include "sim/scene.hpp"
 
@@ -33,6 +34,25 @@ struct RadarPhenomena {
   /// Doppler whatever the motion, as the chip shows them; the .cfg's cfarFovCfg range limit removes them
   /// as it does on the chip. Off by default (the shipped scenarios and results predate it).
   bool near_field = false;
+};
+
+/// How the speckle of a surface (the phase of the scatterers within one ray's patch) changes over time.
+enum class Speckle {
+  kPerFrame,   ///< redrawn every frame (Swerling II): a still radar in a still scene sees its cloud flicker
+  /// Fixed to the patch of surface a ray hits (a speckle_cell_m grid cell of that object) and, for a bounce,
+  /// to both patches: frozen while nothing moves, redrawn as the rays sweep across the surfaces. The bounce's
+  /// scatter off a rough mirror is drawn from its patch too. A point scatterer keeps one phase.
+  kGeometric,
+};
+
+/// Where false alarms come from.
+enum class FalseAlarmModel {
+  kUniform,  ///< false_alarms_per_frame points, anywhere, at uniform random Doppler, just above the threshold
+  /// Receiver noise crossing the .cfg's CFAR: every cell without a return holds noise; the number of those
+  /// whose detection value reaches the thresholds follows from the detector's noise statistics (the antenna
+  /// mean of 12 log-exponential powers), and each is run through the chip's CFAR, peak grouping and angle
+  /// estimation like any cell. At the shipped 15 dB thresholds this is about never, as on the chip.
+  kCfar,
 };
 
 /// Simulator parameters beyond the .cfg.
@@ -56,6 +76,9 @@ struct RadarSimConfig {
   int near_field_returns = 6;                  ///< fixed near-field scatterers (the device's, from its seed)
   double near_field_min_m = 0.06, near_field_max_m = 0.5;  ///< their ranges [m]
   double near_field_snr_db = 25.0;             ///< their mean SNR, each within +-6 dB of it [dB]
+  Speckle speckle = Speckle::kPerFrame;  ///< how fluctuation evolves (when phenomena.fluctuation is on)
+  double speckle_cell_m = 0.02;          ///< patch size of geometric speckle [m] (~ a ray's footprint at 2 m)
+  FalseAlarmModel false_alarm_model = FalseAlarmModel::kUniform;  ///< when phenomena.false_alarms is on
   RadarPhenomena phenomena;
 };
 
@@ -98,6 +121,9 @@ class RadarSimulator {
   const std::array<std::complex<float>, 12>& antenna_mismatch() const { return mismatch_; }
 
   int rays_per_frame() const { return static_cast<int>(directions_.size()); }
+  /// Receiver-noise cells a frame that reach 3 dB under the larger CFAR threshold (FalseAlarmModel::kCfar;
+  /// 0 otherwise): each is judged by the chip's CFAR, and a few of them pass.
+  double noise_candidates_per_frame() const { return fa_rate_; }
   const RadarDerived& derived() const { return derived_; }
 
  private:
@@ -115,6 +141,17 @@ class RadarSimulator {
     double range_m, snr;
   };
   std::vector<NearFieldReturn> near_field_;  // the device's, from its seed
+  struct Cfar {
+    double thr_r, thr_d;  // thresholds [dB]
+    int wr, gr, wd, gd;   // windows and guards [cells]
+    int mode_r;           // 0 CA, 1 CAGO, 2 CASO
+  } cfar_;
+  // Receiver-noise false alarms (FalseAlarmModel::kCfar): candidates are noise cells above fa_tail_'s
+  // threshold, at fa_rate_ a frame, drawn uniformly over the range bins fa_rb_[0..1] and signed Doppler bins
+  // fa_db_[0..1].
+  double fa_rate_ = 0.0;
+  NoiseTailSampler fa_tail_;
+  int fa_rb_[2] = {0, -1}, fa_db_[2] = {0, -1};
   std::complex<float> calibration_[12];           // mismatch times the .cfg's compensation coefficient
   std::complex<float> twiddle_[64][8];            // azimuth DFT twiddles
   double max_backscatter_ = 0.0;                  // brightest backscatter of any scene material (bounds multipath)

@@ -207,7 +207,7 @@ Scenario load_scenario(const std::string& path) {
         {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
          "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
          "array_phase_error_deg", "device_seed", "noise_floor_db", "stamp_jitter", "time_offset", "near_field_returns",
-         "near_field_min", "near_field_max", "near_field_snr_db"});
+         "near_field_min", "near_field_max", "near_field_snr_db", "speckle", "speckle_cell", "false_alarm_model"});
     r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
     r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
     r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
@@ -232,6 +232,23 @@ Scenario load_scenario(const std::string& path) {
     r.near_field_min_m = y.get_double(n, "near_field_min", p, r.near_field_min_m);
     r.near_field_max_m = y.get_double(n, "near_field_max", p, r.near_field_max_m);
     r.near_field_snr_db = y.get_double(n, "near_field_snr_db", p, r.near_field_snr_db);
+    if (YamlReader::at(n, "speckle")) {
+      const std::string v = y.get_string(n, "speckle", p, "");
+      if (v == "per_frame") r.speckle = Speckle::kPerFrame;
+      else if (v == "geometric") r.speckle = Speckle::kGeometric;
+      else y.error(YamlReader::at(n, "speckle"), p + ".speckle", "'" + v + "' is not one of per_frame, geometric");
+    }
+    r.speckle_cell_m = y.get_double(n, "speckle_cell", p, r.speckle_cell_m);
+    if (!(r.speckle_cell_m >= 0.001 && r.speckle_cell_m <= 1.0))
+      y.error(YamlReader::at(n, "speckle_cell"), p + ".speckle_cell", "must be in 0.001..1 m");
+    if (YamlReader::at(n, "false_alarm_model")) {
+      const std::string v = y.get_string(n, "false_alarm_model", p, "");
+      if (v == "uniform") r.false_alarm_model = FalseAlarmModel::kUniform;
+      else if (v == "cfar") r.false_alarm_model = FalseAlarmModel::kCfar;
+      else
+        y.error(YamlReader::at(n, "false_alarm_model"), p + ".false_alarm_model",
+                "'" + v + "' is not one of uniform, cfar");
+    }
     if (r.near_field_returns < 0 || r.near_field_returns > 100)
       y.error(YamlReader::at(n, "near_field_returns"), p + ".near_field_returns", "must be in 0..100");
     if (!(r.near_field_min_m > 0.05 && r.near_field_min_m <= r.near_field_max_m))
@@ -388,6 +405,10 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "near_field_min" << YAML::Value << num(r.near_field_min_m);
   e << YAML::Key << "near_field_max" << YAML::Value << num(r.near_field_max_m);
   e << YAML::Key << "near_field_snr_db" << YAML::Value << num(r.near_field_snr_db);
+  e << YAML::Key << "speckle" << YAML::Value << (r.speckle == Speckle::kGeometric ? "geometric" : "per_frame");
+  e << YAML::Key << "speckle_cell" << YAML::Value << num(r.speckle_cell_m);
+  e << YAML::Key << "false_alarm_model" << YAML::Value
+    << (r.false_alarm_model == FalseAlarmModel::kCfar ? "cfar" : "uniform");
   e << YAML::EndMap;
   e << YAML::Key << "phenomena" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "multipath" << YAML::Value << (r.phenomena.multipath ? "true" : "false");
@@ -419,6 +440,7 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   const double duration = s.duration_s > 0.0 ? std::min(s.duration_s, motion.duration_s()) : motion.duration_s();
 
   result.rays_per_frame = radar.rays_per_frame();
+  result.noise_candidates_per_frame = radar.noise_candidates_per_frame();
   Dataset& ds = result.dataset;
   ds.info.source = "simulation";
   ds.info.rig = s.rig;

@@ -57,6 +57,7 @@ struct SimulationResult {
   Scene scene;                     ///< the scene simulated (for pictures; loaded once)
   std::vector<RadarFrame> frames;  ///< one per radar scan, same order
   int rays_per_frame = 0;
+  double noise_candidates_per_frame = 0.0;  ///< RadarSimulator::noise_candidates_per_frame
   double seconds = 0.0;  ///< wall time of the radar simulation [s]
 };
 

@@ -65,6 +65,24 @@ void BM_RadarFrame_Lab_NoMultipath(benchmark::State& state) {
 }
 BENCHMARK(BM_RadarFrame_Lab_NoMultipath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+void BM_RadarFrame_Lab_GeometricSpeckle(benchmark::State& state) {
+  RadarSimConfig rc = lab().scenario.radar;
+  rc.speckle = Speckle::kGeometric;
+  run_frames(state, rc);
+}
+BENCHMARK(BM_RadarFrame_Lab_GeometricSpeckle)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Every phenomenon on, in its most realistic model: geometric speckle, receiver-noise false alarms at the
+// .cfg's CFAR (15 dB: about no candidate cells), the near field.
+void BM_RadarFrame_Lab_AllRealistic(benchmark::State& state) {
+  RadarSimConfig rc = lab().scenario.radar;
+  rc.speckle = Speckle::kGeometric;
+  rc.false_alarm_model = FalseAlarmModel::kCfar;
+  rc.phenomena.near_field = true;
+  run_frames(state, rc);
+}
+BENCHMARK(BM_RadarFrame_Lab_AllRealistic)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 // Raw Embree throughput on this machine: one fan of primary rays of the default radar setup.
 void BM_EmbreeFan_Lab(benchmark::State& state) {
   Lab& l = lab();

@@ -219,6 +219,26 @@ TEST(RadarPhenomena, NearFieldReturnsSitUnderHalfAMetreAtZeroDopplerWhateverTheM
   EXPECT_EQ(back, near);
 }
 
+// Persistence: the share of a frame's points with a point of the next frame within `radius` (radar frame).
+double persistence_within(const SimRun& r, double radius) {
+  std::size_t kept = 0, total = 0;
+  const auto& scans = r.result.dataset.radar;
+  for (std::size_t k = 1; k < scans.size(); ++k) {
+    for (const auto& d : scans[k - 1].detections) {
+      ++total;
+      for (const auto& e : scans[k].detections) {
+        if ((e.p_radar - d.p_radar).norm() < radius) {
+          ++kept;
+          break;
+        }
+      }
+    }
+  }
+  return total ? static_cast<double>(kept) / static_cast<double>(total) : 0.0;
+}
+// As `mrio stats` defines it (docs/simulator.md): within 0.15 m.
+double persistence_15cm(const SimRun& r) { return persistence_within(r, 0.15); }
+
 TEST(RadarPhenomena, WeakPointsComeAndGoOnlyWithFluctuation) {
   // A radar at rest sees the same cloud every frame without fluctuation, and a changing one with it.
   auto still = [](Scenario& s) {
@@ -232,30 +252,153 @@ TEST(RadarPhenomena, WeakPointsComeAndGoOnlyWithFluctuation) {
     s.radar.phenomena.false_alarms = false;
     s.radar.phenomena.fluctuation = false;
   };
-  // Persistence: the fraction of a frame's points found again (within 30 cm: angle bins are ~12 cm wide at 4 m) in the
-  // next frame.
-  auto persistence = [](const SimRun& r) {
-    std::size_t kept = 0, total = 0;
-    const auto& scans = r.result.dataset.radar;
-    for (std::size_t k = 1; k < scans.size(); ++k) {
-      for (const auto& d : scans[k - 1].detections) {
-        ++total;
-        for (const auto& e : scans[k].detections) {
-          if ((e.p_radar - d.p_radar).norm() < 0.3) {
-            ++kept;
-            break;
-          }
-        }
-      }
-    }
-    return static_cast<double>(kept) / static_cast<double>(total);
-  };
+  // Persistence within 30 cm: angle bins are ~12 cm wide at 4 m.
+  auto persistence = [](const SimRun& r) { return persistence_within(r, 0.3); };
   const double steady = persistence(simulate_head("default_fast", 3.0, still_steady));
   const double fluctuating = persistence(simulate_head("default_fast", 3.0, still));
   std::printf("persistence: steady %.3f, fluctuating %.3f\n", steady, fluctuating);
   // Receiver noise alone still flips points at the threshold now and then.
   EXPECT_GT(steady, 0.7);
   EXPECT_LT(fluctuating, steady - 0.1);
+}
+
+void stand_still(Scenario& s) {
+  s.motion.segments = {{MotionSegment::Type::kPause, 0.0, 0.0, 0.0, 4.0}};
+  s.motion.vibration = {};
+}
+
+TEST(RadarPhenomena, GeometricSpeckleFreezesAStillCloudAndDecorrelatesAMovingOne) {
+  // GIVEN a radar standing still (no vibration) in the lab, with speckle redrawn per frame or tied to the surfaces
+  const SimRun per_frame = simulate_head("default_fast", 4.0, [](Scenario& s) { stand_still(s); });
+  const SimRun geometric = simulate_head("default_fast", 4.0, [](Scenario& s) {
+    stand_still(s);
+    s.radar.speckle = Speckle::kGeometric;
+  });
+  // AND the same radar turning on the spot at 20 deg/s, and driving the default line at 0.5 m/s
+  const SimRun turning = simulate_head("default_fast", 4.0, [](Scenario& s) {
+    s.motion.segments = {{MotionSegment::Type::kTurn, 0.0, 0.0, 70.0 * M_PI / 180, 0.0, 0.0, 20.0 * M_PI / 180}};
+    s.motion.vibration = {};
+    s.radar.speckle = Speckle::kGeometric;
+  });
+  const SimRun driving = simulate_head("default_fast", 3.0, [](Scenario& s) {
+    s.motion.vibration = {};
+    s.radar.speckle = Speckle::kGeometric;
+  });
+  const double p_frame = persistence_15cm(per_frame), p_geo = persistence_15cm(geometric);
+  std::printf("persistence (0.15 m): still per-frame %.3f, still geometric %.3f, turning %.3f, driving %.3f\n", p_frame,
+              p_geo, persistence_15cm(turning), persistence_15cm(driving));
+  // THEN standing still the geometric cloud holds (the real chip: 0.74) where the per-frame one flickers
+  EXPECT_GT(p_geo, 0.75);
+  EXPECT_LT(p_frame, 0.55);
+  // AND moving decorrelates it again
+  EXPECT_LT(persistence_15cm(driving), p_geo - 0.2);
+  // AND the draws are the run's: same seed, same cloud; another seed, another
+  const SimRun again = simulate_head("default_fast", 4.0, [](Scenario& s) {
+    stand_still(s);
+    s.radar.speckle = Speckle::kGeometric;
+  });
+  ASSERT_EQ(again.result.dataset.radar.size(), geometric.result.dataset.radar.size());
+  for (std::size_t k = 0; k < again.result.dataset.radar.size(); ++k) {
+    const auto &a = again.result.dataset.radar[k].detections, &b = geometric.result.dataset.radar[k].detections;
+    ASSERT_EQ(a.size(), b.size()) << k;
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].p_radar, b[i].p_radar) << k;
+  }
+}
+
+// A copy of the shipped 20 fps .cfg with edited lines (matched by their first words), in the build tree.
+std::string edited_cfg(const std::string& name, const std::vector<std::pair<std::string, std::string>>& lines) {
+  std::ifstream in(std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_milli_rio_20fps.cfg");
+  const fs::path out = fs::path(MRIO_BINARY_DIR) / (name + ".cfg");
+  std::ofstream o(out);
+  for (std::string line; std::getline(in, line);) {
+    for (const auto& [prefix, replacement] : lines)
+      if (line.rfind(prefix, 0) == 0) line = replacement;
+    o << line << "\n";
+  }
+  return out.string();
+}
+
+TEST(RadarPhenomena, ReceiverNoiseFalseAlarmsComeAtTheRateTheCfarThresholdAllows) {
+  // GIVEN a still radar with receiver-noise false alarms, at the shipped 15 dB thresholds and at 6 and 4 dB
+  auto run_at = [](int threshold_db) {
+    const std::string cfg = edited_cfg("cfar_" + std::to_string(threshold_db) + "db",
+                                       {{"cfarCfg -1 0", "cfarCfg -1 0 2 8 4 3 0 " + std::to_string(threshold_db) + " 1"},
+                                        {"cfarCfg -1 1", "cfarCfg -1 1 0 4 2 3 1 " + std::to_string(threshold_db) + " 1"}});
+    SimRun r{load_scenario(kScenarios + "default_fast.yaml"), {}, {}};
+    r.scenario.duration_s = 4.0;
+    r.scenario.radar_config_file = cfg;
+    stand_still(r.scenario);
+    r.scenario.radar.false_alarm_model = FalseAlarmModel::kCfar;
+    r.scenario.radar.max_points = 500;
+    r.result = simulate(r.scenario, 2);
+    r.radar = derive(read_radar_cfg(cfg));
+    return r;
+  };
+  auto noise_points = [](const SimRun& r, std::size_t* off_zero) {
+    std::size_t n = 0;
+    for (const auto& scan : r.result.dataset.radar)
+      for (const auto& d : scan.detections) {
+        if (d.truth->source != SourceKind::kNoise) continue;
+        ++n;
+        EXPECT_EQ(d.truth->surface_id, -1);
+        if (off_zero) *off_zero += std::abs(d.doppler_mps) > 2.5 * r.radar.radial_velocity_resolution_mps;
+      }
+    return n;
+  };
+  const SimRun shipped = run_at(15), six = run_at(6), four = run_at(4);
+  std::size_t off_zero = 0;
+  const std::size_t n15 = noise_points(shipped, nullptr), n6 = noise_points(six, nullptr),
+                    n4 = noise_points(four, &off_zero);
+  const double frames = static_cast<double>(four.result.dataset.radar.size());
+  std::printf("noise points a frame: 15 dB %.3f (cells near it %.3g), 6 dB %.3f (%.3g), 4 dB %.3f (%.3g)\n",
+              n15 / frames, shipped.result.noise_candidates_per_frame, n6 / frames,
+              six.result.noise_candidates_per_frame, n4 / frames, four.result.noise_candidates_per_frame);
+  // THEN at 15 dB receiver noise never crosses (the chip's 0 of 7,896 off zero standing still), while the uniform
+  // model puts one a frame anywhere
+  EXPECT_EQ(n15, 0u);
+  EXPECT_LT(shipped.result.noise_candidates_per_frame, 1e-6);
+  // AND lowering the threshold lets noise through, steeply: under one in ten frames at 6 dB, several a frame at 4
+  EXPECT_LT(n6 / frames, 0.1);
+  EXPECT_GT(n4 / frames, 1.0);
+  EXPECT_GT(six.result.noise_candidates_per_frame, 10.0 * shipped.result.noise_candidates_per_frame);
+  // AND noise has no Doppler of its own: spread over the bins, most of it off zero though nothing moves
+  EXPECT_GT(off_zero, n4 / 2);
+}
+
+TEST(RadarPhenomena, ClutterRemovalTakesOutWhatDoesNotMoveAsTheChipDoes) {
+  // GIVEN the .cfg with clutterRemoval on, a still radar with its near field, and the default drive
+  const std::string cfg = edited_cfg("clutter_removal", {{"clutterRemoval", "clutterRemoval -1 1"}});
+  auto run = [&](bool still, bool removal) {
+    SimRun r{load_scenario(kScenarios + "default_fast.yaml"), {}, {}};
+    r.scenario.duration_s = 4.0;
+    if (removal) r.scenario.radar_config_file = cfg;
+    if (still) stand_still(r.scenario);
+    r.scenario.radar.phenomena.near_field = true;
+    r.scenario.radar.phenomena.false_alarms = false;
+    r.result = simulate(r.scenario, 2);
+    r.radar = derive(read_radar_cfg(r.scenario.radar_config_file));
+    return r;
+  };
+  auto zero_doppler = [](const SimRun& r, std::size_t* all) {
+    std::size_t n = 0;
+    for (const auto& scan : r.result.dataset.radar)
+      for (const auto& d : scan.detections) ++*all, n += d.doppler_mps == 0.0;
+    return n;
+  };
+  std::size_t still_points = 0, kept_still = 0, moving = 0, moving_kept = 0;
+  zero_doppler(run(true, true), &still_points);
+  zero_doppler(run(true, false), &kept_still);
+  const std::size_t zero_kept = zero_doppler(run(false, false), &moving_kept);
+  const std::size_t zero_removed = zero_doppler(run(false, true), &moving);
+  std::printf("still: %zu points with removal, %zu without; moving: %zu of %zu at zero Doppler with removal, %zu of %zu "
+              "without\n",
+              still_points, kept_still, zero_removed, moving, zero_kept, moving_kept);
+  // THEN standing still, nothing is left: every return (walls, the near field) is static
+  EXPECT_GT(kept_still, 1000u);
+  EXPECT_EQ(still_points, 0u);
+  // AND moving, the cloud stays but loses what sits at zero Doppler (broadside, and the radar's own near field)
+  EXPECT_GT(moving, moving_kept / 2);
+  EXPECT_LT(zero_removed * 5, zero_kept);
 }
 
 std::string read_all(const fs::path& p) {
@@ -334,6 +477,19 @@ INSTANTIATE_TEST_SUITE_P(
             "phenomena",
             HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nphenomena: {multipath: maybe}\n",
             ":6: 'phenomena.multipath': expected true or false"},
+        BadScenario{"speckle",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {speckle: swirl}\n",
+                    ":6: 'radar.speckle': 'swirl' is not one of per_frame, geometric"},
+        BadScenario{"false_alarm_model",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {false_alarm_model: "
+                    "thermal}\n",
+                    ":6: 'radar.false_alarm_model': 'thermal' is not one of uniform, cfar"},
+        BadScenario{"speckle_cell",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {speckle_cell: 0}\n",
+                    ":6: 'radar.speckle_cell': must be in 0.001..1 m"},
         BadScenario{"max_points",
                     HEAD
                     "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {max_points: 900}\n",

@@ -80,6 +80,8 @@ Runner register_simulate(CLI::App& app) {
     std::printf("  points per frame %.1f, ghosts %.1f%%, noise %.1f%%", static_cast<double>(points) / n_frames,
                 pct(ghosts), pct(noise));
     if (scenario.radar.phenomena.near_field) std::printf(", near field %.1f%%", pct(near));
+    if (scenario.radar.phenomena.false_alarms && scenario.radar.false_alarm_model == sim::FalseAlarmModel::kCfar)
+      std::printf(", receiver-noise cells near the CFAR threshold %.3g a frame", r.noise_candidates_per_frame);
     std::printf("\n");
     std::printf("  radar: %d rays per frame, %.0f frames/s on %d threads\n", r.rays_per_frame, n_frames / r.seconds,
                 threads);
