@@ -181,7 +181,7 @@ std::vector<RadarScan> read_radar(const std::string& frames_path, const std::str
       const auto kind = parse_source_kind(trim(f[8]));
       if (!kind) {
         r.fail("column 'source': '" + std::string(trim(f[8])) +
-               "' is not one of direct, multipath, sidelobe, noise, near_field");
+               "' is not one of direct, multipath, sidelobe, noise, near_field, actor");
       }
       truth.source = *kind;
       const std::int64_t surface = r.parse_int(f[9], "surface");

@@ -9,13 +9,14 @@ std::string_view to_string(SourceKind kind) {
     case SourceKind::kSidelobe: return "sidelobe";
     case SourceKind::kNoise: return "noise";
     case SourceKind::kNearField: return "near_field";
+    case SourceKind::kActor: return "actor";
   }
   return "unknown";
 }
 
 std::optional<SourceKind> parse_source_kind(std::string_view name) {
   for (SourceKind k : {SourceKind::kDirect, SourceKind::kMultipath, SourceKind::kSidelobe, SourceKind::kNoise,
-                       SourceKind::kNearField}) {
+                       SourceKind::kNearField, SourceKind::kActor}) {
     if (name == to_string(k)) return k;
   }
   return std::nullopt;

@@ -39,9 +39,10 @@ enum class SourceKind : std::uint8_t {
   kSidelobe,   ///< an angle-sidelobe ghost of a strong reflector
   kNoise,      ///< a CFAR false alarm
   kNearField,  ///< TX-RX leakage or a mount/radome return: fixed to the radar, zero Doppler, under 0.5 m
+  kActor,      ///< a moving object of the scene (a walking person): its surface_id is the actor's index
 };
 
-/// Canonical lower-case name ("direct", "multipath", "sidelobe", "noise", "near_field").
+/// Canonical lower-case name ("direct", "multipath", "sidelobe", "noise", "near_field", "actor").
 std::string_view to_string(SourceKind kind);
 /// Parses a canonical name; nullopt if it is none of them.
 std::optional<SourceKind> parse_source_kind(std::string_view name);
@@ -49,7 +50,7 @@ std::optional<SourceKind> parse_source_kind(std::string_view name);
 /// Simulation truth of one detection.
 struct DetectionTruth {
   SourceKind source = SourceKind::kDirect;  ///< what produced the point
-  std::int32_t surface_id = -1;             ///< scene surface it came from; -1 for none (noise)
+  std::int32_t surface_id = -1;             ///< scene surface it came from (an actor: its index); -1 for none (noise)
   bool operator==(const DetectionTruth&) const = default;
 };
 

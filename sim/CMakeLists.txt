@@ -8,6 +8,7 @@ add_library(sim STATIC
   baro_sim.cpp
   radar_sim.cpp
   cfar_noise.cpp
+  walkers.cpp
   phase_calibration.cpp
   scenario.cpp
 )

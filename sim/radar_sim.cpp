@@ -162,7 +162,8 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
                                     const Eigen::Vector3d& v_radar, std::uint64_t stream,
-                                    ZeroDopplerProfile* zero_doppler) const {
+                                    ZeroDopplerProfile* zero_doppler,
+                                    const std::vector<WalkerPose>* walkers) const {
   Rng rng(derive_seed(seed_, 1000 + stream));
   Rng fa(derive_seed(derive_seed(seed_, 0xFA15EULL), stream));  // receiver-noise false alarms
   const RadarPhenomena& ph = config_.phenomena;
@@ -248,12 +249,15 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   };
 
   // `radar_fixed`: the scatterer moves with the radar (near field): zero Doppler whatever the motion.
-  // `place`: with geometric speckle, the key of what scatters (its random phase is drawn from it).
+  // `place`: with geometric speckle, the key of what scatters (its random phase is drawn from it; 0: drawn
+  // per frame, as for a walker). `v_target`: the scatterer's own velocity (radar frame), if it moves.
   auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind,
-                 bool radar_fixed = false, std::uint64_t place = 0) {
+                 bool radar_fixed = false, std::uint64_t place = 0, const Eigen::Vector3f* v_target = nullptr) {
     if (range <= 0.05 || range > max_range) return;
-    // Static scatterer seen from the moving radar: v_r = -v . u.
-    const double v_rad = radar_fixed ? 0.0 : -static_cast<double>(v_r.dot(u_radar));
+    // A scatterer seen from the moving radar: v_r = (v_target - v) . u, static ones without the first term.
+    const double v_rad = radar_fixed ? 0.0
+                         : v_target ? static_cast<double>((*v_target - v_r).dot(u_radar))
+                                    : -static_cast<double>(v_r.dot(u_radar));
     double snr = k_snr * gain_sigma / (range * range);
     if (cfg_.clutter_removal) snr *= clutter_pass(v_rad / v_res);
     if (snr < 1e-3) return;  // far below the noise: cannot matter
@@ -268,7 +272,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // Two-way carrier phase, reduced in double (ranges of metres are thousands of wavelengths).
     const double cycles = 2.0 * range / lambda;
     double phase = 2.0 * kPi * (cycles - std::floor(cycles));
-    if (geometric) {
+    if (geometric && place) {
       std::uint64_t x = place;
       phase += 2.0 * kPi * static_cast<double>(splitmix64(x) >> 11) * 0x1.0p-53;
     } else if (ph.fluctuation) {
@@ -315,8 +319,29 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_centre.clear();
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
+  // Walkers: the bodies a ray meets before the scene take its return (their patch speckle is drawn per frame:
+  // limbs move); nothing behind them is seen, and nothing bounces off them.
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const RayHit& r = rays[i];
+    if (walkers && !walkers->empty()) {
+      float t_best = r.hit ? r.distance : static_cast<float>(max_range);
+      int who = -1;
+      Eigen::Vector3f n_best;
+      for (std::size_t w = 0; w < walkers->size(); ++w) {
+        float t_w;
+        Eigen::Vector3f n_w;
+        if ((*walkers)[w].intersect(origin, dirs_world[i], t_best, &t_w, &n_w)) t_best = t_w, who = static_cast<int>(w), n_best = n_w;
+      }
+      if (who >= 0) {
+        const WalkerPose& wp = (*walkers)[static_cast<std::size_t>(who)];
+        const Eigen::Vector3f p = origin + t_best * dirs_world[i];
+        const Eigen::Vector3f v_own = R_rw * wp.surface_velocity(p.cast<double>()).cast<float>();
+        const Material body{"body", wp.reflectivity, 0.2, 15.0, 0.5, 0.0, 0.0};
+        add(t_best, directions_[i], ray_gain_[i] * backscatter(body, -n_best.dot(dirs_world[i])), who,
+            SourceKind::kActor, false, 0, &v_own);
+        continue;
+      }
+    }
     if (!r.hit) continue;
     const Material& m = scene_.materials[scene_.objects[r.object].material];
     const float cos_i = -r.normal.dot(dirs_world[i]);

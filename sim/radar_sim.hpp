@@ -21,6 +21,7 @@
 #include "sim/cfar_noise.hpp"
 #include "sim/raycaster.hpp"
 #include "sim/scene.hpp"
+#include "sim/walkers.hpp"
 
 namespace mrio::sim {
 
@@ -111,10 +112,12 @@ class RadarSimulator {
 
   /// Simulates one frame at radar pose T_world_radar moving with v_radar (radar-frame linear velocity of the
   /// radar's origin, rotation included). `stream` seeds this frame's noise (use the frame index). With
-  /// `zero_doppler`, also returns the cube's zero-Doppler column.
+  /// `zero_doppler`, also returns the cube's zero-Doppler column. `walkers`: the people in the scene at this
+  /// instant (they occlude the scene and return with their own Doppler, labelled SourceKind::kActor).
   RadarFrame simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
                       const Eigen::Vector3d& v_radar, std::uint64_t stream,
-                      ZeroDopplerProfile* zero_doppler = nullptr) const;
+                      ZeroDopplerProfile* zero_doppler = nullptr,
+                      const std::vector<WalkerPose>* walkers = nullptr) const;
 
   /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order), before
   /// compensation: the truth a phase calibration is scored against.

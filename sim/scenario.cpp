@@ -39,6 +39,15 @@ Eigen::Vector3d vec3(YamlReader& y, const YAML::Node& n, const std::string& key,
   return v ? Eigen::Vector3d(*v) : fallback;
 }
 
+// An optional seed key: a non-negative integer, 0 meaning what `zero` says.
+void read_seed(YamlReader& y, const YAML::Node& n, const char* key, const std::string& p, const char* zero,
+               std::uint64_t& out) {
+  if (!YamlReader::at(n, key)) return;
+  const long long d = y.get_int(n, key, p, 0);
+  if (d < 0) y.error(YamlReader::at(n, key), p + "." + key, std::string("must be >= 0 (0: ") + zero + ")");
+  out = static_cast<std::uint64_t>(d);
+}
+
 void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
   if (!list.IsSequence()) {
     y.error(list, "trajectory.segments", "expected a list of motion segments");
@@ -106,7 +115,7 @@ Scenario load_scenario(const std::string& path) {
   s.file = path;
   y.check_keys(root, "",
                {"name", "description", "scene", "radar_config", "seed", "start_time", "duration", "groundtruth_rate",
-                "rig", "trajectory", "imu", "baro", "radar", "phenomena", "thresholds"});
+                "rig", "trajectory", "imu", "baro", "radar", "phenomena", "walkers", "thresholds"});
   s.name = y.get_string(root, "name", "", "", true);
   s.description = y.get_string(root, "description", "", "");
   s.scene_file = resolve(base, y.get_string(root, "scene", "", "", true));
@@ -220,11 +229,7 @@ Scenario load_scenario(const std::string& path) {
     r.multipath_min_specular = y.get_double(n, "multipath_min_specular", p, r.multipath_min_specular);
     r.platform_radius_m = y.get_double(n, "platform_radius", p, r.platform_radius_m);
     r.array_phase_error_deg = y.get_double(n, "array_phase_error_deg", p, r.array_phase_error_deg);
-    if (YamlReader::at(n, "device_seed")) {
-      const long long d = y.get_int(n, "device_seed", p, 0);
-      if (d < 0) y.error(YamlReader::at(n, "device_seed"), p + ".device_seed", "must be >= 0 (0: the run's seed)");
-      r.device_seed = static_cast<std::uint64_t>(d);
-    }
+    read_seed(y, n, "device_seed", p, "the run's seed", r.device_seed);
     r.noise_floor_db = y.get_double(n, "noise_floor_db", p, r.noise_floor_db);
     r.stamp_jitter_s = y.get_double(n, "stamp_jitter", p, r.stamp_jitter_s);
     r.time_offset_s = y.get_double(n, "time_offset", p, r.time_offset_s);
@@ -268,6 +273,26 @@ Scenario load_scenario(const std::string& path) {
     r.phenomena.false_alarms = y.get_bool(n, "false_alarms", "phenomena", true);
     r.phenomena.fluctuation = y.get_bool(n, "fluctuation", "phenomena", true);
     r.phenomena.near_field = y.get_bool(n, "near_field", "phenomena", false);
+  }
+  if (YAML::Node n = y.child(root, "walkers", "", false)) {
+    const std::string p = "walkers";
+    WalkerConfig& w = s.walkers;
+    y.check_keys(n, p, {"count", "seed", "speed", "height", "radius", "reflectivity", "max_pause", "stride",
+                        "leg_swing_deg"});
+    w.count = static_cast<int>(y.get_int(n, "count", p, 0, true));
+    if (w.count < 0 || w.count > 50) y.error(YamlReader::at(n, "count"), p + ".count", "must be in 0..50");
+    read_seed(y, n, "seed", p, "from the run's seed", w.seed);
+    w.speed_mps = y.get_double(n, "speed", p, w.speed_mps);
+    w.height_m = y.get_double(n, "height", p, w.height_m);
+    w.radius_m = y.get_double(n, "radius", p, w.radius_m);
+    w.reflectivity = y.get_double(n, "reflectivity", p, w.reflectivity);
+    w.max_pause_s = y.get_double(n, "max_pause", p, w.max_pause_s);
+    w.stride_m = y.get_double(n, "stride", p, w.stride_m);
+    w.leg_swing_rad = y.get_double(n, "leg_swing_deg", p, w.leg_swing_rad / kDeg) * kDeg;
+    for (const char* k : {"speed", "height", "radius", "stride"})
+      if (YamlReader::at(n, k) && !(y.get_double(n, k, p, 1.0) > 0.0)) y.error(YamlReader::at(n, k), p + "." + k, "must be > 0");
+    for (const char* k : {"reflectivity", "max_pause", "leg_swing_deg"})
+      if (YamlReader::at(n, k) && !(y.get_double(n, k, p, 0.0) >= 0.0)) y.error(YamlReader::at(n, k), p + "." + k, "must be >= 0");
   }
   if (YAML::Node n = y.child(root, "thresholds", "", false)) {
     const std::string p = "thresholds";
@@ -417,6 +442,20 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "fluctuation" << YAML::Value << (r.phenomena.fluctuation ? "true" : "false");
   e << YAML::Key << "near_field" << YAML::Value << (r.phenomena.near_field ? "true" : "false");
   e << YAML::EndMap;
+  if (s.walkers.count > 0) {
+    const WalkerConfig& w = s.walkers;
+    e << YAML::Key << "walkers" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "count" << YAML::Value << w.count;
+    e << YAML::Key << "seed" << YAML::Value << w.seed;
+    e << YAML::Key << "speed" << YAML::Value << num(w.speed_mps);
+    e << YAML::Key << "height" << YAML::Value << num(w.height_m);
+    e << YAML::Key << "radius" << YAML::Value << num(w.radius_m);
+    e << YAML::Key << "reflectivity" << YAML::Value << num(w.reflectivity);
+    e << YAML::Key << "max_pause" << YAML::Value << num(w.max_pause_s);
+    e << YAML::Key << "stride" << YAML::Value << num(w.stride_m);
+    e << YAML::Key << "leg_swing_deg" << YAML::Value << num(w.leg_swing_rad / kDeg);
+    e << YAML::EndMap;
+  }
   if (s.thresholds.present) {
     e << YAML::Key << "thresholds" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "max_ate_trans_rmse_m" << YAML::Value << num(s.thresholds.max_ate_trans_rmse_m);
@@ -438,6 +477,7 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   const RadarSimulator radar(scene, caster, cfg, s.radar, seed);
   const MotionTrajectory motion(s.motion);
   const double duration = s.duration_s > 0.0 ? std::min(s.duration_s, motion.duration_s()) : motion.duration_s();
+  const WalkerPaths walkers(scene, caster, s.walkers, duration, s.walkers.seed ? s.walkers.seed : derive_seed(seed, 77));
 
   result.rays_per_frame = radar.rays_per_frame();
   result.noise_candidates_per_frame = radar.noise_candidates_per_frame();
@@ -474,8 +514,9 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
     Rng jitter(derive_seed(seed, 5000 + static_cast<std::uint64_t>(k)));
     const TimeNs stamp =
         s.start_time + seconds_to_ns(t + s.radar.time_offset_s + jitter.normal(s.radar.stamp_jitter_s));
-    result.frames[static_cast<std::size_t>(k)] =
-        radar.simulate(stamp, static_cast<std::uint64_t>(k + 1), T_wr, v_radar, static_cast<std::uint64_t>(k));
+    const std::vector<WalkerPose> people = walkers.at(t);
+    result.frames[static_cast<std::size_t>(k)] = radar.simulate(stamp, static_cast<std::uint64_t>(k + 1), T_wr, v_radar,
+                                                                static_cast<std::uint64_t>(k), nullptr, &people);
   };
   const auto t0 = std::chrono::steady_clock::now();
   threads = std::max(1, std::min(threads, n_frames));

@@ -14,6 +14,7 @@
 #include "sim/motion.hpp"
 #include "sim/radar_sim.hpp"
 #include "sim/scene.hpp"
+#include "sim/walkers.hpp"
 
 namespace mrio::sim {
 
@@ -41,6 +42,7 @@ struct Scenario {
   ImuSimConfig imu;
   BaroSimConfig baro;  ///< a barometer where the scenario has a `baro` section
   RadarSimConfig radar;
+  WalkerConfig walkers;  ///< people walking through the scene (none by default)
   AccuracyThresholds thresholds;
 };
 

@@ -54,7 +54,7 @@ Dataset make_dataset(bool with_truth, std::uint32_t seed = 3) {
       d.doppler_mps = n(rng);
       d.snr_db = 10 + std::abs(n(rng)) * 10;
       d.noise_db = 60 + n(rng);
-      if (with_truth) d.truth = DetectionTruth{static_cast<SourceKind>(k % 4), k % 4 == 3 ? -1 : k};
+      if (with_truth) d.truth = DetectionTruth{static_cast<SourceKind>(k % 6), k % 6 == 3 || k % 6 == 4 ? -1 : k};  // every kind
       scan.detections.push_back(d);
     }
     ds.radar.push_back(scan);
@@ -239,7 +239,7 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"radar_extra", "radar.csv", 1, "t_ns,frame,x,y,z,doppler,snr_db,noise_db,source,surface,more",
                    ":1: header has unexpected extra column 'more'"},
         Corruption{"radar_source", "radar.csv", 2, "1000000017,100,1,2,3,0,10,60,ghost,3",
-                   ":2: column 'source': 'ghost' is not one of direct, multipath, sidelobe, noise, near_field"},
+                   ":2: column 'source': 'ghost' is not one of direct, multipath, sidelobe, noise, near_field, actor"},
         Corruption{"radar_inf", "radar.csv", 2, "1000000017,100,1,inf,3,0,10,60,direct,3",
                    ":2: column 'y': non-finite value 'inf'"},
         Corruption{"radar_frame_order", "radar.csv", 2, "1000000017,101,1,2,3,0,10,60,direct,3",

@@ -424,12 +424,22 @@ TEST(Determinism, SameSeedSameBytesAtAnyThreadCountOtherSeedOtherBytes) {
 }
 
 TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
-  const Scenario s = load_scenario(kScenarios + "t3_lab_s_curves.yaml");
-  const fs::path f = fs::path(MRIO_BINARY_DIR) / "test_resolved.yaml";
-  std::ofstream(f) << resolved_yaml(s);
-  const Scenario back = load_scenario(f.string());
-  EXPECT_EQ(resolved_yaml(back), resolved_yaml(s));
-  EXPECT_EQ(back.motion.segments.size(), s.motion.segments.size());
+  for (const char* name : {"t3_lab_s_curves", "w1_office_walkers"}) {
+    Scenario s = load_scenario(kScenarios + name + ".yaml");
+    s.radar.speckle = Speckle::kGeometric;
+    s.radar.speckle_cell_m = 0.035;
+    s.radar.false_alarm_model = FalseAlarmModel::kCfar;
+    const fs::path f = fs::path(MRIO_BINARY_DIR) / "test_resolved.yaml";
+    std::ofstream(f) << resolved_yaml(s);
+    const Scenario back = load_scenario(f.string());
+    EXPECT_EQ(resolved_yaml(back), resolved_yaml(s)) << name;
+    EXPECT_EQ(back.motion.segments.size(), s.motion.segments.size());
+    EXPECT_EQ(back.walkers.count, s.walkers.count);
+    EXPECT_EQ(back.walkers.seed, s.walkers.seed);
+    EXPECT_NEAR(back.walkers.leg_swing_rad, s.walkers.leg_swing_rad, 1e-12);
+    EXPECT_EQ(back.radar.speckle, Speckle::kGeometric);
+    EXPECT_EQ(back.radar.false_alarm_model, FalseAlarmModel::kCfar);
+  }
 }
 
 struct BadScenario {
@@ -486,6 +496,14 @@ INSTANTIATE_TEST_SUITE_P(
                     "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {false_alarm_model: "
                     "thermal}\n",
                     ":6: 'radar.false_alarm_model': 'thermal' is not one of uniform, cfar"},
+        BadScenario{"walkers",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nwalkers: {count: 3, "
+                    "speed: 0}\n",
+                    ":6: 'walkers.speed': must be > 0"},
+        BadScenario{"walkers_count",
+                    HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nwalkers: {speed: 1}\n",
+                    ":6: 'walkers.count': missing required key"},
         BadScenario{"speckle_cell",
                     HEAD
                     "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nradar: {speckle_cell: 0}\n",

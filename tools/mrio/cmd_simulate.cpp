@@ -54,7 +54,7 @@ Runner register_simulate(CLI::App& app) {
         << sim::resolved_yaml(resolved);
       if (!f) throw Error(opt->out + "/scenario.yaml: write failed");
     }
-    std::size_t points = 0, ghosts = 0, noise = 0, near = 0;
+    std::size_t points = 0, ghosts = 0, noise = 0, near = 0, actor = 0;
     for (const auto& s : r.dataset.radar) {
       points += s.detections.size();
       for (const auto& d : s.detections) {
@@ -62,6 +62,7 @@ Runner register_simulate(CLI::App& app) {
           ++ghosts;
         if (d.truth && d.truth->source == SourceKind::kNoise) ++noise;
         if (d.truth && d.truth->source == SourceKind::kNearField) ++near;
+        if (d.truth && d.truth->source == SourceKind::kActor) ++actor;
       }
     }
     if (opt->png) {
@@ -80,6 +81,7 @@ Runner register_simulate(CLI::App& app) {
     std::printf("  points per frame %.1f, ghosts %.1f%%, noise %.1f%%", static_cast<double>(points) / n_frames,
                 pct(ghosts), pct(noise));
     if (scenario.radar.phenomena.near_field) std::printf(", near field %.1f%%", pct(near));
+    if (scenario.walkers.count > 0) std::printf(", %d walkers %.1f%%", scenario.walkers.count, pct(actor));
     if (scenario.radar.phenomena.false_alarms && scenario.radar.false_alarm_model == sim::FalseAlarmModel::kCfar)
       std::printf(", receiver-noise cells near the CFAR threshold %.3g a frame", r.noise_candidates_per_frame);
     std::printf("\n");

@@ -298,11 +298,12 @@ std::vector<std::string> write_simulation_topview(const std::string& base, const
   }
   // One series per source kind (the legend's markers are the points'), and the radar's positions.
   // Indexed by SourceKind.
-  const char* kinds[5] = {"direct", "multipath", "sidelobe", "noise", "near field"};
-  std::array<Series, 5> points;
+  const char* kinds[6] = {"direct", "multipath", "sidelobe", "noise", "near field", "walker"};
+  std::array<Series, 6> points;
   for (std::size_t k = 0; k < points.size(); ++k) {
     points[k].label = kinds[k];
-    points[k].color = palette(k == 0 ? 2 : k == 1 ? 3 : k == 2 ? 1 : k == 3 ? 0 : 4);  // green, red, orange, blue, purple
+    // green, red, orange, blue, purple, brown
+    points[k].color = palette(k == 0 ? 2 : k == 1 ? 3 : k == 2 ? 1 : k == 3 ? 0 : k == 4 ? 4 : 5);
     points[k].line = false;
     points[k].marker = Marker::kDot;
     points[k].marker_radius = 2.5;
