@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 
 #include "estimator/error.hpp"
 #include "sim/cfar_noise.hpp"
@@ -55,6 +56,11 @@ struct Workspace {
   std::vector<int> bounce_ray;
   std::vector<std::uint64_t> bounce_place;
   std::vector<Eigen::Vector3f> bounce_centre;
+  std::vector<int> asym_bounce;  // 3-leg paths: their bounce, and the occlusion ray from the radar to the target
+  std::vector<Eigen::Vector3f> asym_origin, asym_dir;
+  std::vector<float> asym_max;
+  std::vector<double> asym_gain, asym_range;  // gain as add() takes it, apparent range [m]
+  std::vector<RayHit> asym_hits;
   std::vector<RayHit> bounce_hits;
 };
 
@@ -178,6 +184,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   const Eigen::Vector3f origin = T_world_radar.translation().cast<float>();
   const Eigen::Vector3f v_r = v_radar.cast<float>();
   const Eigen::Matrix3f R_rw = R_wr.transpose();
+  // Two-way antenna gain towards u (radar frame): one-way -3 dB at half the beamwidth.
+  const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
+  auto two_way = [half_az, half_el](const Eigen::Vector3f& u) {
+    const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(std::clamp(u.z(), -1.0f, 1.0f)) * 180 / kPi;
+    return std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
+  };
 
   RadarFrame out;
   out.scan.t = t;
@@ -248,16 +260,14 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     return pa;
   };
 
-  // `radar_fixed`: the scatterer moves with the radar (near field): zero Doppler whatever the motion.
   // `place`: with geometric speckle, the key of what scatters (its random phase is drawn from it; 0: drawn
-  // per frame, as for a walker). `v_target`: the scatterer's own velocity (radar frame), if it moves.
+  // per frame, as for a walker). `radial`: the return's radial velocity [m/s] where it is not that of a
+  // static point seen along u_radar (-v . u): a walker's, a path with legs in two directions, 0 for what is
+  // fixed to the radar (near field).
   auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind,
-                 bool radar_fixed = false, std::uint64_t place = 0, const Eigen::Vector3f* v_target = nullptr) {
+                 std::uint64_t place = 0, std::optional<double> radial = std::nullopt) {
     if (range <= 0.05 || range > max_range) return;
-    // A scatterer seen from the moving radar: v_r = (v_target - v) . u, static ones without the first term.
-    const double v_rad = radar_fixed ? 0.0
-                         : v_target ? static_cast<double>((*v_target - v_r).dot(u_radar))
-                                    : -static_cast<double>(v_r.dot(u_radar));
+    const double v_rad = radial ? *radial : -static_cast<double>(v_r.dot(u_radar));
     double snr = k_snr * gain_sigma / (range * range);
     if (cfg_.clutter_removal) snr *= clutter_pass(v_rad / v_res);
     if (snr < 1e-3) return;  // far below the noise: cannot matter
@@ -317,6 +327,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_ray.clear();
   ws.bounce_place.clear();
   ws.bounce_centre.clear();
+  ws.asym_bounce.clear();
+  ws.asym_origin.clear();
+  ws.asym_dir.clear();
+  ws.asym_max.clear();
+  ws.asym_gain.clear();
+  ws.asym_range.clear();
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
   // Walkers: the bodies a ray meets before the scene take its return (their patch speckle is drawn per frame:
@@ -338,7 +354,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         const Eigen::Vector3f v_own = R_rw * wp.surface_velocity(p.cast<double>()).cast<float>();
         const Material body{"body", wp.reflectivity, 0.2, 15.0, 0.5, 0.0, 0.0};
         add(t_best, directions_[i], ray_gain_[i] * backscatter(body, -n_best.dot(dirs_world[i])), who,
-            SourceKind::kActor, false, 0, &v_own);
+            SourceKind::kActor, 0, static_cast<double>((v_own - v_r).dot(directions_[i])));
         continue;
       }
     }
@@ -352,7 +368,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       // The patch's centre is where it scatters from: its range, its direction (the ray's gain and solid angle).
       const Eigen::Vector3f to = pa.centre - origin;
       const float range = to.norm();
-      add(range, R_rw * (to / range), gain, r.object, SourceKind::kDirect, false, place);
+      add(range, R_rw * (to / range), gain, r.object, SourceKind::kDirect, place);
     } else {
       add(r.distance, directions_[i], gain, r.object, SourceKind::kDirect);
     }
@@ -361,8 +377,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // exp(-(4 pi h cos(theta) / lambda)^2) (Beckmann), taken on the way out and back.
     const double g = 4.0 * kPi * m.roughness_mm * 1e-3 * cos_i / lambda;
     const double reflect = m.specular * std::exp(-g * g);
-    // Skip bounces that could not reach -30 dB of the noise even off the brightest surface of the scene.
-    if (k_snr * ray_gain_[i] * max_backscatter_ * reflect * reflect / (r.distance * r.distance) < 1e-3) continue;
+    // Skip bounces that could not reach -30 dB of the noise even off the brightest surface of the scene (a
+    // 3-leg path takes the mirror once).
+    const double reflect_paths = ph.asymmetric_multipath ? reflect : reflect * reflect;
+    if (k_snr * ray_gain_[i] * max_backscatter_ * reflect_paths / (r.distance * r.distance) < 1e-3) continue;
     // Mirror bounce radar -> P1 -> P2 -> P1 -> radar: the image of P2 appears along the first leg at R1 + R2.
     const Eigen::Vector3f d = dirs_world[i];
     Eigen::Vector3f d2 = d - 2.0f * d.dot(r.normal) * r.normal;
@@ -413,17 +431,67 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       // The image of the second patch along the leg to the first patch, both at their centres.
       const Eigen::Vector3f to = c1 - origin;
       const float leg = to.norm();
-      add(leg + (pb.centre - c1).norm(), R_rw * (to / leg), gain, r2.object, SourceKind::kMultipath, false,
+      add(leg + (pb.centre - c1).norm(), R_rw * (to / leg), gain, r2.object, SourceKind::kMultipath,
           derive_seed(ws.bounce_place[static_cast<std::size_t>(b)], pb.key));
     } else {
       add(rays[i].distance + r2.distance, directions_[i], gain, r2.object, SourceKind::kMultipath);
+    }
+    if (ph.asymmetric_multipath) {
+      // The 3-leg paths need the target to face the radar and see it: one occlusion ray each, cast below.
+      const Eigen::Vector3f p2 = p1 + r2.distance * d2;
+      const Eigen::Vector3f to = p2 - origin;
+      const float r3 = to.norm();
+      if (r3 < 0.1f || r2.normal.dot(to) >= 0.0f) continue;
+      const Eigen::Vector3f u3_world = to / r3;
+      const Eigen::Vector3f u3 = R_rw * u3_world, &u1 = directions_[i];
+      // Bistatic scatter at the target, from d2 into -u3: diffuse sqrt(cos_in cos_out) (reciprocal) and the
+      // specular lobe on the half-angle between the normal and the bisector (monostatic: the incidence angle).
+      const float cos_out = -r2.normal.dot(u3_world);
+      const Eigen::Vector3f half = (-d2 - u3_world).normalized();
+      const float theta_h = std::acos(std::clamp(r2.normal.dot(half), 0.0f, 1.0f));
+      const float rough = static_cast<float>(std::max(m2.roughness_deg, 0.5) * kPi / 180);
+      const float lobe = 1.0f / (2.0f * rough * rough);
+      const double bistatic = (1.0 - m2.specular) * m2.reflectivity * std::sqrt(std::max(0.0f, cos2 * cos_out)) +
+                              m2.specular * std::exp(-theta_h * theta_h * lobe) * lobe;
+      // Lit over R1 + R2 (through the mirror), heard over R3, with one-way antenna gains at both ends: the
+      // ray's two-way gain times sqrt(G(u3) / G(u1)). add() divides by the apparent range squared.
+      const double range = 0.5 * (rays[i].distance + r2.distance + r3);
+      const double path_gain =
+          ray_gain_[i] * std::sqrt(two_way(u3) / two_way(u1)) * bistatic * reflect / (static_cast<double>(r3) * r3);
+      if (k_snr * path_gain < 1e-3 || range > max_range) continue;  // far below the noise: no occlusion ray
+      ws.asym_bounce.push_back(b);
+      ws.asym_origin.push_back(origin);
+      ws.asym_dir.push_back(u3_world);
+      ws.asym_max.push_back(r3 - 0.02f);
+      ws.asym_gain.push_back(path_gain * range * range);
+      ws.asym_range.push_back(range);
+    }
+  }
+  if (ph.asymmetric_multipath) {
+    const int n_asym = static_cast<int>(ws.asym_bounce.size());
+    ws.asym_hits.resize(static_cast<std::size_t>(n_asym));
+    caster_.cast_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym, ws.asym_hits.data());
+    out.secondary_rays += n_asym;
+    for (int a = 0; a < n_asym; ++a) {
+      if (ws.asym_hits[static_cast<std::size_t>(a)].hit) continue;  // the target does not see the radar
+      const std::size_t b = static_cast<std::size_t>(ws.asym_bounce[static_cast<std::size_t>(a)]);
+      const RayHit& r2 = ws.bounce_hits[b];
+      const std::size_t i = static_cast<std::size_t>(ws.bounce_ray[b]);
+      const Eigen::Vector3f u3 = R_rw * ws.asym_dir[static_cast<std::size_t>(a)], &u1 = directions_[i];
+      const double range = ws.asym_range[static_cast<std::size_t>(a)], gain = ws.asym_gain[static_cast<std::size_t>(a)];
+      const float r3 = ws.asym_max[static_cast<std::size_t>(a)] + 0.02f;
+      const double radial = -0.5 * static_cast<double>(v_r.dot(u1 + u3));
+      const std::uint64_t place =
+          geometric ? derive_seed(ws.bounce_place[b], patch(r2.object, origin + r3 * ws.asym_dir[static_cast<std::size_t>(a)]).key ^ 0xA5)
+                    : 0;
+      add(range, u3, gain, r2.object, SourceKind::kMultipath, place, radial);  // heard from the target
+      add(range, u1, gain, r2.object, SourceKind::kMultipath, place, radial);  // heard through the mirror
     }
   }
 
   // Point scatterers (edges, screws, fixtures): visible ones return by the point-target radar equation.
   const float cos_half_az = static_cast<float>(std::cos(config_.fov_az_deg / 2 * kPi / 180));
   const float sin_half_el = static_cast<float>(std::sin(config_.fov_el_deg / 2 * kPi / 180));
-  const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
   for (std::size_t si = 0; si < scene_.scatterers.size(); ++si) {
     const PointScatterer& ps = scene_.scatterers[si];
     const Eigen::Vector3f to = ps.p_world - origin;
@@ -435,9 +503,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const float horiz = std::hypot(u.x(), u.y());
     if (horiz <= 0.0f || u.x() / horiz < cos_half_az) continue;
     if (caster_.cast(origin, u_w, dist - 0.02f).hit) continue;  // occluded
-    const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(u.z()) * 180 / kPi;
-    const double gain = std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
-    add(dist, u, gain * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect, false,
+    add(dist, u, two_way(u) * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect,
         derive_seed(seed_, 0x5CA7000ULL + si));
   }
 
@@ -445,8 +511,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     // snr = k_snr * gain / range^2 in add(): the gain that gives each its SNR at its range.
     for (std::size_t ni = 0; ni < near_field_.size(); ++ni) {
       const auto& r = near_field_[ni];
-      add(r.range_m, r.u, r.snr * r.range_m * r.range_m / k_snr, -1, SourceKind::kNearField, true,
-          derive_seed(seed_, 0x4EA2000ULL + ni));
+      add(r.range_m, r.u, r.snr * r.range_m * r.range_m / k_snr, -1, SourceKind::kNearField,
+          derive_seed(seed_, 0x4EA2000ULL + ni), 0.0);
     }
   }
 

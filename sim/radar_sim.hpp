@@ -35,6 +35,10 @@ struct RadarPhenomena {
   /// Doppler whatever the motion, as the chip shows them; the .cfg's cfarFovCfg range limit removes them
   /// as it does on the chip. Off by default (the shipped scenarios and results predate it).
   bool near_field = false;
+  /// The 3-leg paths of each bounce, radar -> mirror -> target -> radar and the reverse, where the target sees
+  /// the radar: ghosts at half the total path whose Doppler, -v . (u1 + u3) / 2, fits neither arrival
+  /// direction (the symmetric mirror image's does). Off by default (the shipped results predate it).
+  bool asymmetric_multipath = false;
 };
 
 /// How the speckle of a surface (the phase of the scatterers within one ray's patch) changes over time.

@@ -267,12 +267,14 @@ Scenario load_scenario(const std::string& path) {
       y.error(YamlReader::at(n, "max_points"), "radar.max_points", "must be in 1..500 (the DSP's bound)");
   }
   if (YAML::Node n = y.child(root, "phenomena", "", false)) {
-    y.check_keys(n, "phenomena", {"multipath", "sidelobes", "false_alarms", "fluctuation", "near_field"});
+    y.check_keys(n, "phenomena",
+                 {"multipath", "sidelobes", "false_alarms", "fluctuation", "near_field", "asymmetric_multipath"});
     r.phenomena.multipath = y.get_bool(n, "multipath", "phenomena", true);
     r.phenomena.sidelobes = y.get_bool(n, "sidelobes", "phenomena", true);
     r.phenomena.false_alarms = y.get_bool(n, "false_alarms", "phenomena", true);
     r.phenomena.fluctuation = y.get_bool(n, "fluctuation", "phenomena", true);
     r.phenomena.near_field = y.get_bool(n, "near_field", "phenomena", false);
+    r.phenomena.asymmetric_multipath = y.get_bool(n, "asymmetric_multipath", "phenomena", false);
   }
   if (YAML::Node n = y.child(root, "walkers", "", false)) {
     const std::string p = "walkers";
@@ -441,6 +443,7 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "false_alarms" << YAML::Value << (r.phenomena.false_alarms ? "true" : "false");
   e << YAML::Key << "fluctuation" << YAML::Value << (r.phenomena.fluctuation ? "true" : "false");
   e << YAML::Key << "near_field" << YAML::Value << (r.phenomena.near_field ? "true" : "false");
+  e << YAML::Key << "asymmetric_multipath" << YAML::Value << (r.phenomena.asymmetric_multipath ? "true" : "false");
   e << YAML::EndMap;
   if (s.walkers.count > 0) {
     const WalkerConfig& w = s.walkers;

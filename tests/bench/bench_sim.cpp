@@ -72,13 +72,21 @@ void BM_RadarFrame_Lab_GeometricSpeckle(benchmark::State& state) {
 }
 BENCHMARK(BM_RadarFrame_Lab_GeometricSpeckle)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+void BM_RadarFrame_Lab_AsymmetricMultipath(benchmark::State& state) {
+  RadarSimConfig rc = lab().scenario.radar;
+  rc.phenomena.asymmetric_multipath = true;
+  run_frames(state, rc);
+}
+BENCHMARK(BM_RadarFrame_Lab_AsymmetricMultipath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 // Every phenomenon on, in its most realistic model: geometric speckle, receiver-noise false alarms at the
-// .cfg's CFAR (15 dB: about no candidate cells), the near field.
+// .cfg's CFAR (15 dB: about no candidate cells), the near field, the 3-leg multipath paths.
 void BM_RadarFrame_Lab_AllRealistic(benchmark::State& state) {
   RadarSimConfig rc = lab().scenario.radar;
   rc.speckle = Speckle::kGeometric;
   rc.false_alarm_model = FalseAlarmModel::kCfar;
   rc.phenomena.near_field = true;
+  rc.phenomena.asymmetric_multipath = true;
   run_frames(state, rc);
 }
 BENCHMARK(BM_RadarFrame_Lab_AllRealistic)->Unit(benchmark::kMillisecond)->MinTime(2.0);

@@ -305,6 +305,49 @@ TEST(RadarPhenomena, GeometricSpeckleFreezesAStillCloudAndDecorrelatesAMovingOne
   }
 }
 
+TEST(RadarPhenomena, ThreeLegMultipathGivesGhostsWhoseDopplerFitsNoDirection) {
+  // GIVEN the lab, a radar moving forward and sideways (0.5, 0.5) m/s, with and without the 3-leg paths
+  const Scenario s = load_scenario(kScenarios + "default_fast.yaml");
+  const Scene scene = load_scene(s.scene_file);
+  const RayCaster caster(scene);
+  const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
+  auto inconsistent_share = [&](bool asymmetric, std::size_t* ghosts) {
+    RadarSimConfig rc = s.radar;
+    rc.phenomena.false_alarms = false;
+    rc.phenomena.sidelobes = false;
+    rc.phenomena.asymmetric_multipath = asymmetric;
+    const RadarSimulator radar(scene, caster, cfg, rc, 3);
+    const Eigen::Vector3d v(0.5, 0.5, 0.0);
+    std::size_t off = 0;
+    *ghosts = 0;
+    for (std::uint64_t k = 0; k < 60; ++k) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = Eigen::Vector3d(1.0 + 0.025 * k, 1.5 + 0.025 * k, 0.7);
+      const RadarFrame f = radar.simulate(0, k, T, v, k);
+      for (const RadarDetection& d : f.scan.detections) {
+        if (d.truth->source != SourceKind::kMultipath) continue;
+        ++*ghosts;
+        // THEN (with them) more ghosts' Doppler is off what a static point in their direction would give, by
+        // more than `mrio stats`' outlier cut (0.2 m/s; the Doppler bin is 0.29 m/s)
+        off += std::abs(d.doppler_mps + v.dot(d.p_radar.normalized())) > 0.2;
+      }
+    }
+    return *ghosts ? static_cast<double>(off) / static_cast<double>(*ghosts) : 0.0;
+  };
+  std::size_t ghosts_on = 0, ghosts_off = 0;
+  const double on = inconsistent_share(true, &ghosts_on), off = inconsistent_share(false, &ghosts_off);
+  std::printf("multipath ghosts Doppler-inconsistent: %.3f of %zu with 3-leg paths, %.3f of %zu mirror images only\n",
+              on, ghosts_on, off, ghosts_off);
+  ASSERT_GT(ghosts_off, 50u);
+  // (mirror images behave as static points behind the wall: Doppler-consistent). Most 3-leg paths are
+  // consistent too at walking speed (the floor bounce's two legs share an azimuth): 4% are not.
+  EXPECT_LT(off, 0.01);
+  EXPECT_GT(on, 0.02);
+  EXPECT_GT(on, 3.0 * off);
+  // AND they add ghosts rather than replace the mirror images
+  EXPECT_GT(ghosts_on, ghosts_off);
+}
+
 // A copy of the shipped 20 fps .cfg with edited lines (matched by their first words), in the build tree.
 std::string edited_cfg(const std::string& name, const std::vector<std::pair<std::string, std::string>>& lines) {
   std::ifstream in(std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_milli_rio_20fps.cfg");
