@@ -541,6 +541,11 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
     for (auto& th : pool) th.join();
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.walker_paths.resize(walkers.size());
+  for (int k = 0; k < n_frames; ++k) {
+    const std::vector<WalkerPose> people = walkers.at(k * frame_period);
+    for (std::size_t w = 0; w < people.size(); ++w) result.walker_paths[w].push_back(people[w].feet.head<2>());
+  }
   for (std::size_t k = 0; k < result.frames.size(); ++k) {
     if (k > 0 && result.frames[k].scan.t <= result.frames[k - 1].scan.t)
       result.frames[k].scan.t = result.frames[k - 1].scan.t + 1;

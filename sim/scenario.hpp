@@ -60,6 +60,7 @@ struct SimulationResult {
   std::vector<RadarFrame> frames;  ///< one per radar scan, same order
   int rays_per_frame = 0;
   double noise_candidates_per_frame = 0.0;  ///< RadarSimulator::noise_candidates_per_frame
+  std::vector<std::vector<Eigen::Vector2d>> walker_paths;  ///< per walker, its feet (world x-y) at each radar frame
   double seconds = 0.0;  ///< wall time of the radar simulation [s]
 };
 

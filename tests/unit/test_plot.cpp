@@ -55,6 +55,17 @@ TEST(Figures, SimulationTopViewShowsTheSceneTheTruthAndThePointsBySource) {
   EXPECT_GT(coverage(png, kGray).first, 0.002);
   EXPECT_GT(coverage(png, kBlack).first, 0.001);
   EXPECT_GT(coverage(png, palette(2)).first, 0.0005);
+  // AND without walkers nothing is brown (their colour); with them, their paths are
+  const double brown_without = coverage(png, palette(5)).first;
+  EXPECT_LT(brown_without, 0.0001);
+  s.walkers.count = 3;
+  const sim::SimulationResult w = sim::simulate(s, 2);
+  ASSERT_EQ(w.walker_paths.size(), 3u);
+  EXPECT_EQ(w.walker_paths[0].size(), w.dataset.radar.size());
+  write_simulation_topview((dir / "walkers").string(), w.scene.name, outline, w.dataset, {n / 2}, w.walker_paths);
+  const double brown_with = coverage((dir / "walkers.png").string(), palette(5)).first;
+  EXPECT_GT(brown_with, 0.0001);  // 5 s of three thin paths
+  EXPECT_GT(brown_with, 3.0 * brown_without);
 }
 
 TEST(Figures, RunFiguresShowTruthEstimatesMapAndAssociation) {

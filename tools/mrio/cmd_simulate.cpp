@@ -70,7 +70,7 @@ Runner register_simulate(CLI::App& app) {
       const int n = static_cast<int>(r.dataset.radar.size());
       for (int k = 1; k <= 5; ++k) frames.push_back(k * n / 6);
       plot::write_simulation_topview((std::filesystem::path(opt->out) / "topview").string(), r.scene.name,
-                                     sim::outline_edges(r.scene), r.dataset, frames);
+                                     sim::outline_edges(r.scene), r.dataset, frames, r.walker_paths);
     }
     const double n_frames = static_cast<double>(r.dataset.radar.size());
     std::printf("%s: %zu radar frames, %zu IMU samples, %.1f s, path %.2f m\n", scenario.name.c_str(),

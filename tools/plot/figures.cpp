@@ -283,9 +283,12 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
 
 std::vector<std::string> write_simulation_topview(const std::string& base, const std::string& scene_name,
                                                   const std::vector<std::array<Eigen::Vector2d, 2>>& outline,
-                                                  const Dataset& ds, const std::vector<int>& frames) {
+                                                  const Dataset& ds, const std::vector<int>& frames,
+                                                  const std::vector<std::vector<Eigen::Vector2d>>& walker_paths) {
   Chart top(scene_name + ": top view", "x [m]", "y [m]");
-  top.equal_aspect().subtitle("scene below 2 m (grey), ground truth (black), " + std::to_string(frames.size()) +
+  top.equal_aspect().subtitle("scene below 2 m (grey), ground truth (black), " +
+                              std::string(walker_paths.empty() ? "" : "the walkers' paths (brown), ") +
+                              std::to_string(frames.size()) +
                               " radar frames: the radar (black) and its points by their true source");
   for (const auto& e : outline) top.add(Segment{e[0].x(), e[0].y(), e[1].x(), e[1].y(), kGray, 1});
   if (ds.groundtruth) {
@@ -295,6 +298,14 @@ std::vector<std::string> write_simulation_topview(const std::string& base, const
     g.line_width = 3;
     for (const auto& p : *ds.groundtruth) g.x.push_back(p.p_world.x()), g.y.push_back(p.p_world.y());
     top.add(std::move(g));
+  }
+  for (std::size_t w = 0; w < walker_paths.size(); ++w) {
+    Series path;
+    if (w == 0) path.label = "walkers' paths";
+    path.color = palette(5);
+    path.line_width = 1;
+    for (const auto& p : walker_paths[w]) path.x.push_back(p.x()), path.y.push_back(p.y());
+    top.add(std::move(path));
   }
   // One series per source kind (the legend's markers are the points'), and the radar's positions.
   // Indexed by SourceKind.

@@ -27,10 +27,12 @@ std::vector<std::string> write_run_figures(const std::string& run_dir, const std
 
 /// The top view of a simulated run, as `mrio simulate` draws it (BASE.png, .svg, .pdf): the scene's outline
 /// (sim::outline_edges), the ground truth, and the points of `frames` (indices into ds.radar) placed by the
-/// true pose and coloured by their true source. Returns the files written.
+/// true pose and coloured by their true source; `walker_paths` (one polyline per walker, world x-y) drawn
+/// thin. Returns the files written.
 std::vector<std::string> write_simulation_topview(const std::string& base, const std::string& scene_name,
                                                   const std::vector<std::array<Eigen::Vector2d, 2>>& outline,
-                                                  const Dataset& dataset, const std::vector<int>& frames);
+                                                  const Dataset& dataset, const std::vector<int>& frames,
+                                                  const std::vector<std::vector<Eigen::Vector2d>>& walker_paths = {});
 
 /// Heatmap of a metric (a cells.csv column: precision, recall, f1, ghost_fraction, matches_per_frame,
 /// ate_trans_rmse_m, ate_rot_rmse_deg, drift_pct, runtime_s) over two swept parameters, each cell the mean
