@@ -18,6 +18,20 @@
 namespace mrio::hw {
 namespace {
 
+// Whether this is the ASan + UBSan build (MRIO_SANITIZE): host timing there says little about the code.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+
 // A live session on the emulator's ports, recording into the build tree, ending when the devices go quiet.
 LiveConfig emulated_session(const DeviceEmulator& device, const std::string& name) {
   LiveConfig c;
@@ -230,8 +244,10 @@ TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // AND the typical IMU sample arrives within 20 ms of its place: a reader that batched samples (a frame's
   // worth and more) would spread every sample's delay over the batch. The RMS is not bounded: it is the
   // host's scheduling (0.8 ms on an idle 2-core machine, 6 ms with both cores busy, 36 ms once under a
-  // sanitizer build beside the CI suite), which a few stalls decide.
-  EXPECT_LT(r.imu_arrival_jitter_robust_s, 20e-3);
+  // sanitizer build beside the CI suite), which a few stalls decide. Under the sanitizers the typical delay
+  // itself is the host's (2 ms alone, 21.8 ms once in the parallel unit run): there the bound is a frame
+  // period, and batching is caught by the Release suite.
+  EXPECT_LT(r.imu_arrival_jitter_robust_s, kSanitized ? 50e-3 : 20e-3);
   std::printf("offline ATE %.2f cm / %.2f deg, live %.2f cm / %.2f deg; scan->IMU %.2f ms, IMU jitter %.3f ms "
               "RMS, %.3f ms typical\n",
               100 * offline.eval.ate_trans_m.rmse, offline.eval.ate_rot_deg.rmse, 100 * online.ate_trans_m.rmse,
