@@ -56,19 +56,19 @@ struct Workspace {
   std::vector<int> bounce_ray;
   std::vector<std::uint64_t> bounce_place;
   std::vector<Eigen::Vector3f> bounce_centre;
-  std::vector<int> asym_bounce;  // 3-leg paths: their bounce, and the occlusion ray from the radar to the target
+  // 3-leg paths: each path, and the occlusion ray from the radar to its target (arrays, as Embree takes them).
+  struct AsymPath {
+    int bounce;             // index into the bounce arrays
+    double gain, range;     // gain as add() takes it, apparent range [m]
+    std::uint64_t target;   // the target's patch key (geometric speckle)
+  };
+  std::vector<AsymPath> asym;
   std::vector<Eigen::Vector3f> asym_origin, asym_dir;
   std::vector<float> asym_max;
-  std::vector<double> asym_gain, asym_range;  // gain as add() takes it, apparent range [m]
   std::vector<RayHit> asym_hits;
+  std::vector<Material> bodies;  // the walkers' skin and clothes, this frame
   std::vector<RayHit> bounce_hits;
 };
-
-// Poisson draw for any mean (Knuth's product is exact and quick for small ones).
-int poisson(Rng& rng, double lambda) {
-  if (lambda < 30.0) return rng.poisson(lambda);
-  return std::max(0, static_cast<int>(std::lround(lambda + std::sqrt(lambda) * rng.normal())));
-}
 
 // Normalised |array factor| of the 8-element azimuth array at spatial-frequency offset dw.
 float array_factor(float dw) {
@@ -107,7 +107,8 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
                                static_cast<float>(std::cos(e) * std::sin(a)), static_cast<float>(std::sin(e)));
       // One-way -3 dB at half the beamwidth: two-way gain 10^(-0.6 q) with q the normalised squared angle.
       const double q = (az / half_az) * (az / half_az) + (el / half_el) * (el / half_el);
-      ray_gain_.push_back(static_cast<float>(std::pow(10.0, -0.6 * q) * d_az * d_el * std::cos(e)));
+      ray_two_way_.push_back(std::pow(10.0, -0.6 * q));
+      ray_gain_.push_back(static_cast<float>(ray_two_way_.back() * d_az * d_el * std::cos(e)));
     }
   }
   for (const Material& m : scene_.materials) {
@@ -327,12 +328,13 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_ray.clear();
   ws.bounce_place.clear();
   ws.bounce_centre.clear();
-  ws.asym_bounce.clear();
+  ws.asym.clear();
   ws.asym_origin.clear();
   ws.asym_dir.clear();
   ws.asym_max.clear();
-  ws.asym_gain.clear();
-  ws.asym_range.clear();
+  ws.bodies.clear();
+  if (walkers)
+    for (const WalkerPose& w : *walkers) ws.bodies.push_back(Material{"body", w.reflectivity, 0.2, 15.0, 0.5, 0.0, 0.0});
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
   // Walkers: the bodies a ray meets before the scene take its return (their patch speckle is drawn per frame:
@@ -352,8 +354,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         const WalkerPose& wp = (*walkers)[static_cast<std::size_t>(who)];
         const Eigen::Vector3f p = origin + t_best * dirs_world[i];
         const Eigen::Vector3f v_own = R_rw * wp.surface_velocity(p.cast<double>()).cast<float>();
-        const Material body{"body", wp.reflectivity, 0.2, 15.0, 0.5, 0.0, 0.0};
-        add(t_best, directions_[i], ray_gain_[i] * backscatter(body, -n_best.dot(dirs_world[i])), who,
+        add(t_best, directions_[i],
+            ray_gain_[i] * backscatter(ws.bodies[static_cast<std::size_t>(who)], -n_best.dot(dirs_world[i])), who,
             SourceKind::kActor, 0, static_cast<double>((v_own - v_r).dot(directions_[i])));
         continue;
       }
@@ -388,8 +390,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const float rough = static_cast<float>(m.roughness_deg * kPi / 180);
     // Drawn z, y, x: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
     // Geometric speckle draws it from the patch: a still radar sees the same bounce every frame.
-    Rng patch_rng(place);
-    Rng& lobe_rng = geometric ? patch_rng : rng;
+    std::optional<Rng> patch_rng;
+    if (geometric) patch_rng.emplace(place);
+    Rng& lobe_rng = geometric ? *patch_rng : rng;
     const float lz = static_cast<float>(lobe_rng.normal()), ly = static_cast<float>(lobe_rng.normal()),
                 lx = static_cast<float>(lobe_rng.normal());
     d2 += rough * Eigen::Vector3f(lx, ly, lz);
@@ -443,7 +446,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       const float r3 = to.norm();
       if (r3 < 0.1f || r2.normal.dot(to) >= 0.0f) continue;
       const Eigen::Vector3f u3_world = to / r3;
-      const Eigen::Vector3f u3 = R_rw * u3_world, &u1 = directions_[i];
+      const Eigen::Vector3f u3 = R_rw * u3_world;
       // Bistatic scatter at the target, from d2 into -u3: diffuse sqrt(cos_in cos_out) (reciprocal) and the
       // specular lobe on the half-angle between the normal and the bisector (monostatic: the incidence angle).
       const float cos_out = -r2.normal.dot(u3_world);
@@ -457,35 +460,30 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       // ray's two-way gain times sqrt(G(u3) / G(u1)). add() divides by the apparent range squared.
       const double range = 0.5 * (rays[i].distance + r2.distance + r3);
       const double path_gain =
-          ray_gain_[i] * std::sqrt(two_way(u3) / two_way(u1)) * bistatic * reflect / (static_cast<double>(r3) * r3);
+          ray_gain_[i] * std::sqrt(two_way(u3) / ray_two_way_[i]) * bistatic * reflect / (static_cast<double>(r3) * r3);
       if (k_snr * path_gain < 1e-3 || range > max_range) continue;  // far below the noise: no occlusion ray
-      ws.asym_bounce.push_back(b);
+      ws.asym.push_back({b, path_gain * range * range, range, pb.key});
       ws.asym_origin.push_back(origin);
       ws.asym_dir.push_back(u3_world);
       ws.asym_max.push_back(r3 - 0.02f);
-      ws.asym_gain.push_back(path_gain * range * range);
-      ws.asym_range.push_back(range);
     }
   }
   if (ph.asymmetric_multipath) {
-    const int n_asym = static_cast<int>(ws.asym_bounce.size());
+    const int n_asym = static_cast<int>(ws.asym.size());
     ws.asym_hits.resize(static_cast<std::size_t>(n_asym));
     caster_.cast_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym, ws.asym_hits.data());
     out.secondary_rays += n_asym;
     for (int a = 0; a < n_asym; ++a) {
       if (ws.asym_hits[static_cast<std::size_t>(a)].hit) continue;  // the target does not see the radar
-      const std::size_t b = static_cast<std::size_t>(ws.asym_bounce[static_cast<std::size_t>(a)]);
-      const RayHit& r2 = ws.bounce_hits[b];
-      const std::size_t i = static_cast<std::size_t>(ws.bounce_ray[b]);
-      const Eigen::Vector3f u3 = R_rw * ws.asym_dir[static_cast<std::size_t>(a)], &u1 = directions_[i];
-      const double range = ws.asym_range[static_cast<std::size_t>(a)], gain = ws.asym_gain[static_cast<std::size_t>(a)];
-      const float r3 = ws.asym_max[static_cast<std::size_t>(a)] + 0.02f;
+      const Workspace::AsymPath& path = ws.asym[static_cast<std::size_t>(a)];
+      const std::size_t b = static_cast<std::size_t>(path.bounce);
+      const int object = ws.bounce_hits[b].object;
+      const Eigen::Vector3f u3 = R_rw * ws.asym_dir[static_cast<std::size_t>(a)];
+      const Eigen::Vector3f& u1 = directions_[static_cast<std::size_t>(ws.bounce_ray[b])];
       const double radial = -0.5 * static_cast<double>(v_r.dot(u1 + u3));
-      const std::uint64_t place =
-          geometric ? derive_seed(ws.bounce_place[b], patch(r2.object, origin + r3 * ws.asym_dir[static_cast<std::size_t>(a)]).key ^ 0xA5)
-                    : 0;
-      add(range, u3, gain, r2.object, SourceKind::kMultipath, place, radial);  // heard from the target
-      add(range, u1, gain, r2.object, SourceKind::kMultipath, place, radial);  // heard through the mirror
+      const std::uint64_t place = geometric ? derive_seed(ws.bounce_place[b], path.target ^ 0xA5) : 0;
+      add(path.range, u3, path.gain, object, SourceKind::kMultipath, place, radial);  // heard from the target
+      add(path.range, u1, path.gain, object, SourceKind::kMultipath, place, radial);  // heard through the mirror
     }
   }
 
@@ -521,9 +519,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   // (a geometric mean over the window, far less masked by one strong neighbour than a power average).
   const float noise_sigma = static_cast<float>(std::sqrt(0.5));
   if (fa_rate_ > 0.0) {
-    // Receiver-noise false alarms: the noise cells whose detection value reaches fa_t0_db_ this frame, each
+    // Receiver-noise false alarms: the noise cells whose detection value reaches fa_tail_'s threshold this frame, each
     // with its CFAR windows and neighbours, so that the chip's tests below judge them as any other cell.
-    const int n = poisson(fa, fa_rate_);
+    const int n = fa.poisson_any_mean(fa_rate_);
     for (int i = 0; i < n; ++i) {
       const int rb = fa_rb_[0] + std::min(static_cast<int>(fa.uniform() * (fa_rb_[1] - fa_rb_[0] + 1)), fa_rb_[1] - fa_rb_[0]);
       const int ds = fa_db_[0] + std::min(static_cast<int>(fa.uniform() * (fa_db_[1] - fa_db_[0] + 1)), fa_db_[1] - fa_db_[0]);

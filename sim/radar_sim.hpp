@@ -142,6 +142,7 @@ class RadarSimulator {
   std::uint64_t seed_;
   std::vector<Eigen::Vector3f> directions_;       // unit rays in the radar frame
   std::vector<float> ray_gain_;                   // two-way antenna gain x solid angle of each ray (linear)
+  std::vector<double> ray_two_way_;               // the two-way antenna gain alone
   std::array<std::complex<float>, 12> mismatch_;  // the device's per-antenna phase mismatch
   struct NearFieldReturn {
     Eigen::Vector3f u;  // direction, radar frame

@@ -2,6 +2,7 @@
 /// Deterministic random numbers for the simulator: the same seed gives the same bytes on every platform
 /// and thread count. Each noise source and each frame derives its own stream from (seed, stream id).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -60,7 +61,7 @@ class Rng {
   double normal(double sigma) { return sigma * normal(); }
   /// Exponential with mean 1 (the power of a Rayleigh-fading return).
   double exponential() { return -std::log(1.0 - uniform()); }
-  /// Poisson with mean lambda (Knuth; lambda is small here).
+  /// Poisson with mean lambda (Knuth: exact, and quick while lambda is small).
   int poisson(double lambda) {
     const double l = std::exp(-lambda);
     int k = 0;
@@ -70,6 +71,12 @@ class Rng {
       p *= uniform();
     } while (p > l && k < 10000);
     return k - 1;
+  }
+  /// Poisson for a mean of any size: Knuth's product below 30, above it the normal approximation (rounded,
+  /// at least 0), where the product would take lambda draws and underflow past ~700.
+  int poisson_any_mean(double lambda) {
+    if (lambda < 30.0) return poisson(lambda);
+    return std::max(0, static_cast<int>(std::lround(lambda + std::sqrt(lambda) * normal())));
   }
 
  private:

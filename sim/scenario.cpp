@@ -506,6 +506,7 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   const double frame_period = 1.0 / derive(cfg).frame_rate_hz;
   const int n_frames = static_cast<int>(std::floor(duration / frame_period + 1e-9)) + 1;
   result.frames.resize(static_cast<std::size_t>(n_frames));
+  result.walker_paths.assign(walkers.size(), std::vector<Eigen::Vector2d>(static_cast<std::size_t>(n_frames)));
   const Eigen::Isometry3d& T_br = s.rig.T_body_radar;
   auto render = [&](int k) {
     const double t = k * frame_period;
@@ -518,6 +519,8 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
     const TimeNs stamp =
         s.start_time + seconds_to_ns(t + s.radar.time_offset_s + jitter.normal(s.radar.stamp_jitter_s));
     const std::vector<WalkerPose> people = walkers.at(t);
+    for (std::size_t w = 0; w < people.size(); ++w)
+      result.walker_paths[w][static_cast<std::size_t>(k)] = people[w].feet.head<2>();
     result.frames[static_cast<std::size_t>(k)] = radar.simulate(stamp, static_cast<std::uint64_t>(k + 1), T_wr, v_radar,
                                                                 static_cast<std::uint64_t>(k), nullptr, &people);
   };
@@ -541,11 +544,6 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
     for (auto& th : pool) th.join();
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.walker_paths.resize(walkers.size());
-  for (int k = 0; k < n_frames; ++k) {
-    const std::vector<WalkerPose> people = walkers.at(k * frame_period);
-    for (std::size_t w = 0; w < people.size(); ++w) result.walker_paths[w].push_back(people[w].feet.head<2>());
-  }
   for (std::size_t k = 0; k < result.frames.size(); ++k) {
     if (k > 0 && result.frames[k].scan.t <= result.frames[k - 1].scan.t)
       result.frames[k].scan.t = result.frames[k - 1].scan.t + 1;

@@ -1,4 +1,5 @@
 // mrio simulate: scenario in, dataset out (plus the resolved scenario and a top-view picture).
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -54,17 +55,17 @@ Runner register_simulate(CLI::App& app) {
         << sim::resolved_yaml(resolved);
       if (!f) throw Error(opt->out + "/scenario.yaml: write failed");
     }
-    std::size_t points = 0, ghosts = 0, noise = 0, near = 0, actor = 0;
+    std::size_t points = 0;
+    std::array<std::size_t, static_cast<std::size_t>(SourceKind::kActor) + 1> by_kind{};  // by SourceKind (kActor last)
     for (const auto& s : r.dataset.radar) {
       points += s.detections.size();
-      for (const auto& d : s.detections) {
-        if (d.truth && (d.truth->source == SourceKind::kMultipath || d.truth->source == SourceKind::kSidelobe))
-          ++ghosts;
-        if (d.truth && d.truth->source == SourceKind::kNoise) ++noise;
-        if (d.truth && d.truth->source == SourceKind::kNearField) ++near;
-        if (d.truth && d.truth->source == SourceKind::kActor) ++actor;
-      }
+      for (const auto& d : s.detections)
+        if (d.truth) ++by_kind[static_cast<std::size_t>(d.truth->source)];
     }
+    auto count = [&](SourceKind k) { return by_kind[static_cast<std::size_t>(k)]; };
+    const std::size_t ghosts = count(SourceKind::kMultipath) + count(SourceKind::kSidelobe);
+    const std::size_t noise = count(SourceKind::kNoise), near = count(SourceKind::kNearField),
+                      actor = count(SourceKind::kActor);
     if (opt->png) {
       std::vector<int> frames;
       const int n = static_cast<int>(r.dataset.radar.size());
