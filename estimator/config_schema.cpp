@@ -182,6 +182,12 @@ std::vector<ConfigKey> build_schema() {
              "> 0: use the vertical component with its variance times this; 0: drop it"));
   add(number("doppler", "gate_chi2", "", MRIO_MEMBER(doppler.gate_chi2), kPositive,
              "chi^2 gate (2 dof; 2.45 more with the vertical)"));
+  add(number("doppler", "reset_after_gated", "", MRIO_MEMBER(doppler.reset_after_gated), at_least(0),
+             "this many gate refusals in a row: forget the velocity and take the next strong fit (0: never)"));
+  add(number("doppler", "reset_sigma_mps", "m/s", MRIO_MEMBER(doppler.reset_sigma_mps), kPositive,
+             "the forgotten velocity's sigma"));
+  add(number("doppler", "reset_min_inliers", "", MRIO_MEMBER(doppler.reset_min_inliers), at_least(3),
+             "a reset takes only a fit of at least this many inliers"));
   // motion_check
   add(flag("motion_check", "enabled", MRIO_MEMBER(motion_check.enabled),
            "check the learned model's velocity against the Doppler's; strapdown and the Doppler when it does not fit"));

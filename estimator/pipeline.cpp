@@ -93,11 +93,18 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
   if (config_.gravity.enabled) own(std::make_unique<GravityUpdater>(config_.gravity));
   if (config_.baro.enabled) own(std::make_unique<BaroUpdater>(config_.baro));
   if (config_.standstill.enabled) updaters_.push_back(standstill_.get());
-  if (config_.doppler.enabled) own(std::make_unique<DopplerVelocityUpdater>(config_.doppler));
+  if (config_.doppler.enabled) {
+    auto d = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
+    doppler_ = d.get();
+    own(std::move(d));
+  }
   // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
   if (config_.motion_check.enabled && propagator_.model().observes_velocity()) {
     motion_check_.emplace(config_.motion_check);
-    if (!config_.doppler.enabled) doppler_standby_ = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
+    if (!config_.doppler.enabled) {
+      doppler_standby_ = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
+      doppler_ = doppler_standby_.get();
+    }
   }
   if (config_.registration.enabled) {
     registration_ = make_registration();
@@ -281,6 +288,9 @@ void OdometryPipeline::fall_back() {
   updaters_.erase(std::remove_if(updaters_.begin(), updaters_.end(),
                                  [](const Updater* u) { return u->name() == "learned_velocity"; }),
                   updaters_.end());
+  // The learned model set the position without the state's velocity, which may have wandered far while its
+  // covariance stayed small: strapdown integrates it from now on, so the Doppler resets it first.
+  if (doppler_) doppler_->request_reset();
   if (doppler_standby_) {
     config_.doppler.enabled = true;
     const auto at = std::find(updaters_.begin(), updaters_.end(), static_cast<Updater*>(registration_.get()));
@@ -344,7 +354,7 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   char buf[96];
   std::snprintf(buf, sizeof buf, "; the filter went back %zu scans (to t = %.3f s) and ran them again",
                 history_.size() - std::min(start, history_.size()), ns_to_seconds(to.last_time));
-  health_.fall_back(current.t, why + buf);
+  health_.fall_back(current.t, why + buf + (doppler_ ? ", its velocity reset from the Doppler" : ""));
   fall_back();
   // The map was built on the poses the model spoiled: it starts again from the rewound state.
   if (registration_) {

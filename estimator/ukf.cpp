@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
 
 namespace mrio {
@@ -40,6 +41,15 @@ Ukf::Ukf(const UkfConfig& config, const StateLayout& layout)
 void Ukf::reset(const NavState& x, const StateCov& P) {
   x_ = x;
   P_ = P;
+}
+
+void Ukf::forget(StateBlock block, double sigma) {
+  if (!layout_.has(block)) throw Error(std::string("Ukf::forget: the state has no ") + std::string(block_name(block)) + " block");
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) throw Error("Ukf::forget: sigma must be finite and > 0");
+  const int o = layout_.offset(block), k = block_size(block);
+  P_.middleRows(o, k).setZero();
+  P_.middleCols(o, k).setZero();
+  P_.block(o, o, k, k).diagonal().setConstant(sigma * sigma);
 }
 
 std::vector<NavState> Ukf::sigma_points() const {

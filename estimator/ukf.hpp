@@ -44,6 +44,10 @@ class Ukf {
   const NavState& state() const { return x_; }
   const StateCov& covariance() const { return P_; }
   const StateLayout& layout() const { return layout_; }
+  /// Forgets what the filter knows about one active block: its cross-covariances become zero and each of its
+  /// components gets variance sigma^2. The mean stays; the next measurement of the block sets it (a reset, as
+  /// PX4's ekf2 resets a velocity its measurements can no longer pass the gate against).
+  void forget(StateBlock block, double sigma);
 
   /// Propagates every sigma point through f, takes their manifold mean and covariance, and adds Q.
   void predict(const std::function<NavState(const NavState&)>& f, const StateCov& Q);

@@ -16,6 +16,14 @@ struct DopplerUpdateConfig {
   /// this array, so its error far exceeds the least-squares covariance.
   double vertical_scale = 8.0;
   double gate_chi2 = 13.82;  ///< chi^2, 2 dof, 99.9% (3 dof with the vertical: + 2.45)
+  /// A velocity the Doppler can no longer correct: after this many gate refusals in a row (0: never) the filter
+  /// forgets its velocity (Ukf::forget, sigma `reset_sigma_mps`) and takes the next strong fit ungated. A
+  /// filter whose velocity wandered while its covariance stayed small (a motion model that set the position
+  /// without it) otherwise refuses every Doppler for the rest of the run and integrates the IMU open loop.
+  int reset_after_gated = 10;
+  double reset_sigma_mps = 2.0;  ///< [m/s] the forgotten velocity's sigma (more than a walk or a cart's speed)
+  /// A reset takes only a fit of at least this many inliers (a fit of a few points can lock onto ghosts).
+  int reset_min_inliers = 15;
 };
 
 class DopplerVelocityUpdater : public Updater {
@@ -23,9 +31,16 @@ class DopplerVelocityUpdater : public Updater {
   explicit DopplerVelocityUpdater(const DopplerUpdateConfig& config) : config_(config) {}
   std::string_view name() const override { return "doppler"; }
   UpdaterResult update(Ukf& ukf, const ScanContext& ctx) override;
+  /// Resets the velocity at the next strong fit, whatever the gate says: the pipeline asks for it when it
+  /// retires the learned model, whose velocity the state holds.
+  void request_reset() { reset_requested_ = true; }
+  /// Gate refusals since the last accepted update.
+  int gated_in_a_row() const { return gated_in_a_row_; }
 
  private:
   DopplerUpdateConfig config_;
+  int gated_in_a_row_ = 0;
+  bool reset_requested_ = false;
 };
 
 }  // namespace mrio

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
 #include "estimator/health.hpp"
 #include "estimator/motion_model.hpp"
@@ -261,6 +262,28 @@ TEST(Ukf, StrapdownWithAccelBiasIsConsistentAndFindsTheBiases) {
   // AND the accelerometer bias (0.07 m/s^2, started 0.08 sigma off) is found
   std::printf("mean accel-bias error %.4f m/s^2\n", bias_error);
   EXPECT_LT(bias_error, 0.02);
+}
+
+TEST(Ukf, ForgetDropsOneBlocksKnowledgeAndNothingElse) {
+  const StateLayout L(true, false, false);
+  StateCov P(L.dim(), L.dim());
+  for (int i = 0; i < L.dim(); ++i)
+    for (int j = 0; j < L.dim(); ++j) P(i, j) = i == j ? 1.0 + i : 0.1 / (1 + i + j);
+  NavState x;
+  x.v_world = {1.0, 2.0, 3.0};
+  Ukf ukf(UkfConfig{}, L);
+  ukf.reset(x, P);
+  ukf.forget(StateBlock::kVelocity, 2.0);
+  const int o = L.offset(StateBlock::kVelocity);
+  for (int i = 0; i < L.dim(); ++i)
+    for (int j = 0; j < L.dim(); ++j) {
+      const bool row = i >= o && i < o + 3, col = j >= o && j < o + 3;
+      const double want = row && col ? (i == j ? 4.0 : 0.0) : (row || col ? 0.0 : P(i, j));
+      EXPECT_EQ(ukf.covariance()(i, j), want) << i << "," << j;
+    }
+  EXPECT_EQ(ukf.state().v_world, x.v_world);
+  EXPECT_THROW(ukf.forget(StateBlock::kTimeOffset, 1.0), Error);  // not in this layout
+  EXPECT_THROW(ukf.forget(StateBlock::kVelocity, 0.0), Error);
 }
 
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {

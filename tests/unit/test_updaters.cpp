@@ -420,6 +420,73 @@ TEST(DopplerVelocityUpdater, MeasuresTheRadarVelocityThroughTheExtrinsicAndIsCon
   EXPECT_EQ(u.update(ukf, c).reason, "no estimate");
 }
 
+// A filter sure of a velocity 2 m/s off (a motion model set its position without it): the gate refuses every
+// Doppler, and only the reset brings the velocity back.
+TEST(DopplerVelocityUpdater, AVelocityTheGateKeepsRefusingIsResetFromAStrongFit) {
+  std::mt19937 rng(17);
+  const Eigen::Vector3d gyro(0.0, 0.0, 0.2);
+  const NavState truth = nominal();
+  NavState wandered = truth;
+  wandered.v_world += Eigen::Vector3d(2.0, -0.5, 0.0);
+  const StateCov tight = prior(kFull) * 1e-2;  // 5 mm/s velocity sigma
+  const auto run = [&](DopplerVelocityUpdater& u, Ukf& ukf, int scans) {
+    std::vector<UpdaterResult> rs;
+    for (int i = 0; i < scans; ++i) {
+      const RadarScan scan = doppler_scan(radar_velocity(truth, gyro), 0.03, rng);
+      ScanContext c = context(&scan);
+      c.imu_now.gyro = gyro;
+      rs.push_back(u.update(ukf, c));
+    }
+    return rs;
+  };
+  DopplerUpdateConfig cfg;
+  cfg.enabled = true;
+  cfg.reset_after_gated = 0;  // never: locked out for good
+  {
+    DopplerVelocityUpdater u(cfg);
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(wandered, tight);
+    for (const auto& r : run(u, ukf, 20)) EXPECT_EQ(r.reason, "gated");
+    EXPECT_EQ(u.gated_in_a_row(), 20);
+    EXPECT_GT((ukf.state().v_world - truth.v_world).norm(), 1.9);
+  }
+  cfg.reset_after_gated = 5;
+  {
+    DopplerVelocityUpdater u(cfg);
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(wandered, tight);
+    const auto rs = run(u, ukf, 8);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(rs[i].reason, "gated") << i;
+    EXPECT_TRUE(rs[5].accepted);
+    EXPECT_EQ(rs[5].fallback, "velocity reset: the gate had refused it too often in a row");
+    // After it the ordinary, gated update takes over, and passes.
+    EXPECT_TRUE(rs[6].accepted && rs[7].accepted);
+    EXPECT_TRUE(rs[6].fallback.empty());
+    EXPECT_EQ(u.gated_in_a_row(), 0);
+    EXPECT_LT((ukf.state().v_world - truth.v_world).norm(), 0.1);
+    // Only the velocity block was forgotten: the position's sigma is as before.
+    EXPECT_NEAR(ukf.covariance()(0, 0), tight(0, 0), 1e-12);
+  }
+  // A reset the pipeline asks for waits for a fit of reset_min_inliers points; a weaker fit is gated as usual.
+  {
+    DopplerVelocityUpdater u(cfg);
+    Ukf ukf(UkfConfig{}, kFull);
+    ukf.reset(wandered, tight);
+    u.request_reset();
+    RadarScan weak = doppler_scan(radar_velocity(truth, gyro), 0.03, rng);
+    weak.detections.resize(10);
+    ScanContext c = context(&weak);
+    c.imu_now.gyro = gyro;
+    const UpdaterResult r = u.update(ukf, c);
+    EXPECT_EQ(r.reason, "gated");
+    EXPECT_TRUE(r.fallback.empty());
+    const auto rs = run(u, ukf, 1);
+    EXPECT_TRUE(rs[0].accepted);
+    EXPECT_EQ(rs[0].fallback, "velocity reset: the motion model was retired");
+    EXPECT_LT((ukf.state().v_world - truth.v_world).norm(), 0.1);
+  }
+}
+
 // Points on the walls, floor and posts of a 10 x 8 m room, body frame at the origin.
 std::vector<Eigen::Vector3d> room(std::mt19937& rng) {
   std::uniform_real_distribution<double> x(-5.0, 5.0), y(-4.0, 4.0), z(-0.5, 2.0);
