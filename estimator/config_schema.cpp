@@ -160,6 +160,12 @@ std::vector<ConfigKey> build_schema() {
              "the barometer bias' initial sigma (it starts at 0: the reference pressure is the start's height)"));
   add(number("state", "baro_bias_random_walk", "m/sqrt(s)", MRIO_MEMBER(state.baro_bias_random_walk), kNonNegative,
              "its random walk (the room's pressure moving with weather and ventilation)"));
+  add(flag("state", "map_height", MRIO_MEMBER(state.map_height),
+           "estimate the registration map's height against the world's (the array's elevation bias climbs it)"));
+  add(number("state", "initial_map_height_sigma_m", "m", MRIO_MEMBER(state.initial_map_height_sigma_m), kPositive,
+             "the map height's initial sigma"));
+  add(number("state", "map_height_random_walk", "m/sqrt(m)", MRIO_MEMBER(state.map_height_random_walk), kNonNegative,
+             "the map height's random walk per metre travelled horizontally"));
   // baro
   add(number("baro", "sigma_m", "m", MRIO_MEMBER(baro.sigma_m), kPositive,
              "white noise of one barometer sample, as height"));

@@ -60,12 +60,13 @@ StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
       per_block(L, {nc.position_density, nc.gyro_noise_density, a_density, nc.gyro_bias_random_walk,
                     state_.accel_bias_random_walk, state_.time_offset_random_walk,
                     state_.extrinsic_rotation_random_walk, state_.extrinsic_translation_random_walk,
-                    state_.baro_bias_random_walk});
+                    state_.baro_bias_random_walk, 0.0});
   return StateVec(density.cwiseAbs2() * dt).asDiagonal();
 }
 
 void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   model_->begin_step(ukf.state(), imu_, t0, t1);
+  const Eigen::Vector2d p0 = ukf.state().p_world.head<2>();
   ukf.predict(
       [&](const NavState& x) {
         NavState y = model_->propagate(x, imu_, t0, t1);
@@ -74,6 +75,11 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
         return y;
       },
       process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));
+  // The map height walks per metre the mean moved (the learned model moves it without the state's velocity).
+  if (ukf.layout().has(StateBlock::kMapHeight)) {
+    const double q = state_.map_height_random_walk;
+    ukf.add_variance(StateBlock::kMapHeight, q * q * (ukf.state().p_world.head<2>() - p0).norm());
+  }
 }
 
 }  // namespace mrio

@@ -44,8 +44,15 @@ struct StateConfig {
   bool baro_bias = false;
   double initial_baro_bias_sigma_m = 0.3;  ///< [m]
   double baro_bias_random_walk = 0.01;     ///< weather and ventilation [m/sqrt(s)]
+  /// The registration's map as a frame of its own that may sit higher or lower than the world: the array's
+  /// elevation bias makes a surface seen from nearer look lower, so scan-to-map matching climbs or sinks at
+  /// a rate per metre travelled that no other measurement shares. With the block, the registration measures
+  /// the map frame's pose and the world height stays with the velocity, gravity and barometer.
+  bool map_height = false;
+  double initial_map_height_sigma_m = 1e-3;  ///< [m] (the map starts at the first pose)
+  double map_height_random_walk = 0.02;      ///< per metre travelled horizontally [m/sqrt(m)]
 
-  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic, baro_bias); }
+  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height); }
 };
 
 /// Mean body-frame specific force and rate of the samples stamped in an interval.

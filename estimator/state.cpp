@@ -5,7 +5,7 @@
 namespace mrio {
 
 int block_size(StateBlock b) {
-  return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias ? 1 : 3;
+  return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias || b == StateBlock::kMapHeight ? 1 : 3;
 }
 
 std::string_view block_name(StateBlock b) {
@@ -19,13 +19,15 @@ std::string_view block_name(StateBlock b) {
     case StateBlock::kExtrinsicRotation: return "extrinsic_rotation";
     case StateBlock::kExtrinsicTranslation: return "extrinsic_translation";
     case StateBlock::kBaroBias: return "baro_bias";
+    case StateBlock::kMapHeight: return "map_height";
   }
   return "?";
 }
 
-StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias) {
+StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias, bool map_height) {
   offset_.fill(-1);
-  const bool active[kStateBlocks] = {true, true, true, true, accel_bias, time_offset, extrinsic, extrinsic, baro_bias};
+  const bool active[kStateBlocks] = {true,      true,      true,      true,     accel_bias,
+                                     time_offset, extrinsic, extrinsic, baro_bias, map_height};
   for (int i = 0; i < kStateBlocks; ++i) {
     if (!active[i]) continue;
     offset_[static_cast<std::size_t>(i)] = dim_;
@@ -54,6 +56,12 @@ Eigen::Isometry3d NavState::T_world_body() const {
   return T;
 }
 
+Eigen::Isometry3d NavState::T_map_body() const {
+  Eigen::Isometry3d T = T_world_body();
+  T.translation().z() += map_height_m;
+  return T;
+}
+
 Eigen::Isometry3d NavState::T_body_radar() const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = q_body_radar.toRotationMatrix();
@@ -77,6 +85,7 @@ NavState boxplus(const NavState& x, const StateVec& d, const StateLayout& L) {
   if (L.has(StateBlock::kExtrinsicTranslation))
     y.p_body_radar = x.p_body_radar + d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation));
   if (L.has(StateBlock::kBaroBias)) y.baro_bias_m = x.baro_bias_m + d[L.offset(StateBlock::kBaroBias)];
+  if (L.has(StateBlock::kMapHeight)) y.map_height_m = x.map_height_m + d[L.offset(StateBlock::kMapHeight)];
   return y;
 }
 
@@ -95,6 +104,7 @@ StateVec boxminus(const NavState& a, const NavState& b, const StateLayout& L) {
   if (L.has(StateBlock::kExtrinsicTranslation))
     d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation)) = a.p_body_radar - b.p_body_radar;
   if (L.has(StateBlock::kBaroBias)) d[L.offset(StateBlock::kBaroBias)] = a.baro_bias_m - b.baro_bias_m;
+  if (L.has(StateBlock::kMapHeight)) d[L.offset(StateBlock::kMapHeight)] = a.map_height_m - b.map_height_m;
   return d;
 }
 

@@ -27,14 +27,15 @@ enum class StateBlock : int {
   kExtrinsicRotation,     ///< rotation of T_body_radar [rad in the tangent]
   kExtrinsicTranslation,  ///< translation of T_body_radar [m]
   kBaroBias,              ///< barometric height minus the world height [m]
+  kMapHeight,             ///< the registration map's height minus the world's [m]
 };
-constexpr int kStateBlocks = 9;
-constexpr int kMaxStateDim = 23;  ///< every block active
+constexpr int kStateBlocks = 10;
+constexpr int kMaxStateDim = 24;  ///< every block active
 
-/// Tangent size of a block (3, or 1 for the time offset and the barometer bias).
+/// Tangent size of a block (3, or 1 for the time offset, the barometer bias and the map height).
 int block_size(StateBlock b);
 /// Lower-case name ("position", "attitude", "velocity", "gyro_bias", "accel_bias", "time_offset",
-/// "extrinsic_rotation", "extrinsic_translation", "baro_bias").
+/// "extrinsic_rotation", "extrinsic_translation", "baro_bias", "map_height").
 std::string_view block_name(StateBlock b);
 
 /// Tangent vectors and covariances: dynamic size up to kMaxStateDim, no heap allocation.
@@ -48,7 +49,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 class StateLayout {
  public:
   StateLayout() : StateLayout(false, false, false) {}
-  StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false);
+  StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false, bool map_height = false);
   bool has(StateBlock b) const { return offset_[static_cast<std::size_t>(b)] >= 0; }
   /// Offset of an active block in the tangent vector (-1 when inactive).
   int offset(StateBlock b) const { return offset_[static_cast<std::size_t>(b)]; }
@@ -73,8 +74,11 @@ struct NavState {
   Eigen::Quaterniond q_body_radar = Eigen::Quaterniond::Identity();  ///< radar -> body
   Eigen::Vector3d p_body_radar = Eigen::Vector3d::Zero();            ///< radar origin in the body frame [m]
   double baro_bias_m = 0.0;  ///< barometric height (from the reference pressure) minus p_world.z() [m]
+  double map_height_m = 0.0;  ///< the height of the registration's map frame minus the world's [m]
 
   Eigen::Isometry3d T_world_body() const;
+  /// The body in the registration map's frame: T_world_body raised by map_height_m.
+  Eigen::Isometry3d T_map_body() const;
   Eigen::Isometry3d T_body_radar() const;
 };
 

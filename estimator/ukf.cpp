@@ -52,6 +52,13 @@ void Ukf::forget(StateBlock block, double sigma) {
   P_.block(o, o, k, k).diagonal().setConstant(sigma * sigma);
 }
 
+void Ukf::add_variance(StateBlock block, double variance) {
+  if (!layout_.has(block)) throw Error(std::string("Ukf::add_variance: the state has no ") + std::string(block_name(block)) + " block");
+  if (!(variance >= 0.0) || !std::isfinite(variance)) throw Error("Ukf::add_variance: variance must be finite and >= 0");
+  const int o = layout_.offset(block);
+  P_.block(o, o, block_size(block), block_size(block)).diagonal().array() += variance;
+}
+
 std::vector<NavState> Ukf::sigma_points() const {
   const int n = layout_.dim();
   // The decompositions run on plain dynamic matrices: instantiating them for the fixed-capacity StateCov

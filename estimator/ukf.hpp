@@ -48,6 +48,8 @@ class Ukf {
   /// components gets variance sigma^2. The mean stays; the next measurement of the block sets it (a reset, as
   /// PX4's ekf2 resets a velocity its measurements can no longer pass the gate against).
   void forget(StateBlock block, double sigma);
+  /// Adds `variance` to each component of one active block (process noise that is not per second).
+  void add_variance(StateBlock block, double variance);
 
   /// Propagates every sigma point through f, takes their manifold mean and covariance, and adds Q.
   void predict(const std::function<NavState(const NavState&)>& f, const StateCov& Q);

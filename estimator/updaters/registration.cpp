@@ -65,7 +65,8 @@ UpdaterResult RegistrationUpdater::update(Ukf& ukf, const ScanContext& ctx) {
 
 UpdaterResult RegistrationUpdater::match(Ukf& ukf, const ScanContext& ctx) {
   const Eigen::Isometry3d& T_br = ctx.T_body_radar;
-  const ScanMatchResult r = matcher_->match(used_body_, ukf.state().T_world_body(), used_cov_);
+  // The map lives in its own frame, which the map-height block lets float against the world's height.
+  const ScanMatchResult r = matcher_->match(used_body_, ukf.state().T_map_body(), used_cov_);
   if (!r.converged)
     return refused(name(), !matcher_->has_map()                      ? "no map"
                            : r.points < matcher_config_.min_points ? "too few points"
@@ -80,11 +81,11 @@ UpdaterResult RegistrationUpdater::match(Ukf& ukf, const ScanContext& ctx) {
   R(2, 2) = std::max(R(2, 2), vf * vf);
   const StateLayout& L = ukf.layout();
   if (!L.has(StateBlock::kTimeOffset) && !L.has(StateBlock::kExtrinsicRotation))
-    return result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_world_body(); }, r.T_world_body, R,
+    return result_of(name(), ukf.update_pose([](const NavState& x) { return x.T_map_body(); }, r.T_world_body, R,
                                              config_.gate_chi2));
   const Eigen::Isometry3d T_rb_used = T_br.inverse();
   const auto h = [&](const NavState& s) -> Eigen::Isometry3d {
-    return at_scan_time(s, ctx).T_world_body() * s.T_body_radar() * T_rb_used;
+    return at_scan_time(s, ctx).T_map_body() * s.T_body_radar() * T_rb_used;
   };
   return result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2));
 }

@@ -286,6 +286,39 @@ TEST(Ukf, ForgetDropsOneBlocksKnowledgeAndNothingElse) {
   EXPECT_THROW(ukf.forget(StateBlock::kVelocity, 0.0), Error);
 }
 
+// The map height walks per metre travelled, not per second: a body that stands adds nothing, one that moves
+// 2 m adds q^2 * 2, at any speed.
+TEST(Propagator, TheMapHeightWalksPerMetreTravelled) {
+  const double g = 9.81;
+  StateConfig sc;
+  sc.map_height = true;
+  sc.map_height_random_walk = 0.05;
+  const StateLayout L = sc.layout();
+  ASSERT_TRUE(L.has(StateBlock::kMapHeight));
+  const int o = L.offset(StateBlock::kMapHeight);
+  for (const double speed : {0.0, 0.5, 2.0}) {
+    Propagator prop(std::make_unique<ConstantVelocityModel>(), FilterNoiseConfig{}, sc, false, g);
+    for (TimeNs t = 0; t <= 4'000'000'000; t += 5'000'000) {
+      BodyImu s;
+      s.t = t;
+      s.accel = Eigen::Vector3d(0, 0, g);
+      prop.insert(s);
+    }
+    NavState x;
+    x.v_world = {speed * 0.6, speed * 0.8, 0.0};
+    StateCov P = StateVec(StateVec::Constant(L.dim(), 1e-4)).asDiagonal();
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(x, P);
+    const double seconds = 2.0;
+    for (int k = 0; k < 40; ++k) prop.propagate(ukf, k * 50'000'000, (k + 1) * 50'000'000, false);
+    EXPECT_NEAR(ukf.covariance()(o, o) - 1e-4, 0.05 * 0.05 * speed * seconds, 1e-9) << speed;
+    // Held in place (standstill), it does not walk at all.
+    const double before = ukf.covariance()(o, o);
+    prop.propagate(ukf, 2'000'000'000, 2'050'000'000, true);
+    EXPECT_NEAR(ukf.covariance()(o, o), before, 1e-12);
+  }
+}
+
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
   Ukf ukf;
   StateCov P = StateCov::Identity(12, 12) * 1e-4;

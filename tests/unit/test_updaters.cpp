@@ -569,6 +569,48 @@ TEST(RegistrationUpdater, RecoversThePoseAgainstTheMapAndRefusesAnOutlier) {
   EXPECT_EQ(u.update(ukf, c).reason, "too few points");
 }
 
+// A map laid 15 cm too high (the array's elevation bias climbs scan-to-map matching): without the map-height
+// block the match pulls the world height up; with it, a filter sure of its height puts the step in the map
+// frame's height and keeps its own, and the registration's own prediction (the map-frame pose) seeds the next
+// keyframe at the map's height.
+TEST(RegistrationUpdater, AMapThatClimbedMovesTheMapHeightNotTheWorldHeight) {
+  std::mt19937 rng(23);
+  const std::vector<Eigen::Vector3d> world = room(rng);
+  RegistrationConfig rc;
+  rc.use_association = false;
+  rc.vertical_floor_m = 0.03;
+  MatcherConfig mc;
+  mc.keyframe_interval_s = 0.0;
+  NavState truth;
+  const Eigen::Isometry3d T_br = truth.T_body_radar();
+  const double climb = 0.15;
+  Eigen::Isometry3d T_map_world = Eigen::Isometry3d::Identity();
+  T_map_world.translation().z() = climb;
+  const RadarScan scan = scan_of(world, truth.T_world_body() * T_br);
+  for (const bool block : {false, true}) {
+    RegistrationUpdater u(rc, AssociationConfig{}, mc);
+    // The map was laid from a pose that sat `climb` high in the map's frame.
+    u.finish_scan(scan, T_map_world * truth.T_world_body(), T_br, false);
+    const StateLayout L(false, false, false, false, block);
+    StateCov P = prior(L);
+    P(2, 2) = 0.01 * 0.01;  // the world height is known to 1 cm (a barometer, a level floor)
+    if (block) P(L.offset(StateBlock::kMapHeight), L.offset(StateBlock::kMapHeight)) = 0.3 * 0.3;
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(truth, P);
+    ScanContext c = registration_context(scan, T_br);
+    const UpdaterResult r = u.update(ukf, c);
+    ASSERT_TRUE(r.accepted) << block << " " << r.reason << " NIS " << r.nis;
+    if (!block) {
+      // 1 cm of height prior against a 3 cm match: most of 15 cm lands in the world height.
+      EXPECT_GT(ukf.state().p_world.z(), 0.01);
+    } else {
+      EXPECT_NEAR(ukf.state().p_world.z(), 0.0, 0.005);
+      EXPECT_NEAR(ukf.state().map_height_m, climb, 0.02);
+      EXPECT_NEAR(ukf.state().T_map_body().translation().z(), climb, 0.02);
+    }
+  }
+}
+
 TEST(RegistrationUpdater, FallsBackToAllPointsWhenTheAssociationStarves) {
   // GIVEN the room seen twice by a sparse radar (every 8th point: 80), and a prediction 10 cm off along the
   // radar's axis: the association's forward gate (|dx| within 5 cm of the predicted motion) then rejects most pairs

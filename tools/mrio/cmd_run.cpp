@@ -86,6 +86,7 @@ nlohmann::json run_json(const RunResult& r) {
                         {"accel_bias_mps2", {x.b_a.x(), x.b_a.y(), x.b_a.z()}},
                         {"radar_time_offset_s", x.time_offset_s},
                         {"baro_bias_m", x.baro_bias_m},
+                        {"map_height_m", x.map_height_m},
                         {"T_body_radar",
                          {{"translation", {x.p_body_radar.x(), x.p_body_radar.y(), x.p_body_radar.z()}},
                           {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}};
