@@ -69,15 +69,16 @@ std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
 }  // namespace
 
 namespace {
-// The barometer's update needs its bias in the state.
-PipelineConfig with_baro_state(PipelineConfig c) {
+// The barometer's update needs its bias in the state; the map's height is a state only where there is a map.
+PipelineConfig with_derived_state(PipelineConfig c) {
   c.state.baro_bias = c.baro.enabled;
+  c.state.map_height = c.state.map_height && c.registration.enabled;
   return c;
 }
 }  // namespace
 
 OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
-    : config_(with_baro_state(config)),
+    : config_(with_derived_state(config)),
       ukf_(config_.ukf, config_.state.layout()),
       propagator_(make_motion_model(config_), config_.noise, config_.state, config_.imu_velocity,
                   config_.gravity_mps2),

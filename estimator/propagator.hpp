@@ -47,10 +47,11 @@ struct StateConfig {
   /// The registration's map as a frame of its own that may sit higher or lower than the world: the array's
   /// elevation bias makes a surface seen from nearer look lower, so scan-to-map matching climbs or sinks at
   /// a rate per metre travelled that no other measurement shares. With the block, the registration measures
-  /// the map frame's pose and the world height stays with the velocity, gravity and barometer.
-  bool map_height = false;
+  /// the map frame's pose and the world height stays with the velocity, gravity and barometer. Only where the
+  /// variant registers (the pipeline leaves the block out otherwise).
+  bool map_height = true;
   double initial_map_height_sigma_m = 1e-3;  ///< [m] (the map starts at the first pose)
-  double map_height_random_walk = 0.02;      ///< per metre travelled horizontally [m/sqrt(m)]
+  double map_height_random_walk = 0.01;      ///< per metre travelled horizontally [m/sqrt(m)]
 
   StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height); }
 };

@@ -185,6 +185,7 @@ std::vector<std::pair<double, double>> run_strapdown(unsigned seed, const std::v
   StateConfig sc;
   sc.accel_bias = true;
   sc.accel_bias_random_walk = 1e-6;
+  sc.map_height = false;  // no map here
   const StateLayout L = sc.layout();
   Propagator prop(std::make_unique<ImuIntegrationModel>(g), nc, sc, true, g);
   Ukf ukf(UkfConfig{}, L);
