@@ -166,6 +166,12 @@ std::vector<ConfigKey> build_schema() {
              "the map height's initial sigma"));
   add(number("state", "map_height_random_walk", "m/sqrt(m)", MRIO_MEMBER(state.map_height_random_walk), kNonNegative,
              "the map height's random walk per metre travelled horizontally"));
+  add(flag("state", "map_climb", MRIO_MEMBER(state.map_climb),
+           "with the map height: estimate its steady climb per metre moved along the radar's boresight"));
+  add(number("state", "initial_map_climb_sigma", "m/m", MRIO_MEMBER(state.initial_map_climb_sigma), kPositive,
+             "the climb's initial sigma"));
+  add(number("state", "map_climb_random_walk", "(m/m)/sqrt(m)", MRIO_MEMBER(state.map_climb_random_walk),
+             kNonNegative, "the climb's random walk per metre travelled horizontally"));
   // baro
   add(number("baro", "sigma_m", "m", MRIO_MEMBER(baro.sigma_m), kPositive,
              "white noise of one barometer sample, as height"));

@@ -233,7 +233,8 @@ void OdometryPipeline::initialise(TimeNs t) {
   const StateVec sig = per_block(
       L, {nc.initial_position_sigma, nc.initial_rotation_sigma, nc.initial_velocity_sigma, nc.initial_gyro_bias_sigma,
           sc.initial_accel_bias_sigma_mps2, sc.initial_time_offset_sigma_s, sc.initial_extrinsic_rotation_sigma_rad,
-          sc.initial_extrinsic_translation_sigma_m, sc.initial_baro_bias_sigma_m, sc.initial_map_height_sigma_m});
+          sc.initial_extrinsic_translation_sigma_m, sc.initial_baro_bias_sigma_m, sc.initial_map_height_sigma_m,
+          sc.initial_map_climb_sigma});
   StateCov P = sig.cwiseAbs2().asDiagonal();
   // The first pose defines the world's heading, so yaw starts (nearly) certain; roll and pitch carry the
   // accelerometer's uncertainty. Both are set about world axes and carried into the body tangent space.

@@ -67,18 +67,27 @@ StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
 void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   model_->begin_step(ukf.state(), imu_, t0, t1);
   const Eigen::Vector2d p0 = ukf.state().p_world.head<2>();
+  const bool climb = ukf.layout().has(StateBlock::kMapClimb);
   ukf.predict(
       [&](const NavState& x) {
         NavState y = model_->propagate(x, imu_, t0, t1);
         if (hold_position) y.p_world = x.p_world;
         if (imu_velocity_) y.v_world = integrate_velocity(x, imu_, t0, t1, g_);
+        if (climb) {
+          // The distance moved along the radar's horizontal boresight, signed by where its up axis points.
+          const Eigen::Matrix3d R_wr = (x.q_world_body * x.q_body_radar).toRotationMatrix();
+          const Eigen::Vector2d f = R_wr.col(0).head<2>();
+          if (f.norm() > 0.1) y.map_height_m += x.map_climb * (y.p_world - x.p_world).head<2>().dot(f.normalized()) * R_wr(2, 2);
+        }
         return y;
       },
       process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));
   // The map height walks per metre the mean moved (the learned model moves it without the state's velocity).
   if (ukf.layout().has(StateBlock::kMapHeight)) {
     const double q = state_.map_height_random_walk;
-    ukf.add_variance(StateBlock::kMapHeight, q * q * (ukf.state().p_world.head<2>() - p0).norm());
+    const double moved = (ukf.state().p_world.head<2>() - p0).norm();
+    ukf.add_variance(StateBlock::kMapHeight, q * q * moved);
+    if (climb) ukf.add_variance(StateBlock::kMapClimb, state_.map_climb_random_walk * state_.map_climb_random_walk * moved);
   }
 }
 

@@ -52,8 +52,15 @@ struct StateConfig {
   bool map_height = true;
   double initial_map_height_sigma_m = 1e-3;  ///< [m] (the map starts at the first pose)
   double map_height_random_walk = 0.01;      ///< per metre travelled horizontally [m/sqrt(m)]
+  /// With the map height: its steady climb per metre moved along the radar's horizontal boresight (the
+  /// elevation bias as a rate), estimated; the random walk above is then what is left around it.
+  bool map_climb = false;
+  double initial_map_climb_sigma = 0.02;  ///< [m/m]
+  double map_climb_random_walk = 1e-4;    ///< per metre travelled horizontally [(m/m)/sqrt(m)]
 
-  StateLayout layout() const { return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height); }
+  StateLayout layout() const {
+    return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height, map_height && map_climb);
+  }
 };
 
 /// Mean body-frame specific force and rate of the samples stamped in an interval.

@@ -5,7 +5,10 @@
 namespace mrio {
 
 int block_size(StateBlock b) {
-  return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias || b == StateBlock::kMapHeight ? 1 : 3;
+  return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias || b == StateBlock::kMapHeight ||
+                 b == StateBlock::kMapClimb
+             ? 1
+             : 3;
 }
 
 std::string_view block_name(StateBlock b) {
@@ -20,14 +23,16 @@ std::string_view block_name(StateBlock b) {
     case StateBlock::kExtrinsicTranslation: return "extrinsic_translation";
     case StateBlock::kBaroBias: return "baro_bias";
     case StateBlock::kMapHeight: return "map_height";
+    case StateBlock::kMapClimb: return "map_climb";
   }
   return "?";
 }
 
-StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias, bool map_height) {
+StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias, bool map_height,
+                         bool map_climb) {
   offset_.fill(-1);
-  const bool active[kStateBlocks] = {true,      true,      true,      true,     accel_bias,
-                                     time_offset, extrinsic, extrinsic, baro_bias, map_height};
+  const bool active[kStateBlocks] = {true,      true,      true,       true,      accel_bias, time_offset,
+                                     extrinsic, extrinsic, baro_bias, map_height, map_climb};
   for (int i = 0; i < kStateBlocks; ++i) {
     if (!active[i]) continue;
     offset_[static_cast<std::size_t>(i)] = dim_;
@@ -86,6 +91,7 @@ NavState boxplus(const NavState& x, const StateVec& d, const StateLayout& L) {
     y.p_body_radar = x.p_body_radar + d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation));
   if (L.has(StateBlock::kBaroBias)) y.baro_bias_m = x.baro_bias_m + d[L.offset(StateBlock::kBaroBias)];
   if (L.has(StateBlock::kMapHeight)) y.map_height_m = x.map_height_m + d[L.offset(StateBlock::kMapHeight)];
+  if (L.has(StateBlock::kMapClimb)) y.map_climb = x.map_climb + d[L.offset(StateBlock::kMapClimb)];
   return y;
 }
 
@@ -105,6 +111,7 @@ StateVec boxminus(const NavState& a, const NavState& b, const StateLayout& L) {
     d.segment<3>(L.offset(StateBlock::kExtrinsicTranslation)) = a.p_body_radar - b.p_body_radar;
   if (L.has(StateBlock::kBaroBias)) d[L.offset(StateBlock::kBaroBias)] = a.baro_bias_m - b.baro_bias_m;
   if (L.has(StateBlock::kMapHeight)) d[L.offset(StateBlock::kMapHeight)] = a.map_height_m - b.map_height_m;
+  if (L.has(StateBlock::kMapClimb)) d[L.offset(StateBlock::kMapClimb)] = a.map_climb - b.map_climb;
   return d;
 }
 

@@ -28,14 +28,15 @@ enum class StateBlock : int {
   kExtrinsicTranslation,  ///< translation of T_body_radar [m]
   kBaroBias,              ///< barometric height minus the world height [m]
   kMapHeight,             ///< the registration map's height minus the world's [m]
+  kMapClimb,              ///< how fast the map height grows per metre moved along the radar's boresight [m/m]
 };
-constexpr int kStateBlocks = 10;
-constexpr int kMaxStateDim = 24;  ///< every block active
+constexpr int kStateBlocks = 11;
+constexpr int kMaxStateDim = 25;  ///< every block active
 
-/// Tangent size of a block (3, or 1 for the time offset, the barometer bias and the map height).
+/// Tangent size of a block (3, or 1 for the time offset, the barometer bias, the map height and climb).
 int block_size(StateBlock b);
 /// Lower-case name ("position", "attitude", "velocity", "gyro_bias", "accel_bias", "time_offset",
-/// "extrinsic_rotation", "extrinsic_translation", "baro_bias", "map_height").
+/// "extrinsic_rotation", "extrinsic_translation", "baro_bias", "map_height", "map_climb").
 std::string_view block_name(StateBlock b);
 
 /// Tangent vectors and covariances: dynamic size up to kMaxStateDim, no heap allocation.
@@ -49,7 +50,8 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 class StateLayout {
  public:
   StateLayout() : StateLayout(false, false, false) {}
-  StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false, bool map_height = false);
+  StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false, bool map_height = false,
+              bool map_climb = false);
   bool has(StateBlock b) const { return offset_[static_cast<std::size_t>(b)] >= 0; }
   /// Offset of an active block in the tangent vector (-1 when inactive).
   int offset(StateBlock b) const { return offset_[static_cast<std::size_t>(b)]; }
@@ -75,6 +77,9 @@ struct NavState {
   Eigen::Vector3d p_body_radar = Eigen::Vector3d::Zero();            ///< radar origin in the body frame [m]
   double baro_bias_m = 0.0;  ///< barometric height (from the reference pressure) minus p_world.z() [m]
   double map_height_m = 0.0;  ///< the height of the registration's map frame minus the world's [m]
+  /// d map_height / d s, s the distance moved along the radar's horizontal boresight, signed by the radar's up
+  /// axis (an elevation bias of the array climbs the map at this rate) [m/m]
+  double map_climb = 0.0;
 
   Eigen::Isometry3d T_world_body() const;
   /// The body in the registration map's frame: T_world_body raised by map_height_m.

@@ -287,10 +287,22 @@ TEST(Ukf, ForgetDropsOneBlocksKnowledgeAndNothingElse) {
   EXPECT_THROW(ukf.forget(StateBlock::kVelocity, 0.0), Error);
 }
 
+// A constant-velocity propagator fed a level, still IMU (200 Hz) up to `until`.
+Propagator constant_velocity_level(const StateConfig& sc, TimeNs until) {
+  const double g = 9.81;
+  Propagator prop(std::make_unique<ConstantVelocityModel>(), FilterNoiseConfig{}, sc, false, g);
+  for (TimeNs t = 0; t <= until; t += 5'000'000) {
+    BodyImu s;
+    s.t = t;
+    s.accel = Eigen::Vector3d(0, 0, g);
+    prop.insert(s);
+  }
+  return prop;
+}
+
 // The map height walks per metre travelled, not per second: a body that stands adds nothing, one that moves
 // 2 m adds q^2 * 2, at any speed.
 TEST(Propagator, TheMapHeightWalksPerMetreTravelled) {
-  const double g = 9.81;
   StateConfig sc;
   sc.map_height = true;
   sc.map_height_random_walk = 0.05;
@@ -298,13 +310,7 @@ TEST(Propagator, TheMapHeightWalksPerMetreTravelled) {
   ASSERT_TRUE(L.has(StateBlock::kMapHeight));
   const int o = L.offset(StateBlock::kMapHeight);
   for (const double speed : {0.0, 0.5, 2.0}) {
-    Propagator prop(std::make_unique<ConstantVelocityModel>(), FilterNoiseConfig{}, sc, false, g);
-    for (TimeNs t = 0; t <= 4'000'000'000; t += 5'000'000) {
-      BodyImu s;
-      s.t = t;
-      s.accel = Eigen::Vector3d(0, 0, g);
-      prop.insert(s);
-    }
+    Propagator prop = constant_velocity_level(sc, 4'000'000'000);
     NavState x;
     x.v_world = {speed * 0.6, speed * 0.8, 0.0};
     StateCov P = StateVec(StateVec::Constant(L.dim(), 1e-4)).asDiagonal();
@@ -318,6 +324,34 @@ TEST(Propagator, TheMapHeightWalksPerMetreTravelled) {
     prop.propagate(ukf, 2'000'000'000, 2'050'000'000, true);
     EXPECT_NEAR(ukf.covariance()(o, o), before, 1e-12);
   }
+}
+
+// The map climbs by map_climb per metre moved along the radar's horizontal boresight, signed by the radar's up
+// axis: nothing for a sideways move, the opposite sign for a radar mounted upside down.
+TEST(Propagator, TheMapClimbsAlongTheBoresight) {
+  StateConfig sc;
+  sc.map_height = true;
+  sc.map_climb = true;
+  const StateLayout L = sc.layout();
+  ASSERT_TRUE(L.has(StateBlock::kMapClimb));
+  const auto climb_after = [&](const Eigen::Vector3d& v_world, const Eigen::Quaterniond& q_body_radar) {
+    Propagator prop = constant_velocity_level(sc, 2'000'000'000);
+    NavState x;
+    x.v_world = v_world;
+    x.q_body_radar = q_body_radar;
+    x.map_climb = 0.02;
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(x, StateVec(StateVec::Constant(L.dim(), 1e-8)).asDiagonal());
+    for (int k = 0; k < 20; ++k) prop.propagate(ukf, k * 50'000'000, (k + 1) * 50'000'000, false);
+    return ukf.state().map_height_m;  // after 1 s
+  };
+  const Eigen::Quaterniond ahead = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond upside_down(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond yawed(Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()));
+  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, ahead), 0.04, 1e-6);          // 2 m along the boresight
+  EXPECT_NEAR(climb_after({0.0, 2.0, 0.0}, ahead), 0.0, 1e-6);           // 2 m sideways
+  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, upside_down), -0.04, 1e-6);  // the array's up is the world's down
+  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, yawed), 0.04 * 0.5, 1e-6);    // looking 60 deg off the walk
 }
 
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {

@@ -87,6 +87,7 @@ nlohmann::json run_json(const RunResult& r) {
                         {"radar_time_offset_s", x.time_offset_s},
                         {"baro_bias_m", x.baro_bias_m},
                         {"map_height_m", x.map_height_m},
+                        {"map_climb", x.map_climb},
                         {"T_body_radar",
                          {{"translation", {x.p_body_radar.x(), x.p_body_radar.y(), x.p_body_radar.z()}},
                           {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}};
