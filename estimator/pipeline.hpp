@@ -147,7 +147,7 @@ class OdometryPipeline {
   std::vector<std::unique_ptr<Updater>> owned_;
   std::optional<MotionCheck> motion_check_;     // set while a learned model is checked
   std::unique_ptr<DopplerVelocityUpdater> doppler_standby_;  // the Doppler update fall_back puts in the sequence
-  DopplerVelocityUpdater* doppler_ = nullptr;                 // the Doppler update in the sequence or on standby
+  DopplerVelocityUpdater* doppler_ = nullptr;                // the Doppler update in the sequence or on standby
   std::unique_ptr<MotionModel> retired_model_;  // the model replaced by fall_back (an updater still refers to it)
   std::deque<Rewind> history_;  // the last window's scans while the model is checked
   bool replaying_ = false;      // running remembered scans again after a rewind

@@ -77,7 +77,8 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
           // The distance moved along the radar's horizontal boresight, signed by where its up axis points.
           const Eigen::Matrix3d R_wr = (x.q_world_body * x.q_body_radar).toRotationMatrix();
           const Eigen::Vector2d f = R_wr.col(0).head<2>();
-          if (f.norm() > 0.1) y.map_height_m += x.map_climb * (y.p_world - x.p_world).head<2>().dot(f.normalized()) * R_wr(2, 2);
+          if (f.norm() > 0.1)
+            y.map_height_m += x.map_climb * (y.p_world - x.p_world).head<2>().dot(f.normalized()) * R_wr(2, 2);
         }
         return y;
       },
@@ -87,7 +88,8 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
     const double q = state_.map_height_random_walk;
     const double moved = (ukf.state().p_world.head<2>() - p0).norm();
     ukf.add_variance(StateBlock::kMapHeight, q * q * moved);
-    if (climb) ukf.add_variance(StateBlock::kMapClimb, state_.map_climb_random_walk * state_.map_climb_random_walk * moved);
+    const double qc = state_.map_climb_random_walk;
+    if (climb) ukf.add_variance(StateBlock::kMapClimb, qc * qc * moved);
   }
 }
 

@@ -31,7 +31,7 @@ std::string_view block_name(StateBlock b) {
 StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias, bool map_height,
                          bool map_climb) {
   offset_.fill(-1);
-  const bool active[kStateBlocks] = {true,      true,      true,       true,      accel_bias, time_offset,
+  const bool active[kStateBlocks] = {true,      true,      true,      true,       accel_bias, time_offset,
                                      extrinsic, extrinsic, baro_bias, map_height, map_climb};
   for (int i = 0; i < kStateBlocks; ++i) {
     if (!active[i]) continue;

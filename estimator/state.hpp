@@ -75,7 +75,7 @@ struct NavState {
   double time_offset_s = 0.0;                                        ///< radar stamp minus IMU time [s]
   Eigen::Quaterniond q_body_radar = Eigen::Quaterniond::Identity();  ///< radar -> body
   Eigen::Vector3d p_body_radar = Eigen::Vector3d::Zero();            ///< radar origin in the body frame [m]
-  double baro_bias_m = 0.0;  ///< barometric height (from the reference pressure) minus p_world.z() [m]
+  double baro_bias_m = 0.0;   ///< barometric height (from the reference pressure) minus p_world.z() [m]
   double map_height_m = 0.0;  ///< the height of the registration's map frame minus the world's [m]
   /// d map_height / d s, s the distance moved along the radar's horizontal boresight, signed by the radar's up
   /// axis (an elevation bias of the array climbs the map at this rate) [m/m]

@@ -44,7 +44,8 @@ void Ukf::reset(const NavState& x, const StateCov& P) {
 }
 
 void Ukf::forget(StateBlock block, double sigma) {
-  if (!layout_.has(block)) throw Error(std::string("Ukf::forget: the state has no ") + std::string(block_name(block)) + " block");
+  if (!layout_.has(block))
+    throw Error(std::string("Ukf::forget: the state has no ") + std::string(block_name(block)) + " block");
   if (!(sigma > 0.0) || !std::isfinite(sigma)) throw Error("Ukf::forget: sigma must be finite and > 0");
   const int o = layout_.offset(block), k = block_size(block);
   P_.middleRows(o, k).setZero();
@@ -53,8 +54,10 @@ void Ukf::forget(StateBlock block, double sigma) {
 }
 
 void Ukf::add_variance(StateBlock block, double variance) {
-  if (!layout_.has(block)) throw Error(std::string("Ukf::add_variance: the state has no ") + std::string(block_name(block)) + " block");
-  if (!(variance >= 0.0) || !std::isfinite(variance)) throw Error("Ukf::add_variance: variance must be finite and >= 0");
+  if (!layout_.has(block))
+    throw Error(std::string("Ukf::add_variance: the state has no ") + std::string(block_name(block)) + " block");
+  if (!(variance >= 0.0) || !std::isfinite(variance))
+    throw Error("Ukf::add_variance: variance must be finite and >= 0");
   const int o = layout_.offset(block);
   P_.block(o, o, block_size(block), block_size(block)).diagonal().array() += variance;
 }

@@ -37,8 +37,10 @@ UpdaterResult DopplerVelocityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
     return r;
   }
   UpdaterResult r = result_of(name(), ukf.update_vector(h, z, R, gate));
-  if (r.accepted) gated_in_a_row_ = 0;
-  else if (r.reason == "gated") ++gated_in_a_row_;
+  if (r.accepted)
+    gated_in_a_row_ = 0;
+  else if (r.reason == "gated")
+    ++gated_in_a_row_;
   return r;
 }
 

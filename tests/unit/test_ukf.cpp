@@ -348,10 +348,10 @@ TEST(Propagator, TheMapClimbsAlongTheBoresight) {
   const Eigen::Quaterniond ahead = Eigen::Quaterniond::Identity();
   const Eigen::Quaterniond upside_down(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
   const Eigen::Quaterniond yawed(Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitZ()));
-  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, ahead), 0.04, 1e-6);          // 2 m along the boresight
-  EXPECT_NEAR(climb_after({0.0, 2.0, 0.0}, ahead), 0.0, 1e-6);           // 2 m sideways
+  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, ahead), 0.04, 1e-6);         // 2 m along the boresight
+  EXPECT_NEAR(climb_after({0.0, 2.0, 0.0}, ahead), 0.0, 1e-6);          // 2 m sideways
   EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, upside_down), -0.04, 1e-6);  // the array's up is the world's down
-  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, yawed), 0.04 * 0.5, 1e-6);    // looking 60 deg off the walk
+  EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, yawed), 0.04 * 0.5, 1e-6);   // looking 60 deg off the walk
 }
 
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
