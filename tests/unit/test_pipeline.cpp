@@ -195,6 +195,29 @@ TEST(Pipeline, TheGravityUpdateWidensByTheFiltersOwnAcceleration) {
   EXPECT_GE(g_on.accepted, g_off.accepted);
 }
 
+TEST(Pipeline, TheMapHeightIsAStateWhereTheVariantRegisters) {
+  // GIVEN the default configuration of every variant on one run
+  const Dataset ds = short_run();
+  for (const std::string v : {"milli-rio", "milli-rio-doppler", "icp", "cv", "no-association", "doppler-imu"}) {
+    const RunResult r = run_dataset(ds, config_for(ds, v));
+    const bool registers = v != "doppler-imu";
+    // THEN the block is in the state exactly where there is a map to float, and the matches move it
+    EXPECT_EQ(r.layout.has(StateBlock::kMapHeight), registers) << v;
+    EXPECT_FALSE(r.layout.has(StateBlock::kMapClimb)) << v;  // off by default
+    if (registers) EXPECT_NE(r.final_state.map_height_m, 0.0) << v;
+  }
+  // AND switched off, milli-rio runs the state without it
+  PipelineConfig off = config_for(ds, "milli-rio");
+  off.state.map_height = false;
+  EXPECT_FALSE(run_dataset(ds, off).layout.has(StateBlock::kMapHeight));
+  // AND the climb comes only with the height
+  PipelineConfig climb = config_for(ds, "milli-rio");
+  climb.state.map_climb = true;
+  EXPECT_TRUE(run_dataset(ds, climb).layout.has(StateBlock::kMapClimb));
+  climb.state.map_height = false;
+  EXPECT_FALSE(run_dataset(ds, climb).layout.has(StateBlock::kMapClimb));
+}
+
 TEST(PipelineConfigYaml, WrittenConfigReadsBackAndBadKeysAreNamed) {
   PipelineConfig c = variant_config("icp");
   c.doppler.enabled = true;
