@@ -43,23 +43,25 @@ void Ukf::reset(const NavState& x, const StateCov& P) {
   P_ = P;
 }
 
-void Ukf::forget(StateBlock block, double sigma) {
+int Ukf::active_offset(StateBlock block, const char* caller) const {
   if (!layout_.has(block))
-    throw Error(std::string("Ukf::forget: the state has no ") + std::string(block_name(block)) + " block");
+    throw Error(std::string(caller) + ": the state has no " + std::string(block_name(block)) + " block");
+  return layout_.offset(block);
+}
+
+void Ukf::forget(StateBlock block, double sigma) {
+  const int o = active_offset(block, "Ukf::forget"), k = block_size(block);
   if (!(sigma > 0.0) || !std::isfinite(sigma)) throw Error("Ukf::forget: sigma must be finite and > 0");
-  const int o = layout_.offset(block), k = block_size(block);
   P_.middleRows(o, k).setZero();
   P_.middleCols(o, k).setZero();
   P_.block(o, o, k, k).diagonal().setConstant(sigma * sigma);
 }
 
 void Ukf::add_variance(StateBlock block, double variance) {
-  if (!layout_.has(block))
-    throw Error(std::string("Ukf::add_variance: the state has no ") + std::string(block_name(block)) + " block");
+  const int o = active_offset(block, "Ukf::add_variance"), k = block_size(block);
   if (!(variance >= 0.0) || !std::isfinite(variance))
     throw Error("Ukf::add_variance: variance must be finite and >= 0");
-  const int o = layout_.offset(block);
-  P_.block(o, o, block_size(block), block_size(block)).diagonal().array() += variance;
+  P_.block(o, o, k, k).diagonal().array() += variance;
 }
 
 std::vector<NavState> Ukf::sigma_points() const {

@@ -65,6 +65,8 @@ class Ukf {
                              const Eigen::MatrixXd& R, double gate);
 
  private:
+  /// The tangent offset of an active block; throws Error naming `caller` if the layout does not have it.
+  int active_offset(StateBlock block, const char* caller) const;
   std::vector<NavState> sigma_points() const;
   UpdateResult apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y, double gate);
   UkfConfig config_;

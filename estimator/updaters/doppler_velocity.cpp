@@ -26,17 +26,17 @@ UpdaterResult DopplerVelocityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   const Eigen::MatrixXd R = vertical ? Eigen::MatrixXd(R3) : Eigen::MatrixXd(R3.topLeftCorner<2, 2>());
   const Eigen::VectorXd z = vertical ? Eigen::VectorXd(ev.v_radar) : Eigen::VectorXd(ev.v_radar.head<2>());
   const double gate = vertical ? config_.gate_chi2 + 2.45 : config_.gate_chi2;  // 3 vs 2 dof
+  // A reset forgets the velocity and takes this fit ungated; it waits for a fit strong enough to trust.
   const bool locked_out = config_.reset_after_gated > 0 && gated_in_a_row_ >= config_.reset_after_gated;
-  if ((reset_requested_ || locked_out) && ev.inliers >= config_.reset_min_inliers) {
-    ukf.forget(StateBlock::kVelocity, config_.reset_sigma_mps);
-    UpdaterResult r = result_of(name(), ukf.update_vector(h, z, R, std::numeric_limits<double>::infinity()));
+  const bool reset = (reset_requested_ || locked_out) && ev.inliers >= config_.reset_min_inliers;
+  if (reset) ukf.forget(StateBlock::kVelocity, config_.reset_sigma_mps);
+  UpdaterResult r =
+      result_of(name(), ukf.update_vector(h, z, R, reset ? std::numeric_limits<double>::infinity() : gate));
+  if (reset) {
     r.fallback = reset_requested_ ? "velocity reset: the motion model was retired"
                                   : "velocity reset: the gate had refused it too often in a row";
     reset_requested_ = false;
-    if (r.accepted) gated_in_a_row_ = 0;
-    return r;
   }
-  UpdaterResult r = result_of(name(), ukf.update_vector(h, z, R, gate));
   if (r.accepted)
     gated_in_a_row_ = 0;
   else if (r.reason == "gated")
