@@ -65,7 +65,7 @@ struct Workspace {
   std::vector<AsymPath> asym;
   std::vector<Eigen::Vector3f> asym_origin, asym_dir;
   std::vector<float> asym_max;
-  std::vector<RayHit> asym_hits;
+  std::vector<char> asym_blocked;  // bool as bytes: occluded_many writes through a pointer
   std::vector<Material> bodies;  // the walkers' skin and clothes, this frame
   std::vector<RayHit> bounce_hits;
 };
@@ -470,11 +470,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   }
   if (ph.asymmetric_multipath) {
     const int n_asym = static_cast<int>(ws.asym.size());
-    ws.asym_hits.resize(static_cast<std::size_t>(n_asym));
-    caster_.cast_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym, ws.asym_hits.data());
+    ws.asym_blocked.resize(static_cast<std::size_t>(n_asym));
+    caster_.occluded_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym,
+                          reinterpret_cast<bool*>(ws.asym_blocked.data()));
     out.secondary_rays += n_asym;
     for (int a = 0; a < n_asym; ++a) {
-      if (ws.asym_hits[static_cast<std::size_t>(a)].hit) continue;  // the target does not see the radar
+      if (ws.asym_blocked[static_cast<std::size_t>(a)]) continue;  // the target does not see the radar
       const Workspace::AsymPath& path = ws.asym[static_cast<std::size_t>(a)];
       const std::size_t b = static_cast<std::size_t>(path.bounce);
       const int object = ws.bounce_hits[b].object;
@@ -500,7 +501,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     if (u.z() > sin_half_el || u.z() < -sin_half_el) continue;
     const float horiz = std::hypot(u.x(), u.y());
     if (horiz <= 0.0f || u.x() / horiz < cos_half_az) continue;
-    if (caster_.cast(origin, u_w, dist - 0.02f).hit) continue;  // occluded
+    if (caster_.occluded(origin, u_w, dist - 0.02f)) continue;
     add(dist, u, two_way(u) * ps.rcs_m2 / (static_cast<double>(dist) * dist), ps.object, SourceKind::kDirect,
         derive_seed(seed_, 0x5CA7000ULL + si));
   }

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,65 @@ inline RayHit to_hit(const RTCRayHit& rh, const Eigen::Vector3f& d, const std::v
   return h;
 }
 
+// Rays in 16-wide packets (SoA, as Embree's packet kernels take them): ray i of n has origin org(i),
+// unit direction dir(i) and range [1e-4, tmax(i)]. Lanes past n are masked off. The intersection is the
+// same test as for one ray; results differ from rtcIntersect1's by an ulp of distance now and then.
+template <class Org, class Dir, class Tmax, class Done>
+void for_packets(int n, Org org, Dir dir, Tmax tmax, Done done) {
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (int start = 0; start < n; start += 16) {
+    const int m = std::min(16, n - start);
+    for (int k = 0; k < 16; ++k) {
+      const int i = start + std::min(k, m - 1);
+      const Eigen::Vector3f& o = org(i);
+      const Eigen::Vector3f& d = dir(i);
+      valid[k] = k < m ? -1 : 0;
+      packet.ray.org_x[k] = o.x();
+      packet.ray.org_y[k] = o.y();
+      packet.ray.org_z[k] = o.z();
+      packet.ray.dir_x[k] = d.x();
+      packet.ray.dir_y[k] = d.y();
+      packet.ray.dir_z[k] = d.z();
+      packet.ray.tnear[k] = 1e-4f;
+      packet.ray.tfar[k] = tmax(i);
+      packet.ray.mask[k] = 0xFFFFFFFFu;
+      packet.ray.flags[k] = 0;
+      packet.ray.time[k] = 0.0f;
+      packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    done(valid, packet, start, m);
+  }
+}
+
+// Lane k of a packet as one ray's result.
+RTCRayHit lane(const RTCRayHit16& packet, int k) {
+  RTCRayHit rh;
+  rh.ray.tfar = packet.ray.tfar[k];
+  rh.hit.geomID = packet.hit.geomID[k];
+  rh.hit.primID = packet.hit.primID[k];
+  rh.hit.Ng_x = packet.hit.Ng_x[k];
+  rh.hit.Ng_y = packet.hit.Ng_y[k];
+  rh.hit.Ng_z = packet.hit.Ng_z[k];
+  return rh;
+}
+
+// The nearest hits of n rays, cast as coherent 16-wide packets.
+template <class Org, class Tmax>
+void intersect_packets(RTCScene scene, const std::vector<int>& objects, int n, Org org,
+                       const Eigen::Vector3f* directions, Tmax tmax, RayHit* hits) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for_packets(
+      n, org, [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, tmax,
+      [&](int* valid, RTCRayHit16& packet, int start, int m) {
+        rtcIntersect16(valid, scene, &ctx, &packet);
+        for (int k = 0; k < m; ++k) hits[start + k] = to_hit(lane(packet, k), directions[start + k], objects);
+      });
+}
+
 }  // namespace
 
 RayHit RayCaster::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const {
@@ -90,30 +150,42 @@ RayHit RayCaster::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
   return to_hit(rh, direction, impl_->triangle_object);
 }
 
-void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
-                          int n, RayHit* hits) const {
-  thread_local std::vector<RTCRayHit> batch;
-  batch.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) fill_ray(batch[static_cast<std::size_t>(i)], origins[i], directions[i], max_distances[i]);
+bool RayCaster::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  if (n > 0) rtcIntersect1M(impl_->scene, &ctx, batch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-  for (int i = 0; i < n; ++i)
-    hits[i] = to_hit(batch[static_cast<std::size_t>(i)], directions[i], impl_->triangle_object);
+  RTCRayHit rh;
+  fill_ray(rh, origin, direction, max_distance);
+  rtcOccluded1(impl_->scene, &ctx, &rh.ray);
+  return rh.ray.tfar < 0.0f;  // Embree marks an occluded ray with tfar = -inf
+}
+
+void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
+                          int n, RayHit* hits) const {
+  // Neighbouring rays of a batch come from neighbouring primary rays (a mirror keeps a fan a fan): packets.
+  intersect_packets(
+      impl_->scene, impl_->triangle_object, n, [&](int i) -> const Eigen::Vector3f& { return origins[i]; }, directions,
+      [&](int i) { return max_distances[i]; }, hits);
+}
+
+void RayCaster::occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
+                              const float* max_distances, int n, bool* blocked) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for_packets(
+      n, [&](int i) -> const Eigen::Vector3f& { return origins[i]; },
+      [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, [&](int i) { return max_distances[i]; },
+      [&](int* valid, RTCRayHit16& packet, int start, int m) {
+        rtcOccluded16(valid, impl_->scene, &ctx, &packet.ray);
+        for (int k = 0; k < m; ++k) blocked[start + k] = packet.ray.tfar[k] < 0.0f;
+      });
 }
 
 void RayCaster::cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,
                          RayHit* hits) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  for (int i = 0; i < n; ++i) {
-    RTCRayHit rh;
-    fill_ray(rh, origin, directions[i], max_distance);
-    rtcIntersect1(impl_->scene, &ctx, &rh);
-    hits[i] = to_hit(rh, directions[i], impl_->triangle_object);
-  }
+  intersect_packets(
+      impl_->scene, impl_->triangle_object, n, [&](int) -> const Eigen::Vector3f& { return origin; }, directions,
+      [&](int) { return max_distance; }, hits);
 }
 
 }  // namespace mrio::sim

@@ -27,11 +27,20 @@ class RayCaster {
   /// Casts one ray from origin along the unit direction, up to max_distance.
   RayHit cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
 
-  /// Casts n independent rays (origins, unit directions, max distances) as one Embree stream.
+  /// Whether anything lies along the ray from origin within max_distance (cheaper than cast: any hit ends it).
+  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
+
+  /// Casts n independent rays (origins, unit directions, max distances) in 16-wide packets: fastest where
+  /// neighbours in the arrays are neighbours in space.
   void cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances, int n,
                  RayHit* hits) const;
 
-  /// Casts n rays sharing an origin (directions unit length); writes n hits.
+  /// occluded() for n rays, in packets: blocked[i] for ray i.
+  void occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
+                     int n, bool* blocked) const;
+
+  /// Casts n rays sharing an origin (directions unit length) in 16-wide packets; writes n hits. A hit's distance
+  /// may differ from cast()'s by an ulp.
   void cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,
                 RayHit* hits) const;
 

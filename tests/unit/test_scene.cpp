@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "estimator/error.hpp"
 #include "sim/raycaster.hpp"
@@ -47,6 +49,52 @@ TEST(RayCaster, HitsTheNearestSurfaceWithItsId) {
   EXPECT_EQ(s.objects[f.object].name, "floor");
   EXPECT_NEAR(f.distance, 0.5f, 1e-5f);
   EXPECT_FALSE(caster.cast(Eigen::Vector3f(4.0f, 3.0f, 2.5f), Eigen::Vector3f(1, 0, 0), 3.0f).hit);
+}
+
+TEST(RayCaster, PacketsAgreeWithSingleRays) {
+  // GIVEN the lab and 1,000 rays in every direction from three places (a fan, and scattered rays with their
+  // own origins and ranges, of which some end short of any surface)
+  const Scene s = load_scene(kScenes + "mocap_lab.yaml");
+  const RayCaster caster(s);
+  std::vector<Eigen::Vector3f> origins, dirs;
+  std::vector<float> tmax;
+  for (int i = 0; i < 1000; ++i) {
+    const double a = 0.37 * i, z = std::fmod(0.013 * i * i, 2.0) - 1.0;  // a spiral over the sphere
+    const double r = std::sqrt(1.0 - z * z);
+    dirs.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), static_cast<float>(z));
+    origins.emplace_back(i % 3 == 0 ? Eigen::Vector3f(4.0f, 3.0f, 2.5f)
+                                    : i % 3 == 1 ? Eigen::Vector3f(1.0f, 1.0f, 0.5f) : Eigen::Vector3f(6.5f, 4.0f, 1.2f));
+    tmax.push_back(i % 7 == 0 ? 1.5f : 30.0f);
+  }
+  const int n = static_cast<int>(dirs.size());  // 1000: the last packet is partly empty
+  std::vector<RayHit> fan(dirs.size()), many(dirs.size());
+  std::vector<char> blocked(dirs.size());
+  caster.cast_fan(origins[0], dirs.data(), n, 30.0f, fan.data());
+  caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, many.data());
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked.data()));
+  int hits = 0, misses = 0;
+  for (int i = 0; i < n; ++i) {
+    // THEN each packet lane meets what the same ray cast alone meets, at its distance within float rounding
+    const RayHit one_fan = caster.cast(origins[0], dirs[i], 30.0f);
+    ASSERT_EQ(fan[i].hit, one_fan.hit) << i;
+    if (one_fan.hit) {
+      EXPECT_EQ(fan[i].object, one_fan.object) << i;
+      EXPECT_NEAR(fan[i].distance, one_fan.distance, 1e-5f * one_fan.distance) << i;
+      EXPECT_NEAR((fan[i].normal - one_fan.normal).norm(), 0.0f, 1e-5f) << i;
+    }
+    const RayHit one = caster.cast(origins[i], dirs[i], tmax[i]);
+    ASSERT_EQ(many[i].hit, one.hit) << i;
+    one.hit ? ++hits : ++misses;
+    if (one.hit) {
+      EXPECT_EQ(many[i].object, one.object) << i;
+      EXPECT_NEAR(many[i].distance, one.distance, 1e-5f * one.distance) << i;
+    }
+    // AND the occlusion queries say whether anything is there, one ray or many
+    EXPECT_EQ(static_cast<bool>(blocked[static_cast<std::size_t>(i)]), one.hit) << i;
+    EXPECT_EQ(caster.occluded(origins[i], dirs[i], tmax[i]), one.hit) << i;
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(misses, 50);  // the short rays: the test sees both answers
 }
 
 struct BadScene {
