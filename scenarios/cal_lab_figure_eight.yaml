@@ -18,6 +18,8 @@ trajectory:
   segments:
     - {type: figure_eight, radius: 1.2}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
-# Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (7.4 cm, 0.67 deg, precision 0.876 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.84}
+# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). Rotation and precision set from
+# measurement (0.67 deg, precision 0.876 on 2026-12-13) with a 30% margin; the ATE from the seed spread, since
+# one seed's ATE moves by 5 cm when the simulator redraws its noise: 20% over the largest of seeds 101-404 under
+# two simulator versions (12.3 cm, 2026-12-22; their mean 10.4 cm). See scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.15, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.84}

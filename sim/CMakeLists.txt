@@ -14,3 +14,5 @@ add_library(sim STATIC
 )
 target_link_libraries(sim PUBLIC estimator
                           PRIVATE embree tinyobjloader::tinyobjloader yaml-cpp $<BUILD_INTERFACE:mrio_warnings>)
+# The radar's inner loops call sqrt on values that cannot be negative: without errno they vectorise.
+target_compile_options(sim PRIVATE -fno-math-errno)

@@ -7,6 +7,7 @@
 
 #include "estimator/error.hpp"
 #include "sim/cfar_noise.hpp"
+#include "sim/fast_math.hpp"
 #include "sim/rng.hpp"
 
 namespace mrio::sim {
@@ -77,6 +78,27 @@ float array_factor(float dw) {
   return std::fabs(std::sin(static_cast<float>(kPi) * dw * kAz * 0.5f) / (kAz * s));
 }
 
+// Complex product without the C99 Annex G recovery of infinities (std::complex's operator* tests every
+// product for NaN and may call __mulsc3): nothing here is infinite.
+inline cf mul(cf a, cf b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+}  // namespace
+
+// The phase steps of a return from u along the azimuth array (TI x is -y) and to the elevated row.
+RadarSimulator::Steering RadarSimulator::steering(const Eigen::Vector3f& u) {
+  Steering st;
+  float s, c;
+  fast::sincos(static_cast<float>(kPi) * -u.y(), s, c);
+  st.step_x = {c, s};
+  fast::sincos(static_cast<float>(kPi) * u.z(), s, c);
+  st.el_phase = {c, s};
+  return st;
+}
+
+namespace {
+
 float wrap_w(float w) {
   while (w >= 1.0f) w -= 2.0f;
   while (w < -1.0f) w += 2.0f;
@@ -109,6 +131,7 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
       const double q = (az / half_az) * (az / half_az) + (el / half_el) * (el / half_el);
       ray_two_way_.push_back(std::pow(10.0, -0.6 * q));
       ray_gain_.push_back(static_cast<float>(ray_two_way_.back() * d_az * d_el * std::cos(e)));
+      ray_steering_.push_back(steering(directions_.back()));
     }
   }
   for (const Material& m : scene_.materials) {
@@ -187,9 +210,14 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   const Eigen::Matrix3f R_rw = R_wr.transpose();
   // Two-way antenna gain towards u (radar frame): one-way -3 dB at half the beamwidth.
   const double half_az = config_.beamwidth_az_deg / 2, half_el = config_.beamwidth_el_deg / 2;
-  auto two_way = [half_az, half_el](const Eigen::Vector3f& u) {
-    const double az = std::atan2(u.y(), u.x()) * 180 / kPi, el = std::asin(std::clamp(u.z(), -1.0f, 1.0f)) * 180 / kPi;
-    return std::pow(10.0, -0.6 * ((az / half_az) * (az / half_az) + (el / half_el) * (el / half_el)));
+  // Only the squares of the angles count: |azimuth| = acos of x over the horizontal norm, elevation = pi/2 - acos z.
+  const float inv_az = static_cast<float>(180 / kPi / half_az), inv_el = static_cast<float>(180 / kPi / half_el);
+  auto two_way = [inv_az, inv_el](const Eigen::Vector3f& u) {
+    const float h = std::sqrt(u.x() * u.x() + u.y() * u.y());
+    const float az = (h > 1e-12f ? fast::acos(std::clamp(u.x() / h, -1.0f, 1.0f)) : 0.0f) * inv_az;
+    const float el = (1.57079632679489662f - fast::acos(std::clamp(u.z(), -1.0f, 1.0f))) * inv_el;
+    const float q = az * az + el * el;  // 10^(-0.6 q), nothing past 10^-36
+    return q < 60.0f ? static_cast<double>(std::exp(-1.38155106f * q)) : 0.0;
   };
 
   RadarFrame out;
@@ -222,11 +250,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   // Backscatter per unit solid angle of a surface seen at incidence theta (footprint R^2 dOmega / cos theta
   // folded in): Lambertian diffuse plus a Gaussian specular lobe that only returns near normal incidence.
   auto backscatter = [](const Material& m, float cos_i) {
-    const float theta = std::acos(std::clamp(cos_i, 0.0f, 1.0f));
+    const float theta = fast::acos(std::clamp(cos_i, 0.0f, 1.0f));
     const float r = static_cast<float>(std::max(m.roughness_deg, 0.5) * kPi / 180);
     const float lobe = 1.0f / (2.0f * r * r);
+    const float x = theta * theta * lobe;  // past 80 the lobe is under 1e-34 of its peak: nothing
     return static_cast<double>((1.0f - static_cast<float>(m.specular)) * static_cast<float>(m.reflectivity) * cos_i +
-                               static_cast<float>(m.specular) * std::exp(-theta * theta * lobe) * lobe);
+                               (x < 80.0f ? static_cast<float>(m.specular) * std::exp(-x) * lobe : 0.0f));
   };
 
   // clutterRemoval: the chip subtracts each range bin's mean over the Nl chirps of a TX before the Doppler
@@ -265,8 +294,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   // per frame, as for a walker). `radial`: the return's radial velocity [m/s] where it is not that of a
   // static point seen along u_radar (-v . u): a walker's, a path with legs in two directions, 0 for what is
   // fixed to the radar (near field).
+  // `ray`: u_radar is that primary ray's direction, whose steering phasors are precomputed (the same values).
   auto add = [&](double range, const Eigen::Vector3f& u_radar, double gain_sigma, int object, SourceKind kind,
-                 std::uint64_t place = 0, std::optional<double> radial = std::nullopt) {
+                 std::uint64_t place = 0, std::optional<double> radial = std::nullopt, int ray = -1) {
     if (range <= 0.05 || range > max_range) return;
     const double v_rad = radial ? *radial : -static_cast<double>(v_r.dot(u_radar));
     double snr = k_snr * gain_sigma / (range * range);
@@ -296,14 +326,17 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const double rb_f = range / res;
     const int rb0 = static_cast<int>(std::floor(rb_f));
     const double frac = rb_f - rb0;
-    const cf base = std::polar(h.amp, static_cast<float>(phase));
-    const cf step_x = std::polar(1.0f, static_cast<float>(kPi) * h.w_x);
-    const cf el_phase = std::polar(1.0f, static_cast<float>(kPi) * u_radar.z());
+    // The steering vector; the device's mismatch and the .cfg's compensation multiply each cell's sums once,
+    // after every return is in (before the receiver noise, below).
+    float sn, cs;
+    fast::sincos(static_cast<float>(phase), sn, cs);
+    const cf base(h.amp * cs, h.amp * sn);
+    const Steering st = ray >= 0 ? ray_steering_[static_cast<std::size_t>(ray)] : steering(u_radar);
+    const cf step_x = st.step_x, el_phase = st.el_phase;
     cf steer[kAnt];
     cf p = base;
-    for (int n = 0; n < kAz; ++n, p *= step_x) steer[n] = p;
-    for (int n = 0; n < kEl; ++n) steer[kAz + n] = steer[2 + n] * el_phase;
-    for (int n = 0; n < kAnt; ++n) steer[n] *= calibration_[n];
+    for (int n = 0; n < kAz; ++n, p = mul(p, step_x)) steer[n] = p;
+    for (int n = 0; n < kEl; ++n) steer[kAz + n] = mul(steer[2 + n], el_phase);
     for (int s = 0; s < 2; ++s) {
       const int rb = rb0 + s;
       const float w = static_cast<float>(std::sqrt(s == 0 ? 1.0 - frac : frac));
@@ -372,7 +405,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       const float range = to.norm();
       add(range, R_rw * (to / range), gain, r.object, SourceKind::kDirect, place);
     } else {
-      add(r.distance, directions_[i], gain, r.object, SourceKind::kDirect);
+      add(r.distance, directions_[i], gain, r.object, SourceKind::kDirect, 0, std::nullopt, static_cast<int>(i));
     }
     if (!ph.multipath || m.specular < config_.multipath_min_specular) continue;
     // Mirror power reflectance: the specular fraction times the Rayleigh roughness loss
@@ -388,13 +421,13 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     Eigen::Vector3f d2 = d - 2.0f * d.dot(r.normal) * r.normal;
     // A rough mirror blurs its image: draw the bounce from the specular lobe (Monte Carlo over rays).
     const float rough = static_cast<float>(m.roughness_deg * kPi / 180);
-    // Drawn z, y, x: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
     // Geometric speckle draws it from the patch: a still radar sees the same bounce every frame.
-    std::optional<Rng> patch_rng;
-    if (geometric) patch_rng.emplace(place);
-    Rng& lobe_rng = geometric ? *patch_rng : rng;
-    const float lz = static_cast<float>(lobe_rng.normal()), ly = static_cast<float>(lobe_rng.normal()),
-                lx = static_cast<float>(lobe_rng.normal());
+    std::uint64_t patch_bits = place;
+    const std::uint64_t b1 = geometric ? splitmix64(patch_bits) : rng.next();
+    const std::uint64_t b2 = geometric ? splitmix64(patch_bits) : rng.next();
+    float lx, ly, lz, unused;
+    fast::normal_pair(b1, lx, ly);
+    fast::normal_pair(b2, lz, unused);
     d2 += rough * Eigen::Vector3f(lx, ly, lz);
     d2.normalize();
     if (d2.dot(r.normal) <= 0.0f) continue;
@@ -437,7 +470,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       add(leg + (pb.centre - c1).norm(), R_rw * (to / leg), gain, r2.object, SourceKind::kMultipath,
           derive_seed(ws.bounce_place[static_cast<std::size_t>(b)], pb.key));
     } else {
-      add(rays[i].distance + r2.distance, directions_[i], gain, r2.object, SourceKind::kMultipath);
+      add(rays[i].distance + r2.distance, directions_[i], gain, r2.object, SourceKind::kMultipath, 0, std::nullopt,
+          static_cast<int>(i));
     }
     if (ph.asymmetric_multipath) {
       // The 3-leg paths need the target to face the radar and see it: one occlusion ray each, cast below.
@@ -451,7 +485,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       // specular lobe on the half-angle between the normal and the bisector (monostatic: the incidence angle).
       const float cos_out = -r2.normal.dot(u3_world);
       const Eigen::Vector3f half = (-d2 - u3_world).normalized();
-      const float theta_h = std::acos(std::clamp(r2.normal.dot(half), 0.0f, 1.0f));
+      const float theta_h = fast::acos(std::clamp(r2.normal.dot(half), 0.0f, 1.0f));
       const float rough = static_cast<float>(std::max(m2.roughness_deg, 0.5) * kPi / 180);
       const float lobe = 1.0f / (2.0f * rough * rough);
       const double bistatic = (1.0 - m2.specular) * m2.reflectivity * std::sqrt(std::max(0.0f, cos2 * cos_out)) +
@@ -484,7 +518,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       const double radial = -0.5 * static_cast<double>(v_r.dot(u1 + u3));
       const std::uint64_t place = geometric ? derive_seed(ws.bounce_place[b], path.target ^ 0xA5) : 0;
       add(path.range, u3, path.gain, object, SourceKind::kMultipath, place, radial);  // heard from the target
-      add(path.range, u1, path.gain, object, SourceKind::kMultipath, place, radial);  // heard through the mirror
+      add(path.range, u1, path.gain, object, SourceKind::kMultipath, place, radial,   // heard through the mirror
+          ws.bounce_ray[b]);
     }
   }
 
@@ -555,16 +590,26 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       c.signal_power = 10.0f * log_sum / kAnt;
       continue;
     }
+    for (int n = 0; n < kAnt; ++n) c.x[n] = mul(c.x[n], calibration_[n]);
+    std::uint64_t bits[kAnt];
+    for (int n = 0; n < kAnt; ++n) bits[n] = rng.next();
+    float re[kAnt], im[kAnt];
+    fast::normal_pairs(bits, kAnt, re, im);
+    double product = 1.0;  // of the 12 powers (returns of 1e11 at most): in double's range, and one logarithm
     for (int n = 0; n < kAnt; ++n) {
-      // Imaginary part drawn first: one order for every compiler (argument order is unspecified; this is GCC's, right to left, which the shipped results were made with).
-      const float im = static_cast<float>(rng.normal()) * noise_sigma, re = static_cast<float>(rng.normal()) * noise_sigma;
-      c.x[n] += cf(re, im);
+      c.x[n] += cf(re[n] * noise_sigma, im[n] * noise_sigma);
       const float a2 = std::norm(c.x[n]);
       pp += a2;
-      log_sum += std::log10(a2 + 1e-12f);
+      product *= static_cast<double>(a2 + 1e-12f);
     }
     c.power = pp / kAnt;
-    c.signal_power = 10.0f * log_sum / kAnt;  // detection value [dB]
+    if (!(product > 1e-300 && product < 1e300)) {  // past any SNR a scene gives, but never a wrong answer
+      double sum = 0.0;
+      for (int n = 0; n < kAnt; ++n) sum += std::log10(static_cast<double>(std::norm(c.x[n]) + 1e-12f));
+      c.signal_power = static_cast<float>(10.0 * sum / kAnt);
+    } else {
+      c.signal_power = static_cast<float>(10.0 * std::log10(product) / kAnt);  // detection value [dB]
+    }
   }
   if (zero_doppler) {
     zero_doppler->range_bin.clear();
@@ -637,7 +682,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     for (int n = 0; n < kAz; ++n) tapered[n] = taper[n] * c.x[n];
     for (int k = 0; k < kAngleFft; ++k) {
       cf acc = 0.0f;
-      for (int n = 0; n < kAz; ++n) acc += tapered[n] * twiddle_[k][n];
+      for (int n = 0; n < kAz; ++n) acc += mul(tapered[n], twiddle_[k][n]);
       mag[k] = std::norm(acc);
     }
     int peaks[2] = {-1, -1};
@@ -663,8 +708,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         cf s_az = 0.0f, s_el = 0.0f;
         for (int n = 0; n < kEl; ++n) {
           const cf e = std::polar(1.0f, -static_cast<float>(kPi) * w * (2 + n));
-          s_az += c.x[2 + n] * e;
-          s_el += c.x[kAz + n] * e;
+          s_az += mul(c.x[2 + n], e);
+          s_el += mul(c.x[kAz + n], e);
         }
         wz = std::arg(s_el * std::conj(s_az)) / static_cast<float>(kPi);
       }

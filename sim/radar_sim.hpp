@@ -143,6 +143,11 @@ class RadarSimulator {
   std::vector<Eigen::Vector3f> directions_;       // unit rays in the radar frame
   std::vector<float> ray_gain_;                   // two-way antenna gain x solid angle of each ray (linear)
   std::vector<double> ray_two_way_;               // the two-way antenna gain alone
+  struct Steering {
+    std::complex<float> step_x, el_phase;  // phase step per azimuth antenna, and to the elevated row
+  };
+  static Steering steering(const Eigen::Vector3f& u_radar);
+  std::vector<Steering> ray_steering_;            // each ray's (a return along it: no sine or cosine per return)
   std::array<std::complex<float>, 12> mismatch_;  // the device's per-antenna phase mismatch
   struct NearFieldReturn {
     Eigen::Vector3f u;  // direction, radar frame
