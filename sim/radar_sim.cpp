@@ -57,6 +57,7 @@ struct Workspace {
   std::vector<int> bounce_ray;
   std::vector<std::uint64_t> bounce_place;
   std::vector<Eigen::Vector3f> bounce_centre;
+  std::vector<int> bounce_group;  // mirror and octant: bounces alike share a packet
   // 3-leg paths: each path, and the occlusion ray from the radar to its target (arrays, as Embree takes them).
   struct AsymPath {
     int bounce;             // index into the bounce arrays
@@ -66,6 +67,7 @@ struct Workspace {
   std::vector<AsymPath> asym;
   std::vector<Eigen::Vector3f> asym_origin, asym_dir;
   std::vector<float> asym_max;
+  std::vector<int> asym_group;
   std::vector<char> asym_blocked;  // bool as bytes: occluded_many writes through a pointer
   std::vector<Material> bodies;  // the walkers' skin and clothes, this frame
   std::vector<RayHit> bounce_hits;
@@ -98,6 +100,11 @@ RadarSimulator::Steering RadarSimulator::steering(const Eigen::Vector3f& u) {
 }
 
 namespace {
+
+// A ray's packet group (RayCaster::cast_many): the surface it leaves or heads for, and its direction's octant.
+inline int ray_group(int object, const Eigen::Vector3f& d) {
+  return object * 8 + (d.x() > 0.0f ? 1 : 0) + (d.y() > 0.0f ? 2 : 0) + (d.z() > 0.0f ? 4 : 0);
+}
 
 float wrap_w(float w) {
   while (w >= 1.0f) w -= 2.0f;
@@ -361,6 +368,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_ray.clear();
   ws.bounce_place.clear();
   ws.bounce_centre.clear();
+  ws.bounce_group.clear();
+  ws.asym_group.clear();
   ws.asym.clear();
   ws.asym_origin.clear();
   ws.asym_dir.clear();
@@ -438,16 +447,18 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     ws.bounce_dir.push_back(d2);
     ws.bounce_max.push_back(remaining);
     ws.bounce_ray.push_back(static_cast<int>(i));
+    ws.bounce_group.push_back(ray_group(r.object, d2));
     ws.bounce_reflect.push_back(static_cast<float>(reflect));
     ws.bounce_place.push_back(place);
     ws.bounce_centre.push_back(pa.centre);
   }
-  // The bounces, cast as one stream.
+  // The bounces, cast in packets of alike rays.
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
+  const int n_groups = 8 * static_cast<int>(scene_.objects.size());
   out.secondary_rays = n_bounce;
   ws.bounce_hits.resize(static_cast<std::size_t>(n_bounce));
   caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce,
-                    ws.bounce_hits.data());
+                    ws.bounce_hits.data(), ws.bounce_group.data(), n_groups);
   for (int b = 0; b < n_bounce; ++b) {
     const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
     if (!r2.hit) continue;
@@ -500,13 +511,14 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       ws.asym_origin.push_back(origin);
       ws.asym_dir.push_back(u3_world);
       ws.asym_max.push_back(r3 - 0.02f);
+      ws.asym_group.push_back(ray_group(r2.object, u3_world));
     }
   }
   if (ph.asymmetric_multipath) {
     const int n_asym = static_cast<int>(ws.asym.size());
     ws.asym_blocked.resize(static_cast<std::size_t>(n_asym));
     caster_.occluded_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym,
-                          reinterpret_cast<bool*>(ws.asym_blocked.data()));
+                          reinterpret_cast<bool*>(ws.asym_blocked.data()), ws.asym_group.data(), n_groups);
     out.secondary_rays += n_asym;
     for (int a = 0; a < n_asym; ++a) {
       if (ws.asym_blocked[static_cast<std::size_t>(a)]) continue;  // the target does not see the radar

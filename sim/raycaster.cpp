@@ -81,16 +81,21 @@ inline RayHit to_hit(const RTCRayHit& rh, const Eigen::Vector3f& d, const std::v
 }
 
 // Rays in 16-wide packets (SoA, as Embree's packet kernels take them): ray i of n has origin org(i),
-// unit direction dir(i) and range [1e-4, tmax(i)]. Lanes past n are masked off. The intersection is the
-// same test as for one ray; results differ from rtcIntersect1's by an ulp of distance now and then.
+// unit direction dir(i) and range [1e-4, tmax(i)]. The packets take the rays in `order` (null: 0..n-1);
+// lanes past n are masked off. done(valid, packet, ray, m) gets lane k's ray index in ray[k]. The
+// intersection is the same test as for one ray; results differ from rtcIntersect1's by an ulp of distance
+// now and then.
 template <class Org, class Dir, class Tmax, class Done>
-void for_packets(int n, Org org, Dir dir, Tmax tmax, Done done) {
+void for_packets(int n, const int* order, Org org, Dir dir, Tmax tmax, Done done) {
   alignas(64) RTCRayHit16 packet;
   alignas(64) int valid[16];
+  int ray[16];
   for (int start = 0; start < n; start += 16) {
     const int m = std::min(16, n - start);
     for (int k = 0; k < 16; ++k) {
-      const int i = start + std::min(k, m - 1);
+      const int slot = start + std::min(k, m - 1);
+      const int i = order ? order[slot] : slot;
+      ray[k] = i;
       const Eigen::Vector3f& o = org(i);
       const Eigen::Vector3f& d = dir(i);
       valid[k] = k < m ? -1 : 0;
@@ -108,7 +113,7 @@ void for_packets(int n, Org org, Dir dir, Tmax tmax, Done done) {
       packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
-    done(valid, packet, start, m);
+    done(valid, packet, ray, m);
   }
 }
 
@@ -124,18 +129,35 @@ RTCRayHit lane(const RTCRayHit16& packet, int k) {
   return rh;
 }
 
-// The nearest hits of n rays, cast as coherent 16-wide packets.
+// The rays' indices sorted by group key (counting sort, stable), or null where there are no keys.
+const int* group_order(const int* groups, int n_groups, int n) {
+  if (!groups || n_groups <= 0) return nullptr;
+  thread_local std::vector<int> order, start;
+  start.assign(static_cast<std::size_t>(n_groups) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    if (groups[i] < 0 || groups[i] >= n_groups)
+      throw Error("ray caster: group " + std::to_string(groups[i]) + " of ray " + std::to_string(i) +
+                  " is outside [0, " + std::to_string(n_groups) + ")");
+    ++start[static_cast<std::size_t>(groups[i]) + 1];
+  }
+  for (std::size_t g = 1; g < start.size(); ++g) start[g] += start[g - 1];
+  order.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(start[static_cast<std::size_t>(groups[i])]++)] = i;
+  return order.data();
+}
+
+// The nearest hits of n rays, cast as coherent 16-wide packets in `order`.
 template <class Org, class Tmax>
-void intersect_packets(RTCScene scene, const std::vector<int>& objects, int n, Org org,
+void intersect_packets(RTCScene scene, const std::vector<int>& objects, int n, const int* order, Org org,
                        const Eigen::Vector3f* directions, Tmax tmax, RayHit* hits) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for_packets(
-      n, org, [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, tmax,
-      [&](int* valid, RTCRayHit16& packet, int start, int m) {
+      n, order, org, [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, tmax,
+      [&](int* valid, RTCRayHit16& packet, const int* ray, int m) {
         rtcIntersect16(valid, scene, &ctx, &packet);
-        for (int k = 0; k < m; ++k) hits[start + k] = to_hit(lane(packet, k), directions[start + k], objects);
+        for (int k = 0; k < m; ++k) hits[ray[k]] = to_hit(lane(packet, k), directions[ray[k]], objects);
       });
 }
 
@@ -160,32 +182,32 @@ bool RayCaster::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& d
 }
 
 void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
-                          int n, RayHit* hits) const {
-  // Neighbouring rays of a batch come from neighbouring primary rays (a mirror keeps a fan a fan): packets.
+                          int n, RayHit* hits, const int* groups, int n_groups) const {
   intersect_packets(
-      impl_->scene, impl_->triangle_object, n, [&](int i) -> const Eigen::Vector3f& { return origins[i]; }, directions,
-      [&](int i) { return max_distances[i]; }, hits);
+      impl_->scene, impl_->triangle_object, n, group_order(groups, n_groups, n),
+      [&](int i) -> const Eigen::Vector3f& { return origins[i]; }, directions, [&](int i) { return max_distances[i]; },
+      hits);
 }
 
 void RayCaster::occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
-                              const float* max_distances, int n, bool* blocked) const {
+                              const float* max_distances, int n, bool* blocked, const int* groups, int n_groups) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for_packets(
-      n, [&](int i) -> const Eigen::Vector3f& { return origins[i]; },
+      n, group_order(groups, n_groups, n), [&](int i) -> const Eigen::Vector3f& { return origins[i]; },
       [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, [&](int i) { return max_distances[i]; },
-      [&](int* valid, RTCRayHit16& packet, int start, int m) {
+      [&](int* valid, RTCRayHit16& packet, const int* ray, int m) {
         rtcOccluded16(valid, impl_->scene, &ctx, &packet.ray);
-        for (int k = 0; k < m; ++k) blocked[start + k] = packet.ray.tfar[k] < 0.0f;
+        for (int k = 0; k < m; ++k) blocked[ray[k]] = packet.ray.tfar[k] < 0.0f;
       });
 }
 
 void RayCaster::cast_fan(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int n, float max_distance,
                          RayHit* hits) const {
   intersect_packets(
-      impl_->scene, impl_->triangle_object, n, [&](int) -> const Eigen::Vector3f& { return origin; }, directions,
-      [&](int) { return max_distance; }, hits);
+      impl_->scene, impl_->triangle_object, n, nullptr, [&](int) -> const Eigen::Vector3f& { return origin; },
+      directions, [&](int) { return max_distance; }, hits);
 }
 
 }  // namespace mrio::sim

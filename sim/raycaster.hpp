@@ -30,14 +30,16 @@ class RayCaster {
   /// Whether anything lies along the ray from origin within max_distance (cheaper than cast: any hit ends it).
   bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float max_distance) const;
 
-  /// Casts n independent rays (origins, unit directions, max distances) in 16-wide packets: fastest where
-  /// neighbours in the arrays are neighbours in space.
+  /// Casts n independent rays (origins, unit directions, max distances) in 16-wide packets, fastest where the
+  /// rays of a packet travel together. `groups` (optional, each in [0, n_groups)): the packets take the rays
+  /// group by group (in array order within one), for a caller who knows which rays are alike; hits[i] is
+  /// ray i's either way.
   void cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances, int n,
-                 RayHit* hits) const;
+                 RayHit* hits, const int* groups = nullptr, int n_groups = 0) const;
 
-  /// occluded() for n rays, in packets: blocked[i] for ray i.
+  /// occluded() for n rays, in packets (grouped as cast_many's): blocked[i] for ray i.
   void occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
-                     int n, bool* blocked) const;
+                     int n, bool* blocked, const int* groups = nullptr, int n_groups = 0) const;
 
   /// Casts n rays sharing an origin (directions unit length) in 16-wide packets; writes n hits. A hit's distance
   /// may differ from cast()'s by an ulp.

@@ -97,6 +97,46 @@ TEST(RayCaster, PacketsAgreeWithSingleRays) {
   EXPECT_GT(misses, 50);  // the short rays: the test sees both answers
 }
 
+TEST(RayCaster, GroupingThePacketsChangesNoRaysAnswer) {
+  // GIVEN rays from three places in every direction, and group keys that reorder them across packets
+  const Scene s = load_scene(kScenes + "mocap_lab.yaml");
+  const RayCaster caster(s);
+  std::vector<Eigen::Vector3f> origins, dirs;
+  std::vector<float> tmax;
+  std::vector<int> groups;
+  for (int i = 0; i < 333; ++i) {
+    const double a = 0.61 * i, z = std::fmod(0.029 * i * i, 2.0) - 1.0, r = std::sqrt(1.0 - z * z);
+    dirs.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), static_cast<float>(z));
+    origins.emplace_back(1.0f + 0.01f * static_cast<float>(i % 300), 2.0f, 0.3f + 0.002f * static_cast<float>(i));
+    tmax.push_back(i % 5 == 0 ? 0.8f : 20.0f);
+    groups.push_back((i * 7) % 5);
+  }
+  const int n = static_cast<int>(dirs.size());
+  std::vector<RayHit> plain(dirs.size()), grouped(dirs.size());
+  std::vector<char> blocked(dirs.size()), blocked_grouped(dirs.size());
+  caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, plain.data());
+  caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), 5);
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked.data()));
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked_grouped.data()),
+                       groups.data(), 5);
+  // THEN every ray's answer is the same to the bit: a lane's result does not depend on its packet-mates
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(plain[i].hit, grouped[i].hit) << i;
+    EXPECT_EQ(plain[i].distance, grouped[i].distance) << i;
+    EXPECT_EQ(plain[i].object, grouped[i].object) << i;
+    EXPECT_EQ(plain[i].normal, grouped[i].normal) << i;
+    EXPECT_EQ(blocked[static_cast<std::size_t>(i)], blocked_grouped[static_cast<std::size_t>(i)]) << i;
+  }
+  // AND a key outside [0, n_groups) is refused, naming the ray
+  groups[17] = 5;
+  try {
+    caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), 5);
+    FAIL() << "accepted group 5 of 5";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("group 5 of ray 17 is outside [0, 5)"), std::string::npos) << e.what();
+  }
+}
+
 struct BadScene {
   const char* name;
   const char* text;
