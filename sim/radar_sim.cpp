@@ -1,5 +1,7 @@
 #include "sim/radar_sim.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -199,8 +201,22 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
 
 RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
                                     const Eigen::Vector3d& v_radar, std::uint64_t stream,
-                                    ZeroDopplerProfile* zero_doppler,
-                                    const std::vector<WalkerPose>* walkers) const {
+                                    ZeroDopplerProfile* zero_doppler, const std::vector<WalkerPose>* walkers,
+                                    RadarSimTimings* timings) const {
+  // Stage times, when asked for: each mark() adds the thread CPU time since the last to one stage (CPU time:
+  // on a busy machine wall time would count the other processes' turns too).
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  double last_mark = timings ? cpu_now() : 0.0;
+  auto mark = [&](double RadarSimTimings::*stage) {
+    if (!timings) return;
+    const double now = cpu_now();
+    timings->*stage += now - last_mark;
+    last_mark = now;
+  };
   Rng rng(derive_seed(seed_, 1000 + stream));
   Rng fa(derive_seed(derive_seed(seed_, 0xFA15EULL), stream));  // receiver-noise false alarms
   const RadarPhenomena& ph = config_.phenomena;
@@ -377,8 +393,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bodies.clear();
   if (walkers)
     for (const WalkerPose& w : *walkers) ws.bodies.push_back(Material{"body", w.reflectivity, 0.2, 15.0, 0.5, 0.0, 0.0});
+  mark(&RadarSimTimings::primary_s);  // the set-up so far
   caster_.cast_fan(origin, dirs_world.data(), static_cast<int>(dirs_world.size()), static_cast<float>(max_range * 1.02),
                    rays.data());
+  mark(&RadarSimTimings::primary_cast_s);
   // Walkers: the bodies a ray meets before the scene take its return (their patch speckle is drawn per frame:
   // limbs move); nothing behind them is seen, and nothing bounces off them.
   for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -452,6 +470,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     ws.bounce_place.push_back(place);
     ws.bounce_centre.push_back(pa.centre);
   }
+  mark(&RadarSimTimings::primary_s);
   // The bounces, cast in packets of alike rays.
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
   const int n_groups = 8 * static_cast<int>(scene_.objects.size());
@@ -459,6 +478,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   ws.bounce_hits.resize(static_cast<std::size_t>(n_bounce));
   caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce,
                     ws.bounce_hits.data(), ws.bounce_group.data(), n_groups);
+  mark(&RadarSimTimings::bounce_cast_s);
   for (int b = 0; b < n_bounce; ++b) {
     const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
     if (!r2.hit) continue;
@@ -514,6 +534,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       ws.asym_group.push_back(ray_group(r2.object, u3_world));
     }
   }
+  mark(&RadarSimTimings::bounce_s);
   if (ph.asymmetric_multipath) {
     const int n_asym = static_cast<int>(ws.asym.size());
     ws.asym_blocked.resize(static_cast<std::size_t>(n_asym));
@@ -535,6 +556,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     }
   }
 
+  mark(&RadarSimTimings::three_leg_s);
   // Point scatterers (edges, screws, fixtures): visible ones return by the point-target radar equation.
   const float cos_half_az = static_cast<float>(std::cos(config_.fov_az_deg / 2 * kPi / 180));
   const float sin_half_el = static_cast<float>(std::sin(config_.fov_el_deg / 2 * kPi / 180));
@@ -565,6 +587,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   // Receiver noise: unit power per antenna (complex Gaussian), so cell power reads directly as SNR.
   // The chip's detection matrix is the antenna average of log magnitudes; CFAR compares those dB values
   // (a geometric mean over the window, far less masked by one strong neighbour than a power average).
+  mark(&RadarSimTimings::scatterers_s);
   const float noise_sigma = static_cast<float>(std::sqrt(0.5));
   if (fa_rate_ > 0.0) {
     // Receiver-noise false alarms: the noise cells whose detection value reaches fa_tail_'s threshold this frame, each
@@ -623,6 +646,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       c.signal_power = static_cast<float>(10.0 * std::log10(product) / kAnt);  // detection value [dB]
     }
   }
+  mark(&RadarSimTimings::noise_s);
   if (zero_doppler) {
     zero_doppler->range_bin.clear();
     zero_doppler->antennas.clear();
@@ -797,6 +821,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   if (static_cast<int>(found.size()) > config_.max_points) found.resize(static_cast<std::size_t>(config_.max_points));
   std::stable_sort(found.begin(), found.end(),
                    [](const Candidate& a, const Candidate& b) { return a.range_bin < b.range_bin; });
+  if (timings) {
+    mark(&RadarSimTimings::detection_s);
+    timings->returns += static_cast<long>(hits.size());
+    timings->cells += static_cast<long>(cells.size());
+    ++timings->frames;
+  }
   for (const Candidate& c : found) {
     out.scan.detections.push_back(c.det);
     out.p_true_radar.push_back(c.p_true);

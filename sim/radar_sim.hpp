@@ -108,6 +108,25 @@ struct ZeroDopplerProfile {
   std::vector<std::array<std::complex<float>, 12>> antennas;
 };
 
+/// Where a frame's time goes (thread CPU time, summed over the frames simulate() was given this record):
+/// what bench_sim reports. Costs nothing when not asked for, under 1% when asked.
+struct RadarSimTimings {
+  double primary_cast_s = 0.0;  ///< the primary fan through Embree
+  double primary_s = 0.0;       ///< primary returns: shading, accumulation, bounce set-up (walkers included)
+  double bounce_cast_s = 0.0;   ///< the bounces through Embree
+  double bounce_s = 0.0;        ///< their returns, and the 3-leg paths' set-up
+  double three_leg_s = 0.0;     ///< the 3-leg paths' occlusion rays and returns
+  double scatterers_s = 0.0;    ///< point scatterers (one occlusion ray each) and the near field
+  double noise_s = 0.0;         ///< receiver noise and detection values of every cell with energy
+  double detection_s = 0.0;     ///< CFAR, peak grouping, angles, the point budget
+  long returns = 0;             ///< returns accumulated (a return split over two range bins counts once)
+  long cells = 0;               ///< range-Doppler cells with energy
+  int frames = 0;
+  double total_s() const {
+    return primary_cast_s + primary_s + bounce_cast_s + bounce_s + three_leg_s + scatterers_s + noise_s + detection_s;
+  }
+};
+
 /// The simulator, built once per scene and configuration; simulate() is const and thread-safe.
 class RadarSimulator {
  public:
@@ -118,10 +137,10 @@ class RadarSimulator {
   /// radar's origin, rotation included). `stream` seeds this frame's noise (use the frame index). With
   /// `zero_doppler`, also returns the cube's zero-Doppler column. `walkers`: the people in the scene at this
   /// instant (they occlude the scene and return with their own Doppler, labelled SourceKind::kActor).
+  /// `timings`: adds this frame's stage times to it.
   RadarFrame simulate(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
-                      const Eigen::Vector3d& v_radar, std::uint64_t stream,
-                      ZeroDopplerProfile* zero_doppler = nullptr,
-                      const std::vector<WalkerPose>* walkers = nullptr) const;
+                      const Eigen::Vector3d& v_radar, std::uint64_t stream, ZeroDopplerProfile* zero_doppler = nullptr,
+                      const std::vector<WalkerPose>* walkers = nullptr, RadarSimTimings* timings = nullptr) const;
 
   /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order), before
   /// compensation: the truth a phase calibration is scored against.

@@ -1,7 +1,9 @@
-// Simulator speed on one core: radar frames per second in the lab scene, and what bounds it.
+// Simulator speed on one core: radar frames per second in the lab scene, and what bounds it (each stage's
+// milliseconds a frame, from RadarSimTimings; Embree's rate on the primary fan).
 //   build/bin/bench_sim [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "estimator/radar_config.hpp"
@@ -34,12 +36,14 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   const double period = 0.05;
   const int n = static_cast<int>(l.motion.duration_s() / period);
   std::int64_t k = 0, points = 0, secondary = 0;
+  RadarSimTimings t;
   for (auto _ : state) {
     const int i = static_cast<int>(k % n);
     const MotionState st = l.motion.state(i * period);
     const Eigen::Isometry3d T_wr = st.T_world_body * l.scenario.rig.T_body_radar;
     const Eigen::Vector3d v = T_wr.linear().transpose() * st.v_world;
-    const RadarFrame f = radar.simulate(0, static_cast<std::uint64_t>(i + 1), T_wr, v, static_cast<std::uint64_t>(k));
+    const RadarFrame f = radar.simulate(0, static_cast<std::uint64_t>(i + 1), T_wr, v, static_cast<std::uint64_t>(k),
+                                        nullptr, nullptr, &t);
     points += static_cast<std::int64_t>(f.scan.detections.size());
     secondary += f.secondary_rays;
     benchmark::DoNotOptimize(f);
@@ -51,6 +55,18 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   state.counters["rays_per_frame"] = radar.rays_per_frame();
   state.counters["points_per_frame"] = static_cast<double>(points) / static_cast<double>(k);
   state.counters["secondary_rays_per_frame"] = static_cast<double>(secondary) / static_cast<double>(k);
+  // What bounds it: each stage's share of a frame, and how fast Embree takes the primary fan.
+  const double per = 1e3 / std::max(t.frames, 1);
+  state.counters["ms_fan_cast"] = t.primary_cast_s * per;
+  state.counters["ms_primary"] = t.primary_s * per;
+  state.counters["ms_bounce_cast"] = t.bounce_cast_s * per;
+  state.counters["ms_bounce"] = t.bounce_s * per;
+  state.counters["ms_three_leg"] = t.three_leg_s * per;
+  state.counters["ms_scatterers"] = t.scatterers_s * per;
+  state.counters["ms_noise"] = t.noise_s * per;
+  state.counters["ms_detection"] = t.detection_s * per;
+  state.counters["returns_per_frame"] = static_cast<double>(t.returns) / std::max(t.frames, 1);
+  state.counters["fan_Mrays_per_s"] = radar.rays_per_frame() * t.frames * 1e-6 / std::max(t.primary_cast_s, 1e-12);
 }
 
 void BM_RadarFrame_Lab(benchmark::State& state) {

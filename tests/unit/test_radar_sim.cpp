@@ -348,6 +348,42 @@ TEST(RadarPhenomena, ThreeLegMultipathGivesGhostsWhoseDopplerFitsNoDirection) {
   EXPECT_GT(ghosts_on, ghosts_off);
 }
 
+TEST(RadarSimTimings, RecordsEveryStageAndChangesNoFrame) {
+  // GIVEN the lab with every phenomenon on, each frame simulated with and without a timing record
+  const Scenario s = load_scenario(kScenarios + "default_fast.yaml");
+  const Scene scene = load_scene(s.scene_file);
+  const RayCaster caster(scene);
+  RadarSimConfig rc = s.radar;
+  rc.phenomena.asymmetric_multipath = true;
+  rc.phenomena.near_field = true;
+  const RadarSimulator radar(scene, caster, read_radar_cfg(s.radar_config_file), rc, 5);
+  RadarSimTimings t;
+  long hits = 0;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(1.0 + 0.1 * static_cast<double>(k), 1.5, 0.7);
+    const Eigen::Vector3d v(0.4, 0.1, 0.0);
+    const RadarFrame timed = radar.simulate(0, k, T, v, k, nullptr, nullptr, &t);
+    const RadarFrame plain = radar.simulate(0, k, T, v, k);
+    // THEN the frame is the same to the bit
+    ASSERT_EQ(timed.scan.detections.size(), plain.scan.detections.size()) << k;
+    for (std::size_t i = 0; i < plain.scan.detections.size(); ++i) {
+      EXPECT_EQ(timed.scan.detections[i].p_radar, plain.scan.detections[i].p_radar) << k;
+      EXPECT_EQ(timed.scan.detections[i].snr_db, plain.scan.detections[i].snr_db) << k;
+    }
+    hits += static_cast<long>(plain.scan.detections.size());
+  }
+  // AND every stage that ran took time, and the record counts frames, returns and cells
+  EXPECT_EQ(t.frames, 5);
+  for (double stage : {t.primary_cast_s, t.primary_s, t.bounce_cast_s, t.bounce_s, t.three_leg_s, t.scatterers_s,
+                       t.noise_s, t.detection_s})
+    EXPECT_GT(stage, 0.0);
+  EXPECT_GT(t.returns, 5 * 4000);  // ~5,000 primary rays a frame, most of them returns
+  EXPECT_GT(t.cells, 5 * 100);
+  EXPECT_LT(t.cells, t.returns);
+  EXPECT_GT(hits, 5 * 10);
+}
+
 // A copy of the shipped 20 fps .cfg with edited lines (matched by their first words), in the build tree.
 std::string edited_cfg(const std::string& name, const std::vector<std::pair<std::string, std::string>>& lines) {
   std::ifstream in(std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_milli_rio_20fps.cfg");
