@@ -65,6 +65,7 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   state.counters["ms_scatterers"] = t.scatterers_s * per;
   state.counters["ms_noise"] = t.noise_s * per;
   state.counters["ms_detection"] = t.detection_s * per;
+  state.counters["ms_staged"] = t.total_s() * per;  // the stages' sum: near 1000 / frames_per_s
   state.counters["returns_per_frame"] = static_cast<double>(t.returns) / std::max(t.frames, 1);
   state.counters["fan_Mrays_per_s"] = radar.rays_per_frame() * t.frames * 1e-6 / std::max(t.primary_cast_s, 1e-12);
 }
