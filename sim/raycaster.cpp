@@ -83,8 +83,8 @@ inline RayHit to_hit(const RTCRayHit& rh, const Eigen::Vector3f& d, const std::v
 // Rays in 16-wide packets (SoA, as Embree's packet kernels take them): ray i of n has origin org(i),
 // unit direction dir(i) and range [1e-4, tmax(i)]. The packets take the rays in `order` (null: 0..n-1);
 // lanes past n are masked off. done(valid, packet, ray, m) gets lane k's ray index in ray[k]. The
-// intersection is the same test as for one ray; results differ from rtcIntersect1's by an ulp of distance
-// now and then.
+// intersection is the same test as for one ray; results differ from rtcIntersect1's, and with the packet's
+// other rays, by an ulp of distance now and then, and at ties in which surface is reported.
 template <class Org, class Dir, class Tmax, class Done>
 void for_packets(int n, const int* order, Org org, Dir dir, Tmax tmax, Done done) {
   alignas(64) RTCRayHit16 packet;

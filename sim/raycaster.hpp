@@ -33,7 +33,8 @@ class RayCaster {
   /// Casts n independent rays (origins, unit directions, max distances) in 16-wide packets, fastest where the
   /// rays of a packet travel together. `groups` (optional, each in [0, n_groups)): the packets take the rays
   /// group by group (in array order within one), for a caller who knows which rays are alike; hits[i] is
-  /// ray i's either way.
+  /// ray i's either way. A lane's answer can depend on its packet-mates at the float level: its distance by
+  /// an ulp, and at a tie (two surfaces at the same distance, a shared edge) which one it reports.
   void cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances, int n,
                  RayHit* hits, const int* groups = nullptr, int n_groups = 0) const;
 

@@ -7,6 +7,7 @@
 
 #include "estimator/error.hpp"
 #include "sim/raycaster.hpp"
+#include "sim/rng.hpp"
 #include "sim/scene.hpp"
 
 namespace mrio::sim {
@@ -97,43 +98,50 @@ TEST(RayCaster, PacketsAgreeWithSingleRays) {
   EXPECT_GT(misses, 50);  // the short rays: the test sees both answers
 }
 
-TEST(RayCaster, GroupingThePacketsChangesNoRaysAnswer) {
-  // GIVEN rays from three places in every direction, and group keys that reorder them across packets
+TEST(RayCaster, GroupingThePacketsChangesAnswersOnlyAtTheFloatLevel) {
+  // GIVEN 20,000 rays from anywhere in the lab in any direction, cast as they come and grouped by a key
   const Scene s = load_scene(kScenes + "mocap_lab.yaml");
   const RayCaster caster(s);
+  Rng rng(5);
+  const int n = 20000, n_groups = 7;
   std::vector<Eigen::Vector3f> origins, dirs;
   std::vector<float> tmax;
   std::vector<int> groups;
-  for (int i = 0; i < 333; ++i) {
-    const double a = 0.61 * i, z = std::fmod(0.029 * i * i, 2.0) - 1.0, r = std::sqrt(1.0 - z * z);
-    dirs.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), static_cast<float>(z));
-    origins.emplace_back(1.0f + 0.01f * static_cast<float>(i % 300), 2.0f, 0.3f + 0.002f * static_cast<float>(i));
+  for (int i = 0; i < n; ++i) {
+    origins.emplace_back(static_cast<float>(0.5 + 7.0 * rng.uniform()), static_cast<float>(0.5 + 5.0 * rng.uniform()),
+                         static_cast<float>(0.1 + 2.5 * rng.uniform()));
+    dirs.push_back(Eigen::Vector3f(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()),
+                                   static_cast<float>(rng.normal()))
+                       .normalized());
     tmax.push_back(i % 5 == 0 ? 0.8f : 20.0f);
-    groups.push_back((i * 7) % 5);
+    groups.push_back(static_cast<int>(rng.uniform() * n_groups));
   }
-  const int n = static_cast<int>(dirs.size());
   std::vector<RayHit> plain(dirs.size()), grouped(dirs.size());
   std::vector<char> blocked(dirs.size()), blocked_grouped(dirs.size());
   caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, plain.data());
-  caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), 5);
+  caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), n_groups);
   caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked.data()));
   caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked_grouped.data()),
-                       groups.data(), 5);
-  // THEN every ray's answer is the same to the bit: a lane's result does not depend on its packet-mates
+                       groups.data(), n_groups);
+  // THEN every ray hits or misses as before, at its distance within float rounding; a different surface is
+  // reported only at a tie (the same distance, facing the same way) and rarely
+  int other_surface = 0;
   for (int i = 0; i < n; ++i) {
     ASSERT_EQ(plain[i].hit, grouped[i].hit) << i;
-    EXPECT_EQ(plain[i].distance, grouped[i].distance) << i;
-    EXPECT_EQ(plain[i].object, grouped[i].object) << i;
-    EXPECT_EQ(plain[i].normal, grouped[i].normal) << i;
     EXPECT_EQ(blocked[static_cast<std::size_t>(i)], blocked_grouped[static_cast<std::size_t>(i)]) << i;
+    if (!plain[i].hit) continue;
+    EXPECT_NEAR(plain[i].distance, grouped[i].distance, 1e-6f * plain[i].distance) << i;
+    EXPECT_NEAR((plain[i].normal - grouped[i].normal).norm(), 0.0f, 1e-5f) << i;
+    other_surface += plain[i].object != grouped[i].object;
   }
+  EXPECT_LT(other_surface, n / 200);
   // AND a key outside [0, n_groups) is refused, naming the ray
-  groups[17] = 5;
+  groups[17] = n_groups;
   try {
-    caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), 5);
-    FAIL() << "accepted group 5 of 5";
+    caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), n_groups);
+    FAIL() << "accepted group 7 of 7";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("group 5 of ray 17 is outside [0, 5)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("group 7 of ray 17 is outside [0, 7)"), std::string::npos) << e.what();
   }
 }
 
