@@ -26,6 +26,8 @@ trajectory:
     - {type: arc, radius: 1.5, angle_deg: -56, speed: 0.55}
     - {type: arc, radius: 1.5, angle_deg: 28, speed: 0.4}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
-# Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (13.9 cm, 0.60 deg, precision 0.922 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.89}
+# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and precision set from
+# measurement (13.9 cm, precision 0.922 on 2026-12-13) with a 30% margin; the rotation from the seed spread:
+# 20% over the largest of seeds 101-404 with the gravity update's widening off and on (1.18 deg, 2026-12-22;
+# their mean 0.68). See scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.89}

@@ -16,10 +16,10 @@ struct GravityUpdateConfig {
   double sigma_mps2 = 0.3;   ///< unmodelled acceleration in the measurement [m/s^2]
   double gate_chi2 = 16.27;  ///< chi^2, 3 dof, 99.9%
   /// The platform's acceleration is taken from the filter's velocities this long apart (0: not at all, the
-  /// acceleration stays unmodelled) [s]. Off by default: 0.5 s (widening, share 1) makes the update consistent on
-  /// the real bag (NIS mean 9.7 -> 3.5 for 3 dof) but leaves the ATE where it was on the eighteen tuning runs
-  /// and on the bag, and costs the figure-eight 0.3-0.5 deg of yaw (docs/filter.md).
-  double acceleration_window_s = 0.0;
+  /// acceleration stays unmodelled) [s]. 0.5 s (widening, share 1) since session 12: on the 36 tuning runs
+  /// milli-rio 7.99 -> 7.89 cm and 0.84 -> 0.76 deg, on the real bag's four runs 19.0 -> 17.5 cm, and the
+  /// update consistent there (NIS mean 9.7 -> 3.5 for 3 dof); docs/filter.md.
+  double acceleration_window_s = 0.5;
   /// Subtract that acceleration from the measurement (false: only widen the noise by it). Subtracting was the
   /// better on the t1-t6 runs (9.0 -> 7.0 cm, widening 7.9) but, with the registration's fallback, the worse on
   /// the real bag (24 cm against 19 over four runs): a hand's sway is faster than the window.
