@@ -70,7 +70,7 @@ struct Workspace {
   std::vector<Eigen::Vector3f> asym_origin, asym_dir;
   std::vector<float> asym_max;
   std::vector<int> asym_group;
-  std::vector<char> asym_blocked;  // bool as bytes: occluded_many writes through a pointer
+  std::vector<std::uint8_t> asym_blocked;  // 1: the target does not see the radar
   std::vector<Material> bodies;  // the walkers' skin and clothes, this frame
   std::vector<RayHit> bounce_hits;
 };
@@ -538,8 +538,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   if (ph.asymmetric_multipath) {
     const int n_asym = static_cast<int>(ws.asym.size());
     ws.asym_blocked.resize(static_cast<std::size_t>(n_asym));
-    caster_.occluded_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym,
-                          reinterpret_cast<bool*>(ws.asym_blocked.data()), ws.asym_group.data(), n_groups);
+    caster_.occluded_many(ws.asym_origin.data(), ws.asym_dir.data(), ws.asym_max.data(), n_asym, ws.asym_blocked.data(),
+                          ws.asym_group.data(), n_groups);
     out.secondary_rays += n_asym;
     for (int a = 0; a < n_asym; ++a) {
       if (ws.asym_blocked[static_cast<std::size_t>(a)]) continue;  // the target does not see the radar

@@ -190,7 +190,8 @@ void RayCaster::cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f*
 }
 
 void RayCaster::occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
-                              const float* max_distances, int n, bool* blocked, const int* groups, int n_groups) const {
+                              const float* max_distances, int n, std::uint8_t* blocked, const int* groups,
+                              int n_groups) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -199,7 +200,7 @@ void RayCaster::occluded_many(const Eigen::Vector3f* origins, const Eigen::Vecto
       [&](int i) -> const Eigen::Vector3f& { return directions[i]; }, [&](int i) { return max_distances[i]; },
       [&](int* valid, RTCRayHit16& packet, const int* ray, int m) {
         rtcOccluded16(valid, impl_->scene, &ctx, &packet.ray);
-        for (int k = 0; k < m; ++k) blocked[ray[k]] = packet.ray.tfar[k] < 0.0f;
+        for (int k = 0; k < m; ++k) blocked[ray[k]] = packet.ray.tfar[k] < 0.0f ? 1 : 0;
       });
 }
 

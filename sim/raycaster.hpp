@@ -2,6 +2,7 @@
 /// Ray casting against a Scene with Embree (kept out of this header: pimpl).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 
 #include "sim/scene.hpp"
@@ -38,9 +39,9 @@ class RayCaster {
   void cast_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances, int n,
                  RayHit* hits, const int* groups = nullptr, int n_groups = 0) const;
 
-  /// occluded() for n rays, in packets (grouped as cast_many's): blocked[i] for ray i.
+  /// occluded() for n rays, in packets (grouped as cast_many's): blocked[i] is 1 where ray i is blocked, else 0.
   void occluded_many(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, const float* max_distances,
-                     int n, bool* blocked, const int* groups = nullptr, int n_groups = 0) const;
+                     int n, std::uint8_t* blocked, const int* groups = nullptr, int n_groups = 0) const;
 
   /// Casts n rays sharing an origin (directions unit length) in 16-wide packets; writes n hits. A hit's distance
   /// may differ from cast()'s by an ulp.

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -69,10 +70,10 @@ TEST(RayCaster, PacketsAgreeWithSingleRays) {
   }
   const int n = static_cast<int>(dirs.size());  // 1000: the last packet is partly empty
   std::vector<RayHit> fan(dirs.size()), many(dirs.size());
-  std::vector<char> blocked(dirs.size());
+  std::vector<std::uint8_t> blocked(dirs.size());
   caster.cast_fan(origins[0], dirs.data(), n, 30.0f, fan.data());
   caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, many.data());
-  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked.data()));
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, blocked.data());
   int hits = 0, misses = 0;
   for (int i = 0; i < n; ++i) {
     // THEN each packet lane meets what the same ray cast alone meets, at its distance within float rounding
@@ -117,12 +118,11 @@ TEST(RayCaster, GroupingThePacketsChangesAnswersOnlyAtTheFloatLevel) {
     groups.push_back(static_cast<int>(rng.uniform() * n_groups));
   }
   std::vector<RayHit> plain(dirs.size()), grouped(dirs.size());
-  std::vector<char> blocked(dirs.size()), blocked_grouped(dirs.size());
+  std::vector<std::uint8_t> blocked(dirs.size()), blocked_grouped(dirs.size());
   caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, plain.data());
   caster.cast_many(origins.data(), dirs.data(), tmax.data(), n, grouped.data(), groups.data(), n_groups);
-  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked.data()));
-  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, reinterpret_cast<bool*>(blocked_grouped.data()),
-                       groups.data(), n_groups);
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, blocked.data());
+  caster.occluded_many(origins.data(), dirs.data(), tmax.data(), n, blocked_grouped.data(), groups.data(), n_groups);
   // THEN every ray hits or misses as before, at its distance within float rounding; a different surface is
   // reported only at a tie (the same distance, facing the same way) and rarely
   int other_surface = 0;
