@@ -1,11 +1,16 @@
 include(GoogleTest)
 
 # One executable per module keeps rebuilds small; every test carries a CTest label.
-#   mrio_test(NAME [LABEL label] [LIBS lib...])
+#   mrio_test(NAME [LABEL label] [COST seconds] [LIBS lib...])
+# COST is what ctest orders a first run by (longest first; later runs use the times it measured): give it to
+# executables whose tests take seconds, so that a fresh clone does not start them last.
 function(mrio_test name)
-  cmake_parse_arguments(T "" "LABEL" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;COST" "LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
+  endif()
+  if(NOT T_COST)
+    set(T_COST 0)
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.cpp)
     add_executable(${name} unit/${name}.cpp)
@@ -15,7 +20,7 @@ function(mrio_test name)
   target_link_libraries(${name} PRIVATE estimator ${T_LIBS} GTest::gtest_main mrio_warnings)
   target_compile_definitions(${name} PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MRIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} COST ${T_COST} DISCOVERY_TIMEOUT 30)
 endfunction()
 
 mrio_test(test_time)
@@ -28,7 +33,7 @@ mrio_test(test_association)
 mrio_test(test_motion LIBS sim)
 mrio_test(test_imu_sim LIBS sim)
 mrio_test(test_scene LIBS sim)
-mrio_test(test_radar_sim LIBS sim LABEL sim)
+mrio_test(test_radar_sim LIBS sim sweep LABEL sim)
 mrio_test(test_cfar_noise LIBS sim)
 mrio_test(test_fast_math LIBS sim)
 mrio_test(test_walkers LIBS sim LABEL sim)
@@ -41,7 +46,7 @@ mrio_test(test_scan_matcher)
 mrio_test(test_tlv LIBS hardware)
 mrio_test(test_awr_cli LIBS hardware)
 mrio_test(test_xsens LIBS hardware)
-mrio_test(test_live LIBS hardware sim)
+mrio_test(test_live LIBS hardware sim COST 4)
 mrio_test(test_rosbag LIBS hardware)
 mrio_test(test_ros_odometry LIBS hardware sim)
 mrio_test(test_sweep LIBS sweep)
@@ -64,8 +69,8 @@ endif()
 # The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  mrio_test(test_regression LIBS sim LABEL scenario)
-  mrio_test(test_calibration_scenarios LIBS sim calibrate LABEL scenario)
+  mrio_test(test_regression LIBS sim LABEL scenario COST 2)
+  mrio_test(test_calibration_scenarios LIBS sim calibrate LABEL scenario COST 2)
 endif()
 
 # Every parser as a fuzz target, replayed over its corpus and past crash inputs (tests/fuzz/README.md).
@@ -115,9 +120,14 @@ if(MRIO_HAVE_ROSBAG)
 endif()
 # The ROS node on a ROS master on localhost, fed by rosbag play (the exported simulated bag and the real one).
 if(MRIO_HAVE_ROS)
-  add_test(NAME ros.node COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros_node_test.py $<TARGET_FILE:mrio>
-                                 $<TARGET_FILE:mrio_ros> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros_node_work)
-  set_tests_properties(ros.node PROPERTIES LABELS "cli;ros" TIMEOUT 600)
+  # Two tests (the simulated bag with the bad parameters, the real bag), each on its own master: most of
+  # their time is waiting for the bag to play, so they wait side by side.
+  foreach(part sim real)
+    add_test(NAME ros.node.${part} COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros_node_test.py
+                                           $<TARGET_FILE:mrio> $<TARGET_FILE:mrio_ros> ${PROJECT_SOURCE_DIR}
+                                           ${CMAKE_CURRENT_BINARY_DIR}/ros_node_work_${part} ${part})
+    set_tests_properties(ros.node.${part} PROPERTIES LABELS "cli;ros" TIMEOUT 600)
+  endforeach()
 endif()
 
 # Benchmarks (Google Benchmark): speed is measured here, never asserted in tests.
@@ -136,3 +146,15 @@ if(MRIO_BUILD_BENCHMARKS)
   target_link_libraries(bench_tlv PRIVATE hardware benchmark::benchmark mrio_warnings)
   target_compile_definitions(bench_tlv PRIVATE MRIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# A first run's order (seconds each took on 2 cores, 2026-12-22): the tests that mostly wait (for a bag to
+# play, a Slurm array, a paced emulator) start first, beside the ones that compute.
+foreach(cost_of ros.node.real=27 ros.node.sim=17 cli.slurm=16 cli.install=8 cli.sweep=4 cli.evo_reference=3
+        cli.live_kill=3 cli.eval=3 cli.rosbag_reference=3 python.pytest=3 cli.rosbag_export=2)
+  string(REPLACE "=" ";" pair ${cost_of})
+  list(GET pair 0 test_name)
+  list(GET pair 1 test_cost)
+  if(TEST ${test_name})
+    set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+  endif()
+endforeach()

@@ -11,7 +11,10 @@ its output recorded by `rosbag record` and read back with Debian's python3-rosba
    offset, the importer the whole bag); the published poses equal `mrio run` on that recording.
 3. Bad parameters (a missing config file, an unknown variant) end the node with a message naming them.
 
-usage: ros_node_test.py MRIO MRIO_ROS SOURCE_DIR WORK_DIR
+PART is `sim` (1 and 3) or `real` (2): ctest runs them as two tests, each with its own master on its own
+port, so that they wait for their bags side by side.
+
+usage: ros_node_test.py MRIO MRIO_ROS SOURCE_DIR WORK_DIR PART
 """
 import os
 import signal
@@ -23,6 +26,9 @@ import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 MRIO_ROS = sys.argv.pop(2)
+PART = sys.argv.pop(4) if len(sys.argv) > 4 else ""
+if PART not in ("sim", "real"):
+    sys.exit(f"usage: ros_node_test.py MRIO MRIO_ROS SOURCE_DIR WORK_DIR sim|real (got {PART!r})")
 from cli_util import free_port, from_argv, wait_for  # noqa: E402
 
 import rosbag  # noqa: E402
@@ -84,7 +90,7 @@ def play(name, bag, params, imu_topic, rate):
                                     stdout=log(name + ".record"), stderr=subprocess.STDOUT)
         wait_for("the recorder's subscriptions", lambda: subscribers("/mrio/odometry") and subscribers("/tf"))
         # Only the two topics the node reads: --wait-for-subscribers waits for every topic played.
-        p = subprocess.run(["rosbag", "play", "--clock", "--hz=1000", "-r", str(rate), "-d", "0.5",
+        p = subprocess.run(["rosbag", "play", "--clock", "--hz=200", "-r", str(rate), "-d", "0.5",
                             "--wait-for-subscribers", bag, "--topics", RADAR, imu_topic], env=ENV,
                            stdout=log(name + ".play"), stderr=subprocess.STDOUT, timeout=120)
         check(p.returncode == 0, f"{name}: rosbag play exited {p.returncode}")
@@ -154,13 +160,8 @@ def mrio_run(dataset, out):
     return tum(os.path.join(out, "milli-rio", "estimate.tum"))
 
 
-master_proc = subprocess.Popen(["rosmaster", "--core", "-p", str(PORT)], env=ENV, stdout=log("master"),
-                               stderr=subprocess.STDOUT)
-wait_for("the ROS master", lambda: master.getSystemState("/ros_node_test")[0] == 1)
-master.setParam("/ros_node_test", "/use_sim_time", True)
-
-try:
-    # ---- 1. an exported simulated bag: exactly mrio run on its import ----
+def simulated_bag():
+    """1. An exported simulated bag: exactly mrio run on its import."""
     ds = os.path.join(WORK, "sim_ds")
     bag = os.path.join(WORK, "sim.bag")
     calib = os.path.join(WORK, "sim.calib.yaml")
@@ -195,7 +196,9 @@ try:
     check(last_map is not None and last_map.width > 100 and last_map.header.frame_id == "odom",
           f"sim: a map published ({last_map.width if last_map else 0} points)")
 
-    # ---- 2. the real handheld bag ----
+
+def real_bag():
+    """2. The real handheld bag."""
     real_bag = os.path.join(REAL, "ti_mmwave_rospkg_demo.bag")
     real_calib = os.path.join(REAL, "ti_mmwave_rospkg_demo.calib.yaml")
     imu_topic = "/sensor_platform/imu"
@@ -234,7 +237,9 @@ try:
                     "--max-dt", "0.06")
     print("real: the node's poses against mrio run on the imported bag:\n" + so)
 
-    # ---- 3. bad parameters ----
+
+def bad_parameters():
+    """3. Bad parameters."""
     for params, expect in (({"config": os.path.join(WORK, "no_such.yaml")}, "no_such.yaml"),
                            ({"variant": "bogus"}, "milli-rio-doppler")):
         clear_node_params()
@@ -242,6 +247,19 @@ try:
                            text=True, timeout=60)
         check(p.returncode == 1 and expect in p.stdout + p.stderr,
               f"bad {params}: exit {p.returncode}, {(p.stdout + p.stderr)[-400:]}")
+
+
+master_proc = subprocess.Popen(["rosmaster", "--core", "-p", str(PORT)], env=ENV, stdout=log("master"),
+                               stderr=subprocess.STDOUT)
+wait_for("the ROS master", lambda: master.getSystemState("/ros_node_test")[0] == 1)
+master.setParam("/ros_node_test", "/use_sim_time", True)
+
+try:
+    if PART == "sim":
+        simulated_bag()
+        bad_parameters()
+    else:
+        real_bag()
 finally:
     stop(master_proc)
 

@@ -97,6 +97,7 @@ MpiDefault=none
 SwitchType=switch/none
 ReturnToService=2
 MinJobAge=600
+SchedulerParameters=batch_sched_delay=0
 NodeName={host} NodeAddr=127.0.0.1 CPUs={cpus} RealMemory=2000 State=UNKNOWN
 PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 """)
@@ -178,7 +179,9 @@ try:
 
     # 1. The whole sweep as an array of 4.
     arr = os.path.join(WORK, "array")
-    rc, so, se = cluster.mrio("sweep", spec, "--out", arr, "--slurm", "--array-size", "4")
+    # Its tasks read the unsharded sweep's datasets (the cache is content-addressed, so any sweep's will do).
+    rc, so, se = cluster.mrio("sweep", spec, "--out", arr, "--slurm", "--array-size", "4", "--cache",
+                              os.path.join(full, "datasets"))
     check(rc == 0 and "submitted job array" in so and "4 tasks" in so, f"submission: exit {rc}: {so} {se}")
     rc, so, se = cluster.mrio("sweep", spec, "--out", arr, "--slurm")
     check(rc == 1 and "still" in se and "sweep-status" in se, f"a resubmission while queued: exit {rc}: {se}")
@@ -191,6 +194,9 @@ try:
     check(rows(arr) == ref, "the merged array differs from the unsharded sweep (runtime aside)")
     for k in range(1, 5):
         check(len(rows(os.path.join(arr, f"shard-{k}"))) == 6, f"shard {k} does not hold its 6 cells")
+        with open(os.path.join(arr, "slurm", f"task-{k - 1}.log")) as f:
+            log = f.read()
+        check("datasets: 0 simulated" in log, f"task {k - 1} simulated instead of reading --cache: {log[-400:]}")
     rc, so, se = cluster.mrio("sweep", spec, "--out", arr, "--slurm", "--array-size", "3")
     check(rc == 1 and "split into 4 shards" in se, f"another --array-size: exit {rc}: {se}")
 
