@@ -202,7 +202,8 @@ try:
 
     # 2. Task 2 (shard 3) cancelled once it has a row, then a resume.
     cut = os.path.join(WORK, "cancelled")
-    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm", "--array-size", "4")
+    cache = ["--cache", os.path.join(full, "datasets")]
+    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm", "--array-size", "4", *cache)
     check(rc == 0, f"second submission: exit {rc}: {se}")
     job = so.split("submitted job array ")[1].split()[0]
     shard3 = os.path.join(cut, "shard-3", "cells.csv")
@@ -218,13 +219,13 @@ try:
     merged = rows(cut)
     check(len(merged) == 18 + len(kept), f"the merge after the cancel holds {len(merged)} cells")
     before = runtimes(os.path.join(cut, "shard-3"))
-    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm")
+    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm", *cache)
     check(rc == 0 and "1 of 4 shards to run" in so and "(1 tasks)" in so, f"resume submission: exit {rc}: {so} {se}")
     rc, so, se = cluster.mrio("sweep-status", cut, "--wait", "--interval", "1")
     check(rc == 0, f"sweep-status --wait after the resume: exit {rc}: {so[-600:]}")
     with open(os.path.join(cut, "slurm", "task-2.log")) as f:
         log = f.read()
-    check("datasets: 0 simulated" in log, f"the resumed task simulated again instead of reading the cache: {log}")
+    check("datasets: 0 simulated" in log, f"the resumed task simulated instead of reading --cache: {log[-400:]}")
     after = runtimes(os.path.join(cut, "shard-3"))
     check(all(after[i] == before[i] for i in before), "the resume reran cells the cancelled task had finished")
     check(rows(cut) == ref, "the resumed array's merge differs from the unsharded sweep")
