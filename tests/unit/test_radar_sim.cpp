@@ -172,6 +172,15 @@ SimRun shipped_head(const std::string& name, double seconds) {
   if (!read_head(path, key, r.result)) {
     r.result = simulate(r.scenario, 2);
     write_head(path, key, r.result);
+    // An older build's or an edited scenario's entry is never read again: only the newest stays.
+    const std::string mine = fs::path(path).filename().string();
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (f.rfind(name + "_", 0) == 0 && f.find('_', name.size() + 1) == std::string::npos && f.rfind(mine, 0) != 0) {
+        std::error_code ec;
+        fs::remove(e.path(), ec);
+      }
+    }
   }
   ::close(lock);  // releases the lock
   return r;
