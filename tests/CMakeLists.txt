@@ -23,6 +23,15 @@ function(mrio_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} COST ${T_COST} DISCOVERY_TIMEOUT 30)
 endfunction()
 
+# The shipped scenarios' simulations, kept in the build folder for the tests that share them
+# (tests/support/scenario_cache.hpp); keyed by the simulator libraries' build.
+add_library(mrio_test_cache STATIC support/scenario_cache.cpp)
+target_include_directories(mrio_test_cache PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrio_test_cache PUBLIC sim estimator PRIVATE sweep mrio_warnings)
+target_compile_definitions(mrio_test_cache PRIVATE MRIO_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                                   MRIO_SIM_LIBRARY="$<TARGET_FILE:sim>"
+                                                   MRIO_ESTIMATOR_LIBRARY="$<TARGET_FILE:estimator>")
+
 mrio_test(test_time)
 mrio_test(test_geometry)
 mrio_test(test_trajectory)
@@ -33,7 +42,8 @@ mrio_test(test_association)
 mrio_test(test_motion LIBS sim)
 mrio_test(test_imu_sim LIBS sim)
 mrio_test(test_scene LIBS sim)
-mrio_test(test_radar_sim LIBS sim sweep LABEL sim)
+mrio_test(test_radar_sim LIBS sim mrio_test_cache LABEL sim)
+mrio_test(test_scenario_cache LIBS sim mrio_test_cache LABEL sim)
 mrio_test(test_cfar_noise LIBS sim)
 mrio_test(test_fast_math LIBS sim)
 mrio_test(test_walkers LIBS sim LABEL sim)
@@ -69,7 +79,7 @@ endif()
 # The scenario regression suite runs in Release only (accuracy numbers of a Debug build mean nothing,
 # and its speed would not fit the budget).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  mrio_test(test_regression LIBS sim LABEL scenario COST 2)
+  mrio_test(test_regression LIBS sim mrio_test_cache LABEL scenario COST 2)
   mrio_test(test_calibration_scenarios LIBS sim calibrate LABEL scenario COST 2)
 endif()
 

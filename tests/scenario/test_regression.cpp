@@ -7,6 +7,7 @@
 
 #include "estimator/runner.hpp"
 #include "sim/scenario.hpp"
+#include "tests/support/scenario_cache.hpp"
 
 namespace mrio {
 namespace {
@@ -28,7 +29,8 @@ class Regression : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Regression, MainVariantStaysWithinItsThresholds) {
   const sim::Scenario s = sim::load_scenario(kScenarios + GetParam() + ".yaml");
-  const Dataset ds = sim::simulate(s, 2).dataset;
+  // simulate(s, 2), kept in the build folder for this build of the simulator (test_radar_sim reads it too)
+  const Dataset ds = test::cached_simulation(kScenarios + GetParam() + ".yaml").dataset;
   EvalConfig eval;
   eval.alignment = Alignment::kOrigin;
   const RunResult r = run_dataset(ds, config_for(ds, "milli-rio"), eval);

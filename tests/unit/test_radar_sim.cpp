@@ -1,11 +1,7 @@
 // Realism of the simulated radar, one property per test, on the shipped scenarios.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,7 +9,7 @@
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "sim/scenario.hpp"
-#include "tools/sweep/dataset_cache.hpp"
+#include "tests/support/scenario_cache.hpp"
 
 namespace mrio::sim {
 namespace {
@@ -45,144 +41,18 @@ SimRun simulate_head(const std::string& name, double seconds, void (*edit)(Scena
   return r;
 }
 
-// ---- The shipped scenarios' heads, simulated once per build and kept in the build folder ----
-//
-// ctest runs every test in its own process, so the five properties of a shipped scenario would simulate the
-// same head five times. The first test to need a head simulates it and writes its frames (every detection
-// with its truth, and the true positions and ranges) to MRIO_BINARY_DIR/test_cache/radar_sim; the others
-// wait on the entry's file lock and read it. The key is DatasetCache's (this program's build id, the seed,
-// the bytes of the scenario, its scene and meshes and the .cfg) and the head's length: a rebuilt simulator
-// or an edited scenario is another entry. A missing, foreign or damaged entry is simulated again.
-
-constexpr char kHeadMagic[] = "mrio radar_sim head 1\n";
-
-template <typename T>
-void put(std::ostream& o, const T& v) {
-  o.write(reinterpret_cast<const char*>(&v), sizeof v);
-}
-template <typename T>
-bool get(std::istream& in, T& v) {
-  return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), sizeof v));
-}
-void put_text(std::ostream& o, const std::string& t) {
-  put(o, static_cast<std::uint64_t>(t.size()));
-  o.write(t.data(), static_cast<std::streamsize>(t.size()));
-}
-bool get_text(std::istream& in, std::string& t) {
-  std::uint64_t n = 0;
-  if (!get(in, n) || n > (1u << 24)) return false;
-  t.resize(n);
-  return static_cast<bool>(in.read(t.data(), static_cast<std::streamsize>(n)));
-}
-
-/// Writes the frames and the dataset's radar summary of `r` under `key` to `path` (via a temporary file
-/// renamed into place).
-void write_head(const std::string& path, const std::string& key, const SimulationResult& r) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    o.write(kHeadMagic, sizeof kHeadMagic - 1);
-    put_text(o, key);
-    const RadarSummary& m = r.dataset.info.radar;
-    put_text(o, m.model);
-    put_text(o, m.config);
-    for (double v : {m.frame_rate_hz, m.range_resolution_m, m.max_range_m, m.radial_velocity_resolution_mps,
-                     m.max_radial_velocity_mps, m.azimuth_fov_deg, m.elevation_fov_deg})
-      put(o, v);
-    put(o, static_cast<std::uint64_t>(r.frames.size()));
-    for (const RadarFrame& f : r.frames) {
-      put(o, f.scan.t);
-      put(o, f.scan.frame);
-      put(o, f.rays);
-      put(o, f.secondary_rays);
-      put(o, static_cast<std::uint64_t>(f.scan.detections.size()));
-      for (std::size_t i = 0; i < f.scan.detections.size(); ++i) {
-        const RadarDetection& d = f.scan.detections[i];
-        for (double v : {d.p_radar.x(), d.p_radar.y(), d.p_radar.z(), d.doppler_mps, d.snr_db, d.noise_db,
-                         f.p_true_radar[i].x(), f.p_true_radar[i].y(), f.p_true_radar[i].z(), f.range_true_m[i]})
-          put(o, v);
-        put(o, static_cast<std::uint8_t>(d.truth ? 1 : 0));
-        const DetectionTruth t = d.truth.value_or(DetectionTruth{});
-        put(o, static_cast<std::int32_t>(t.source));
-        put(o, t.surface_id);
-      }
-    }
-    if (!o) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-/// The frames stored under `key` at `path` (and the dataset's scans and radar summary made from them), or
-/// false: no file, another key, or a damaged file.
-bool read_head(const std::string& path, const std::string& key, SimulationResult& r) {
-  std::ifstream in(path, std::ios::binary);
-  std::string magic(sizeof kHeadMagic - 1, '\0'), k;
-  if (!in.read(magic.data(), static_cast<std::streamsize>(magic.size())) || magic != kHeadMagic) return false;
-  if (!get_text(in, k) || k != key) return false;
-  RadarSummary& m = r.dataset.info.radar;
-  if (!get_text(in, m.model) || !get_text(in, m.config)) return false;
-  for (double* v : {&m.frame_rate_hz, &m.range_resolution_m, &m.max_range_m, &m.radial_velocity_resolution_mps,
-                    &m.max_radial_velocity_mps, &m.azimuth_fov_deg, &m.elevation_fov_deg})
-    if (!get(in, *v)) return false;
-  std::uint64_t frames = 0;
-  if (!get(in, frames) || frames > 100000) return false;
-  r.frames.resize(frames);
-  for (RadarFrame& f : r.frames) {
-    std::uint64_t n = 0;
-    if (!get(in, f.scan.t) || !get(in, f.scan.frame) || !get(in, f.rays) || !get(in, f.secondary_rays) || !get(in, n) ||
-        n > 100000)
-      return false;
-    f.scan.detections.resize(n);
-    f.p_true_radar.resize(n);
-    f.range_true_m.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      RadarDetection& d = f.scan.detections[i];
-      for (double* v : {&d.p_radar.x(), &d.p_radar.y(), &d.p_radar.z(), &d.doppler_mps, &d.snr_db, &d.noise_db,
-                        &f.p_true_radar[i].x(), &f.p_true_radar[i].y(), &f.p_true_radar[i].z(), &f.range_true_m[i]})
-        if (!get(in, *v)) return false;
-      std::uint8_t has = 0;
-      std::int32_t source = 0;
-      DetectionTruth t;
-      if (!get(in, has) || !get(in, source) || !get(in, t.surface_id)) return false;
-      t.source = static_cast<SourceKind>(source);
-      if (has) d.truth = t;
-    }
-  }
-  if (in.peek() != std::char_traits<char>::eof()) return false;
-  r.dataset.radar.clear();
-  for (const RadarFrame& f : r.frames) r.dataset.radar.push_back(f.scan);
-  return true;
-}
-
-/// The first `seconds` of shipped scenario `name`, from the cache in the build folder or simulated (and
-/// stored) while holding the entry's lock.
+// The first `seconds` of shipped scenario `name`: the frames a simulation of that length has, taken from the
+// whole scenario's simulation, which tests/support/scenario_cache keeps for the regression suite too (a
+// scenario without walkers renders its first seconds alike at any length; walkers walk paths drawn for it).
 SimRun shipped_head(const std::string& name, double seconds) {
   const std::string file = kScenarios + name + ".yaml";
-  SimRun r{load_scenario(file), {}, {}};
-  r.scenario.duration_s = seconds;
+  SimRun r{load_scenario(file), mrio::test::cached_simulation(file), {}};
   r.radar = derive(read_radar_cfg(r.scenario.radar_config_file));
-  const std::string key =
-      mrio::sweep::DatasetCache::key(file, r.scenario.seed) + "head_s " + std::to_string(seconds) + "\n";
-  const fs::path dir = fs::path(MRIO_BINARY_DIR) / "test_cache" / "radar_sim";
-  fs::create_directories(dir);
-  const std::string path = (dir / (name + "_" + std::to_string(mrio::sweep::fnv1a64(key)) + ".bin")).string();
-  const int lock = ::open((path + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (lock < 0 || ::flock(lock, LOCK_EX) != 0)
-    throw std::runtime_error("cannot lock " + path + ".lock: " + std::strerror(errno));
-  if (!read_head(path, key, r.result)) {
-    r.result = simulate(r.scenario, 2);
-    write_head(path, key, r.result);
-    // An older build's or an edited scenario's entry is never read again: only the newest stays.
-    const std::string mine = fs::path(path).filename().string();
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string f = e.path().filename().string();
-      if (f.rfind(name + "_", 0) == 0 && f.find('_', name.size() + 1) == std::string::npos && f.rfind(mine, 0) != 0) {
-        std::error_code ec;
-        fs::remove(e.path(), ec);
-      }
-    }
-  }
-  ::close(lock);  // releases the lock
+  const std::size_t frames = std::min(r.result.frames.size(),
+                                      static_cast<std::size_t>(std::floor(seconds * r.radar.frame_rate_hz + 1e-9)) + 1);
+  r.scenario.duration_s = std::min(r.scenario.duration_s, seconds);
+  r.result.frames.resize(frames);
+  r.result.dataset.radar.resize(frames);
   return r;
 }
 
@@ -190,7 +60,7 @@ bool is_ghost(const RadarDetection& d) {
   return d.truth->source == SourceKind::kMultipath || d.truth->source == SourceKind::kSidelobe;
 }
 
-// Every property of a shipped scenario is read on the same head (one simulation per scenario and build).
+// Every property of a shipped scenario is read on the same first 12 s of its one cached simulation.
 constexpr double kShippedHead_s = 12.0;
 
 class ShippedScenario : public ::testing::TestWithParam<std::string> {
@@ -320,54 +190,6 @@ TEST_P(ShippedScenario, PositionNoiseGrowsAsSnrFalls) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
-
-TEST(ShippedHeadCache, AStoredHeadReadsBackBitForBitAndAnotherKeyOrADamagedFileIsAMiss) {
-  // GIVEN two seconds of the default scenario, written to a cache file under a key
-  SimRun run = simulate_head("default_fast", 2.0);
-  run.result.dataset.info.radar.model = "AWR1843";
-  const fs::path dir = fs::temp_directory_path() / ("mrio_head_cache_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string path = (dir / "head.bin").string();
-  write_head(path, "key one\n", run.result);
-  // WHEN it is read back under the same key THEN every frame, detection, truth and true position is the same
-  SimulationResult back;
-  ASSERT_TRUE(read_head(path, "key one\n", back));
-  ASSERT_EQ(back.frames.size(), run.result.frames.size());
-  std::size_t detections = 0;
-  for (std::size_t k = 0; k < back.frames.size(); ++k) {
-    const RadarFrame &a = run.result.frames[k], &b = back.frames[k];
-    EXPECT_EQ(a.scan.t, b.scan.t);
-    EXPECT_EQ(a.scan.frame, b.scan.frame);
-    EXPECT_EQ(a.rays, b.rays);
-    EXPECT_EQ(a.secondary_rays, b.secondary_rays);
-    ASSERT_EQ(a.scan.detections.size(), b.scan.detections.size());
-    for (std::size_t i = 0; i < a.scan.detections.size(); ++i, ++detections) {
-      const RadarDetection &x = a.scan.detections[i], &y = b.scan.detections[i];
-      EXPECT_EQ(x.p_radar, y.p_radar);
-      EXPECT_EQ(x.doppler_mps, y.doppler_mps);
-      EXPECT_EQ(x.snr_db, y.snr_db);
-      EXPECT_EQ(x.noise_db, y.noise_db);
-      EXPECT_EQ(x.truth, y.truth);
-      EXPECT_EQ(a.p_true_radar[i], b.p_true_radar[i]);
-      EXPECT_EQ(a.range_true_m[i], b.range_true_m[i]);
-    }
-    ASSERT_EQ(back.dataset.radar.size(), back.frames.size());
-    EXPECT_EQ(back.dataset.radar[k].detections.size(), a.scan.detections.size());
-  }
-  EXPECT_GT(detections, 500u);
-  EXPECT_EQ(back.dataset.info.radar, run.result.dataset.info.radar);
-  // AND another key, a truncated file, a longer file or no file is a miss
-  SimulationResult miss;
-  EXPECT_FALSE(read_head(path, "key two\n", miss));
-  const auto size = fs::file_size(path);
-  fs::copy_file(path, dir / "long.bin");
-  std::ofstream(dir / "long.bin", std::ios::app) << 'x';
-  EXPECT_FALSE(read_head((dir / "long.bin").string(), "key one\n", miss));
-  fs::resize_file(path, size - 3);
-  EXPECT_FALSE(read_head(path, "key one\n", miss));
-  EXPECT_FALSE(read_head((dir / "none.bin").string(), "key one\n", miss));
-  fs::remove_all(dir);
-}
 
 TEST(RadarPhenomena, NoGhostsOrNoiseWhenSwitchedOff) {
   const SimRun run = simulate_head("default_fast", 8.0, [](Scenario& s) {
