@@ -18,8 +18,11 @@ trajectory:
   segments:
     - {type: figure_eight, radius: 1.2}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
-# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). Rotation and precision set from
-# measurement (0.67 deg, precision 0.876 on 2026-12-13) with a 30% margin; the ATE from the seed spread, since
-# one seed's ATE moves by 5 cm when the simulator redraws its noise: 20% over the largest of seeds 101-404 under
-# two simulator versions (12.3 cm, 2026-12-22; their mean 10.4 cm). See scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.15, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.84}
+# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and rotation: the larger of
+# the earlier single-seed thresholds (15 cm, 1.0 deg) and 20% over the worst of seeds 101-808
+# (18.7 cm, 1.81 deg on 2026-12-22; their means 12.3 cm, 0.92 deg; worst precision 0.880):
+# one seed's ATE moves by centimetres whenever the simulator redraws its noise, and a threshold inside
+# that spread fails on changes that are no regression.
+# The precision from measurement (0.876 on 2026-12-13) with a 30% margin.
+# See scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.23, max_ate_rot_rmse_deg: 2.2, min_association_precision: 0.84}

@@ -26,6 +26,11 @@ trajectory:
     - {type: arc, radius: 1.2, angle_deg: 180}
     - {type: straight, length: 2.2}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
-# Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (6.3 cm, 0.40 deg, precision 0.913 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.10, max_ate_rot_rmse_deg: 1.0, min_association_precision: 0.88}
+# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and rotation: the larger of
+# the earlier single-seed thresholds (10 cm, 1.0 deg) and 20% over the worst of seeds 101-808
+# (15.9 cm, 1.77 deg on 2026-12-22; their means 10.8 cm, 0.84 deg; worst precision 0.914):
+# one seed's ATE moves by centimetres whenever the simulator redraws its noise, and a threshold inside
+# that spread fails on changes that are no regression.
+# The precision from measurement (0.913 on 2026-12-13) with a 30% margin.
+# See scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 2.2, min_association_precision: 0.88}

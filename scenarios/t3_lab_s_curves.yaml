@@ -26,8 +26,11 @@ trajectory:
     - {type: arc, radius: 1.5, angle_deg: -56, speed: 0.55}
     - {type: arc, radius: 1.5, angle_deg: 28, speed: 0.4}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
-# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and precision set from
-# measurement (13.9 cm, precision 0.922 on 2026-12-13) with a 30% margin; the rotation from the seed spread:
-# 20% over the largest of seeds 101-404 with the gravity update's widening off and on (1.18 deg, 2026-12-22;
-# their mean 0.68). See scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.89}
+# Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and rotation: the larger of
+# the earlier single-seed thresholds (20 cm, 1.5 deg) and 20% over the worst of seeds 101-808
+# (13.7 cm, 1.38 deg on 2026-12-22; their means 8.9 cm, 0.87 deg; worst precision 0.906):
+# one seed's ATE moves by centimetres whenever the simulator redraws its noise, and a threshold inside
+# that spread fails on changes that are no regression.
+# The precision from measurement (0.922 on 2026-12-13) with a 30% margin.
+# See scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 1.7, min_association_precision: 0.89}
