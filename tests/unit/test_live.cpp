@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <condition_variable>
 #include <cstdlib>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "hardware/awr_cli.hpp"
 #include "hardware/live.hpp"
 #include "sim/scenario.hpp"
+#include "tests/support/scenario_cache.hpp"
 
 namespace mrio::hw {
 namespace {
@@ -181,7 +181,7 @@ TEST(Live, EmulatorStopsWhenItsClientStoppedReading) {
 TEST(Live, PosesScoreLikeTheOfflineRunOnTheSameScenario) {
   // GIVEN the whole default scenario, served in real time by the emulated devices
   const sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml");
-  const Dataset sent = sim::simulate(s, 2).dataset;
+  const Dataset sent = test::cached_simulation(s.file).dataset;  // simulate(s, 2), kept for this build
   // Scans wait up to 250 ms for their IMU (the default 30 ms is a frame at most): on a slow host (a sanitizer
   // build under load) the IMU reader can lag the radar reader by a few frames, and a scan processed before
   // its IMU has arrived is no longer the offline computation.

@@ -14,6 +14,7 @@
 #include "hardware/rosbag_export.hpp"
 #include "hardware/rosbag_import.hpp"
 #include "sim/scenario.hpp"
+#include "tests/support/scenario_cache.hpp"
 
 namespace mrio::hw {
 namespace {
@@ -40,9 +41,10 @@ struct Arrival {
   std::size_t index;
 };
 
+// simulate(default_fast, 2), kept in the build folder for this build of the simulator (scenario_cache.hpp).
 const Dataset& simulated() {
   static const Dataset ds =
-      sim::simulate(sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml"), 2).dataset;
+      test::cached_simulation(std::string(MRIO_SOURCE_DIR) + "/scenarios/default_fast.yaml").dataset;
   return ds;
 }
 
