@@ -6,7 +6,8 @@ their configuration in the work folder (as root, as CI runs).
    dependent merge job: the merged cells equal the unsharded sweep's in every column but the runtime.
 2. A second submission with one running task cancelled midway: status names it stopped with its cells so
    far, the merge job still runs (on the cells there are) and reports cells missing; resubmitting reruns
-   only that shard, keeps the rows it had, and the merge then equals the unsharded sweep.
+   only that shard, keeps the rows it had, reads the first submission's --cache, and the merge then equals
+   the unsharded sweep.
 3. A resubmission while the sweep's jobs are queued is refused; another --array-size on a split folder too.
 
 Skipped (exit 77) with the reason where Slurm or munge is not installed or the test is not root.
@@ -219,13 +220,15 @@ try:
     merged = rows(cut)
     check(len(merged) == 18 + len(kept), f"the merge after the cancel holds {len(merged)} cells")
     before = runtimes(os.path.join(cut, "shard-3"))
-    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm", *cache)
+    # The resume names no --cache: it reads the one the first submission named.
+    rc, so, se = cluster.mrio("sweep", spec, "--out", cut, "--slurm")
     check(rc == 0 and "1 of 4 shards to run" in so and "(1 tasks)" in so, f"resume submission: exit {rc}: {so} {se}")
+    check(f"datasets: {cache[1]}, as the first submission" in so, f"the resume does not say which cache it reads: {so}")
     rc, so, se = cluster.mrio("sweep-status", cut, "--wait", "--interval", "1")
     check(rc == 0, f"sweep-status --wait after the resume: exit {rc}: {so[-600:]}")
     with open(os.path.join(cut, "slurm", "task-2.log")) as f:
         log = f.read()
-    check("datasets: 0 simulated" in log, f"the resumed task simulated instead of reading --cache: {log[-400:]}")
+    check("datasets: 0 simulated" in log, f"the resumed task simulated instead of reading the cache: {log[-400:]}")
     after = runtimes(os.path.join(cut, "shard-3"))
     check(all(after[i] == before[i] for i in before), "the resume reran cells the cancelled task had finished")
     check(rows(cut) == ref, "the resumed array's merge differs from the unsharded sweep")

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "estimator/error.hpp"
 #include "tools/sweep/slurm.hpp"
@@ -51,6 +52,11 @@ std::string fake_slurm(const std::string& dir) {
   write_file(bin / "squeue", "#!/bin/sh\ncat '" + dir + "/queue'\n", true);
   write_file(fs::path(dir) / "queue", "");
   return bin.string();
+}
+
+std::string read_file(const fs::path& f) {
+  std::ifstream in(f);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 /// 3 settings x 2 seeds on the short default scenario.
@@ -192,6 +198,37 @@ TEST(SweepSlurm, SubmissionRecordsItsJobsAndStatusNamesEachShardsState) {
             std::string::npos)
       << text;
   EXPECT_EQ(prepare(spec, dir + "/out", options()).tasks, (std::vector<int>{0, 2}));
+}
+
+TEST(SweepSlurm, AResubmissionReadsTheFirstSubmissionsCacheUnlessToldOtherwise) {
+  const std::string dir = fresh_dir("slurm_cache");
+  const Spec spec = small_spec(dir);
+  const PathPrefix path(fake_slurm(dir));
+  const std::string out = dir + "/out", shared = dir + "/shared cache";
+  // GIVEN a sweep submitted with --cache naming a shared folder
+  Options first = options();
+  first.cache_dir = shared;
+  first.cache_given = true;
+  submit(prepare(spec, out, first));
+  EXPECT_NE(read_file(fs::path(out) / "slurm/state").find("cache " + shared + "\n"), std::string::npos);
+  // WHEN it is resubmitted without --cache (the options' default is OUT/datasets)
+  Options again = options();
+  again.cache_dir = out + "/datasets";
+  const Plan p = prepare(spec, out, again);
+  // THEN its tasks read the first submission's cache, and the plan says where it came from
+  EXPECT_EQ(p.cache_dir, shared);
+  EXPECT_TRUE(p.cache_from_state);
+  EXPECT_NE(read_file(p.sweep_script).find("--cache '" + shared + "'"), std::string::npos) << read_file(p.sweep_script);
+  // AND --no-cache or another --cache given on the resubmission wins
+  Options none = options();
+  none.cache_given = true;
+  const Plan q = prepare(spec, out, none);
+  EXPECT_EQ(q.cache_dir, "");
+  EXPECT_FALSE(q.cache_from_state);
+  EXPECT_NE(read_file(q.sweep_script).find("--no-cache"), std::string::npos);
+  submit(q);
+  EXPECT_NE(read_file(fs::path(out) / "slurm/state").find("cache none\n"), std::string::npos);
+  EXPECT_EQ(prepare(spec, out, again).cache_dir, "") << "a recorded --no-cache is kept too";
 }
 
 TEST(SweepSlurm, ABadStateFileOrAPlainFolderIsNamed) {

@@ -42,6 +42,9 @@ int submit_to_slurm(const sweep::Spec& spec, const std::string& out, const sweep
   const sweep::slurm::Plan plan = sweep::slurm::prepare(spec, out, so);
   std::printf("%s: %zu of %zu cells done; %zu of %d shards to run\n", plan.dir.c_str(), plan.done, plan.cells,
               plan.tasks.size(), plan.shards);
+  if (plan.cache_from_state)
+    std::printf("datasets: %s, as the first submission (--cache or --no-cache to change it)\n",
+                plan.cache_dir.empty() ? "none (--no-cache)" : plan.cache_dir.c_str());
   std::printf("wrote %s and %s\n", plan.sweep_script.c_str(), plan.merge_script.c_str());
   if (dry_run) {
     std::printf("would run:\n");
@@ -90,7 +93,8 @@ Runner register_sweep(CLI::App& app) {
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the PNG figures");
   cmd->add_option("--cache", opt->cache,
                   "Dataset cache folder: simulations kept by content (scenario files, seed, program) and reused "
-                  "across sweeps, shards and resumes [default: OUT/datasets]");
+                  "across sweeps, shards and resumes [default: OUT/datasets; a --slurm resubmission: the first "
+                  "submission's]");
   cmd->add_flag("--no-cache", opt->no_cache, "Simulate every (scenario, seed) again; store nothing")->excludes("--cache");
   CLI::App* s = cmd;
   CLI::Option* slurm = s->add_flag("--slurm", opt->slurm,
@@ -117,6 +121,7 @@ Runner register_sweep(CLI::App& app) {
       if (opt->shard != "1/1") throw Error("--shard and --slurm: the job array picks each task's shard");
       opt->so.mrio = this_executable();
       opt->so.cache_dir = cache;  // one cache for every task: each (scenario, seed) is simulated once
+      opt->so.cache_given = opt->no_cache || !opt->cache.empty();
       return submit_to_slurm(spec, opt->out, opt->so, opt->dry_run);
     }
     int k = 0, n = 0;

@@ -51,6 +51,7 @@ double unix_now() {
 /// DIR/slurm/state: "key value" lines.
 struct State {
   std::string spec, array_job, merge_job;
+  std::optional<std::string> cache;  ///< the tasks' dataset cache ("" for none); absent in older state files
   int shards = 0;
   double submitted = 0;
   std::size_t done_at_submission = 0;
@@ -74,6 +75,8 @@ State read_state(const std::string& dir) {
     double d = 0;
     if (key == "spec") {
       s.spec = value;
+    } else if (key == "cache") {
+      s.cache = value == "none" ? std::string() : value;
     } else if (key == "array_job") {
       s.array_job = value;
     } else if (key == "merge_job") {
@@ -103,6 +106,7 @@ void write_state(const std::string& dir, const State& s) {
   std::snprintf(buf, sizeof buf, "%.3f", s.submitted);
   o << "spec " << s.spec << "\nshards " << s.shards << "\narray_job " << s.array_job << "\nmerge_job " << s.merge_job
     << "\nsubmitted " << buf << "\ndone_at_submission " << s.done_at_submission << "\n";
+  if (s.cache) o << "cache " << (s.cache->empty() ? std::string("none") : *s.cache) << "\n";
   const std::string path = state_path(dir), tmp = path + ".tmp";
   write_text_file(tmp, o.str());
   fs::rename(tmp, path);  // a reader never sees half a state
@@ -264,6 +268,7 @@ Plan prepare(const Spec& spec, const std::string& out_dir, const Options& o) {
   Plan p;
   p.dir = fs::absolute(out_dir).lexically_normal().string();
   p.spec = fs::absolute(spec.file).lexically_normal().string();
+  p.cache_dir = o.cache_dir;
   const std::size_t total = cells(spec, settings(spec).size()).size();
   p.shards = o.array_size > 0 ? o.array_size : static_cast<int>(std::min<std::size_t>(total, kDefaultMaxShards));
   if (static_cast<std::size_t>(p.shards) > total)
@@ -275,6 +280,11 @@ Plan prepare(const Spec& spec, const std::string& out_dir, const Options& o) {
       throw Error(p.dir + ": split into " + std::to_string(old.shards) + " shards by an earlier submission; resume with " +
                   "--array-size " + std::to_string(old.shards) + " (or use another --out)");
     p.shards = old.shards;
+    // A resume without --cache or --no-cache reads the datasets the first submission stored.
+    if (!o.cache_given && old.cache && *old.cache != p.cache_dir) {
+      p.cache_dir = *old.cache;
+      p.cache_from_state = true;
+    }
     const auto q = queue_states({old.array_job, old.merge_job});
     if (q) {
       for (const auto& [job, state] : *q) {
@@ -314,7 +324,7 @@ std::string array_script(const Plan& p, const Options& o) {
     << "mkdir -p \"$dir\" && rm -f \"$dir/exit_status\"\n"
     << shell_quote(o.mrio) << " sweep " << shell_quote(p.spec) << " --out \"$dir\" --shard \"$k/" << n
     << "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\" --quiet --no-figures "
-    << (o.cache_dir.empty() ? std::string("--no-cache") : "--cache " + shell_quote(o.cache_dir)) << "\n"
+    << (p.cache_dir.empty() ? std::string("--no-cache") : "--cache " + shell_quote(p.cache_dir)) << "\n"
     << "rc=$?\necho \"$rc\" > \"$dir/exit_status\"\nexit \"$rc\"\n";
   return s.str();
 }
@@ -350,6 +360,7 @@ std::pair<std::string, std::string> submit(const Plan& p) {
   st.shards = p.shards;
   st.submitted = unix_now();
   st.done_at_submission = p.done;
+  st.cache = p.cache_dir;
   auto sbatch = [&](std::vector<std::string> argv) {
     for (auto& a : argv) {
       const auto at = a.find("{array}");

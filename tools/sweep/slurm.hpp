@@ -27,6 +27,8 @@ struct Options {
   int cpus_per_task = 1;  ///< each task runs its cells on this many threads
   std::string mrio;       ///< absolute path of the mrio the tasks run (this one)
   std::string cache_dir;  ///< the dataset cache every task shares (absolute); empty: none
+  /// cache_dir was asked for (--cache or --no-cache). If not, a resubmission keeps the first submission's.
+  bool cache_given = false;
 };
 
 /// One shard as the folder and the queue show it.
@@ -57,6 +59,8 @@ struct Status {
 /// missing. Refuses a folder split into another number of shards, or one whose jobs are still queued.
 struct Plan {
   std::string dir, spec, sweep_script, merge_script;
+  std::string cache_dir;          ///< the tasks' dataset cache (absolute); empty: none
+  bool cache_from_state = false;  ///< cache_dir is the earlier submission's, not the options' default
   int shards = 0;
   std::vector<int> tasks;
   std::size_t cells = 0, done = 0;
