@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kFramesMagic[] = "mrio test frames 1\n";
+constexpr char kFramesMagic[] = "mrio test frames 2\n";
 
 template <typename T>
 void put(std::ostream& o, const T& v) {
@@ -59,14 +59,10 @@ class FileLock {
 }  // namespace
 
 std::string cache_key(const std::string& scenario_file) {
-  std::string key = sweep::DatasetCache::key(scenario_file, sim::load_scenario(scenario_file).seed);
-  const std::size_t at = key.find("\nprogram ");
-  if (at == std::string::npos) throw std::runtime_error("the dataset cache's key has no program line: " + key);
-  const std::size_t end = key.find('\n', at + 1);
-  key.replace(at + 1, end - at - 1,
-              "simulator " + stamp(MRIO_SIM_LIBRARY) + ", estimator " + stamp(MRIO_ESTIMATOR_LIBRARY) +
-                  ", 2 threads, frames " + kFramesMagic);
-  return key;
+  return sweep::DatasetCache::key(scenario_file, sim::load_scenario(scenario_file).seed,
+                                  "simulator " + stamp(MRIO_SIM_LIBRARY) + ", estimator " +
+                                      stamp(MRIO_ESTIMATOR_LIBRARY) + ", 2 threads, " +
+                                      std::string(kFramesMagic, sizeof kFramesMagic - 2));
 }
 
 void write_frames(const std::string& path, const std::string& key, const sim::SimulationResult& r) {
@@ -78,21 +74,12 @@ void write_frames(const std::string& path, const std::string& key, const sim::Si
     o.write(key.data(), static_cast<std::streamsize>(key.size()));
     put(o, static_cast<std::uint64_t>(r.frames.size()));
     for (const sim::RadarFrame& f : r.frames) {
-      put(o, f.scan.t);
-      put(o, f.scan.frame);
       put(o, f.rays);
       put(o, f.secondary_rays);
-      put(o, static_cast<std::uint64_t>(f.scan.detections.size()));
-      for (std::size_t i = 0; i < f.scan.detections.size(); ++i) {
-        const RadarDetection& d = f.scan.detections[i];
-        for (double v : {d.p_radar.x(), d.p_radar.y(), d.p_radar.z(), d.doppler_mps, d.snr_db, d.noise_db,
-                         f.p_true_radar[i].x(), f.p_true_radar[i].y(), f.p_true_radar[i].z(), f.range_true_m[i]})
+      put(o, static_cast<std::uint64_t>(f.range_true_m.size()));
+      for (std::size_t i = 0; i < f.range_true_m.size(); ++i)
+        for (double v : {f.p_true_radar[i].x(), f.p_true_radar[i].y(), f.p_true_radar[i].z(), f.range_true_m[i]})
           put(o, v);
-        put(o, static_cast<std::uint8_t>(d.truth ? 1 : 0));
-        const DetectionTruth t = d.truth.value_or(DetectionTruth{});
-        put(o, static_cast<std::int32_t>(t.source));
-        put(o, t.surface_id);
-      }
     }
     if (!o) throw std::runtime_error("cannot write " + tmp);
   }
@@ -107,28 +94,18 @@ bool read_frames(const std::string& path, const std::string& key, sim::Simulatio
   if (!get(in, n_key) || n_key != key.size()) return false;
   k.resize(n_key);
   if (!in.read(k.data(), static_cast<std::streamsize>(n_key)) || k != key) return false;
-  if (!get(in, frames) || frames > 1000000) return false;
+  if (!get(in, frames) || frames != r.dataset.radar.size()) return false;
   r.frames.assign(frames, {});
-  for (sim::RadarFrame& f : r.frames) {
+  for (std::size_t j = 0; j < frames; ++j) {
+    sim::RadarFrame& f = r.frames[j];
+    f.scan = r.dataset.radar[j];
     std::uint64_t n = 0;
-    if (!get(in, f.scan.t) || !get(in, f.scan.frame) || !get(in, f.rays) || !get(in, f.secondary_rays) || !get(in, n) ||
-        n > 100000)
-      return false;
-    f.scan.detections.resize(n);
+    if (!get(in, f.rays) || !get(in, f.secondary_rays) || !get(in, n) || n != f.scan.detections.size()) return false;
     f.p_true_radar.resize(n);
     f.range_true_m.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      RadarDetection& d = f.scan.detections[i];
-      for (double* v : {&d.p_radar.x(), &d.p_radar.y(), &d.p_radar.z(), &d.doppler_mps, &d.snr_db, &d.noise_db,
-                        &f.p_true_radar[i].x(), &f.p_true_radar[i].y(), &f.p_true_radar[i].z(), &f.range_true_m[i]})
+    for (std::size_t i = 0; i < n; ++i)
+      for (double* v : {&f.p_true_radar[i].x(), &f.p_true_radar[i].y(), &f.p_true_radar[i].z(), &f.range_true_m[i]})
         if (!get(in, *v)) return false;
-      std::uint8_t has = 0;
-      std::int32_t source = 0;
-      DetectionTruth t;
-      if (!get(in, has) || !get(in, source) || !get(in, t.surface_id)) return false;
-      t.source = static_cast<SourceKind>(source);
-      if (has) d.truth = t;
-    }
   }
   return in.peek() == std::char_traits<char>::eof();
 }
@@ -143,9 +120,9 @@ sim::SimulationResult cached_simulation(const std::string& scenario_file) {
   const FileLock lock((dir / (entry_name + ".lock")).string());
   sim::SimulationResult r;
   try {
-    if (read_frames((entry / "frames.bin").string(), key, r)) {
+    if (fs::exists(entry / "frames.bin")) {
       r.dataset = read_dataset((entry / "dataset").string());
-      if (r.dataset.radar.size() == r.frames.size()) return r;
+      if (read_frames((entry / "frames.bin").string(), key, r)) return r;
     }
   } catch (const Error&) {
     // a damaged dataset: simulated again below

@@ -22,10 +22,11 @@ sim::SimulationResult cached_simulation(const std::string& scenario_file);
 /// of libmrio_sim.a and libmrio_estimator.a, which every test executable links.
 std::string cache_key(const std::string& scenario_file);
 
-/// The frames' part of an entry (every detection with its truth, true position and true range, and the ray
-/// counts) under `key`, written through a temporary file renamed into place.
+/// The frames' part of an entry under `key`: what the dataset does not hold (each detection's true position
+/// and range, the ray counts), written through a temporary file renamed into place.
 void write_frames(const std::string& path, const std::string& key, const sim::SimulationResult& r);
-/// Fills r.frames from `path`; false for no file, another key or a damaged file.
+/// Fills r.frames from `path` and the scans of r.dataset (read first); false for no file, another key, a
+/// damaged file or one that does not fit the dataset's scans.
 bool read_frames(const std::string& path, const std::string& key, sim::SimulationResult& r);
 
 }  // namespace mrio::test

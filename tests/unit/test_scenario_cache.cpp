@@ -70,8 +70,10 @@ TEST(ScenarioCache, FramesReadBackBitForBitAndAnotherKeyOrADamagedFileIsAMiss) {
   const TempDir t;
   const std::string path = (t.path / "frames.bin").string();
   write_frames(path, "key one\n", run);
-  // WHEN they are read back under the same key THEN every frame, detection, truth and true position is the same
+  // WHEN they are read back under the same key, beside the dataset's scans
+  // THEN every frame, detection, truth and true position is the same
   sim::SimulationResult back;
+  back.dataset.radar = run.dataset.radar;
   ASSERT_TRUE(read_frames(path, "key one\n", back));
   ASSERT_EQ(back.frames.size(), run.frames.size());
   std::size_t detections = 0;
@@ -96,6 +98,7 @@ TEST(ScenarioCache, FramesReadBackBitForBitAndAnotherKeyOrADamagedFileIsAMiss) {
   EXPECT_GT(detections, 500u);
   // AND another key, a truncated file, a longer file or no file is a miss
   sim::SimulationResult miss;
+  miss.dataset.radar = run.dataset.radar;
   EXPECT_FALSE(read_frames(path, "key two\n", miss));
   const auto size = fs::file_size(path);
   fs::copy_file(path, t.path / "long.bin");

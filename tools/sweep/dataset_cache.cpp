@@ -112,10 +112,10 @@ std::string program_id() {
 
 DatasetCache::DatasetCache(std::string dir) : dir_(std::move(dir)) {}
 
-std::string DatasetCache::key(const std::string& scenario_file, std::uint64_t seed) {
+std::string DatasetCache::key(const std::string& scenario_file, std::uint64_t seed, const std::string& simulated_by) {
   const sim::Scenario s = sim::load_scenario(scenario_file);
-  std::string k = "mrio dataset cache " + std::to_string(kCacheVersion) + "\nprogram " + program_id() +
-                  "\nseed " + std::to_string(seed) + "\n";
+  std::string k = "mrio dataset cache " + std::to_string(kCacheVersion) + "\n" + simulated_by + "\nseed " +
+                  std::to_string(seed) + "\n";
   k += file_line("scenario", fs::absolute(scenario_file).lexically_normal().string());
   k += file_line("scene", s.scene_file);
   std::vector<std::string> meshes;

@@ -27,8 +27,11 @@ class DatasetCache {
  public:
   /// `dir` is created on first store.
   explicit DatasetCache(std::string dir);
-  /// The key of `scenario_file` simulated with `seed` by this program (reads the files it names).
-  static std::string key(const std::string& scenario_file, std::uint64_t seed);
+  /// The key of `scenario_file` simulated with `seed` (reads the files it names). `simulated_by` is its line
+  /// naming what simulates: this program, unless a caller that shares entries between programs names the
+  /// simulator's build another way.
+  static std::string key(const std::string& scenario_file, std::uint64_t seed,
+                         const std::string& simulated_by = "program " + program_id());
   /// The entry's folder for a key.
   std::string entry(const std::string& key) const;
   /// The dataset stored under `key`, or nullopt (no entry, another key under that hash, or an entry that
