@@ -20,6 +20,7 @@ add_library(estimator STATIC
   updaters/learned_velocity.cpp
   updaters/gravity.cpp
   updaters/baro.cpp
+  updaters/floor.cpp
   updaters/standstill.cpp
   updaters/doppler_velocity.cpp
   updaters/registration.cpp

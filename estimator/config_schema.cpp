@@ -93,6 +93,8 @@ std::vector<ConfigKey> build_schema() {
   add(flag("pipeline", "use_gravity", MRIO_MEMBER(gravity.enabled), "the gravity (accelerometer) update"));
   add(flag("pipeline", "use_baro", MRIO_MEMBER(baro.enabled),
            "the barometer's height update, when the data has a barometer (its bias joins the state)"));
+  add(flag("pipeline", "use_floor", MRIO_MEMBER(floor.enabled),
+           "the floor's returns as a height measurement (the floor's height joins the state)"));
   add(flag("pipeline", "imu_velocity", MRIO_MEMBER(imu_velocity),
            "velocity from the accelerometer between scans (false: held constant, the paper's)"));
   add(flag("pipeline", "learned_velocity", MRIO_MEMBER(learned_velocity.enabled),
@@ -172,12 +174,33 @@ std::vector<ConfigKey> build_schema() {
              "the climb's initial sigma"));
   add(number("state", "map_climb_random_walk", "(m/m)/sqrt(m)", MRIO_MEMBER(state.map_climb_random_walk),
              kNonNegative, "the climb's random walk per metre travelled horizontally"));
+  add(number("state", "floor_height_random_walk", "m/sqrt(m)", MRIO_MEMBER(state.floor_height_random_walk),
+             kNonNegative, "with the floor update: the floor height's random walk per metre travelled horizontally"));
   // baro
   add(number("baro", "sigma_m", "m", MRIO_MEMBER(baro.sigma_m), kPositive,
              "white noise of one barometer sample, as height"));
   add(number("baro", "gate_chi2", "", MRIO_MEMBER(baro.gate_chi2), kPositive, "chi^2 gate (1 dof)"));
   add(number("baro", "reference_samples", "", MRIO_MEMBER(baro.reference_samples), at_least(1),
              "the first samples, averaged into the reference pressure"));
+  // floor
+  add(number("floor", "band_m", "m", MRIO_MEMBER(floor.band_m), kPositive,
+             "a return within this of the floor's height is read as the floor"));
+  add(number("floor", "min_below_radar_m", "m", MRIO_MEMBER(floor.min_below_radar_m), kNonNegative,
+             "and lies at least this far below the radar"));
+  add(number("floor", "max_range_m", "m", MRIO_MEMBER(floor.max_range_m), kPositive, "and nearer than this"));
+  add(number("floor", "min_points", "", MRIO_MEMBER(floor.min_points), at_least(1),
+             "fewer floor returns in a scan: no measurement"));
+  add(number("floor", "elevation_sigma_rad", "rad", MRIO_MEMBER(floor.elevation_sigma_rad), kNonNegative,
+             "a return's height error per metre of range"));
+  add(number("floor", "point_sigma_m", "m", MRIO_MEMBER(floor.point_sigma_m), kPositive,
+             "a return's height error at zero range"));
+  add(number("floor", "scene_sigma_m", "m", MRIO_MEMBER(floor.scene_sigma_m), kPositive,
+             "how far the floor returns' mean sits off the floor, varying along the path (wall feet, low objects)"));
+  add(number("floor", "gate_chi2", "", MRIO_MEMBER(floor.gate_chi2), kPositive, "chi^2 gate (1 dof)"));
+  add(number("floor", "init_points", "", MRIO_MEMBER(floor.init_points), at_least(1),
+             "returns below the radar gathered before the floor is located (their densest band)"));
+  add(number("floor", "min_peak_ratio", "", MRIO_MEMBER(floor.min_peak_ratio), kNonNegative,
+             "the floor's band holds this many times the returns of the two band widths above it, or is no floor"));
   // doppler
   add(number("doppler", "min_snr_db", "dB", MRIO_MEMBER(doppler.ego.min_snr_db), kAny,
              "points weaker than this are not used"));

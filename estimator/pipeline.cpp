@@ -34,6 +34,7 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
   } else if (name == "imu-only") {
     c.registration.enabled = false;
     c.standstill.enabled = false;  // standstill is read from the radar's Doppler
+    c.floor.enabled = false;       // and the floor from its points
     c.motion_model = "imu-integration";
   } else if (name == "no-association") {
     c.registration.use_association = false;
@@ -44,6 +45,7 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
     // ego-velocity as the velocity measurement, no map and no learned model.
     c.registration.enabled = false;
     c.doppler.enabled = true;
+    c.floor.enabled = false;
     c.learned_velocity.enabled = false;
     c.motion_model = "imu-integration";
     c.state.accel_bias = true;
@@ -69,9 +71,11 @@ std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
 }  // namespace
 
 namespace {
-// The barometer's update needs its bias in the state; the map's height is a state only where there is a map.
+// The barometer's update needs its bias in the state, the floor's its height; the map's height is a state only
+// where there is a map.
 PipelineConfig with_derived_state(PipelineConfig c) {
   c.state.baro_bias = c.baro.enabled;
+  c.state.floor_height = c.floor.enabled;
   c.state.map_height = c.state.map_height && c.registration.enabled;
   return c;
 }
@@ -99,6 +103,7 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
     doppler_ = d.get();
     own(std::move(d));
   }
+  if (config_.floor.enabled) own(std::make_unique<FloorUpdater>(config_.floor));
   // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
   if (config_.motion_check.enabled && propagator_.model().observes_velocity()) {
     motion_check_.emplace(config_.motion_check);
@@ -234,7 +239,7 @@ void OdometryPipeline::initialise(TimeNs t) {
       L, {nc.initial_position_sigma, nc.initial_rotation_sigma, nc.initial_velocity_sigma, nc.initial_gyro_bias_sigma,
           sc.initial_accel_bias_sigma_mps2, sc.initial_time_offset_sigma_s, sc.initial_extrinsic_rotation_sigma_rad,
           sc.initial_extrinsic_translation_sigma_m, sc.initial_baro_bias_sigma_m, sc.initial_map_height_sigma_m,
-          sc.initial_map_climb_sigma});
+          sc.initial_map_climb_sigma, kFloorUnknownSigma});
   StateCov P = sig.cwiseAbs2().asDiagonal();
   // The first pose defines the world's heading, so yaw starts (nearly) certain; roll and pitch carry the
   // accelerometer's uncertainty. Both are set about world axes and carried into the body tangent space.

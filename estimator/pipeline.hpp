@@ -22,6 +22,7 @@
 #include "estimator/ukf.hpp"
 #include "estimator/updaters/baro.hpp"
 #include "estimator/updaters/doppler_velocity.hpp"
+#include "estimator/updaters/floor.hpp"
 #include "estimator/updaters/gravity.hpp"
 #include "estimator/updaters/learned_velocity.hpp"
 #include "estimator/updaters/registration.hpp"
@@ -46,6 +47,7 @@ struct PipelineConfig {
   BaroConfig baro;  ///< with it enabled, the state has the barometer's bias
   StandstillConfig standstill;
   DopplerUpdateConfig doppler;
+  FloorConfig floor;               ///< with it enabled, the state has the floor's height
   MotionCheckConfig motion_check;  ///< the learned model against the Doppler, and the fallback when it does not fit
   RegistrationConfig registration;
   AssociationConfig association;

@@ -83,13 +83,18 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
         return y;
       },
       process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));
-  // The map height walks per metre the mean moved (the learned model moves it without the state's velocity).
+  // The map height and the floor walk per metre the mean moved (the learned model moves it without the state's
+  // velocity).
+  const double moved = (ukf.state().p_world.head<2>() - p0).norm();
   if (ukf.layout().has(StateBlock::kMapHeight)) {
     const double q = state_.map_height_random_walk;
-    const double moved = (ukf.state().p_world.head<2>() - p0).norm();
     ukf.add_variance(StateBlock::kMapHeight, q * q * moved);
     const double qc = state_.map_climb_random_walk;
     if (climb) ukf.add_variance(StateBlock::kMapClimb, qc * qc * moved);
+  }
+  if (ukf.layout().has(StateBlock::kFloorHeight)) {
+    const double q = state_.floor_height_random_walk;
+    ukf.add_variance(StateBlock::kFloorHeight, q * q * moved);
   }
 }
 

@@ -57,9 +57,16 @@ struct StateConfig {
   bool map_climb = false;
   double initial_map_climb_sigma = 0.02;  ///< [m/m]
   double map_climb_random_walk = 1e-4;    ///< per metre travelled horizontally [(m/m)/sqrt(m)]
+  /// The floor's world height (set by the pipeline when the floor update is on, not a key of its own). It
+  /// starts unknown; the floor updater sets it from the first scans that see the floor.
+  bool floor_height = false;
+  /// How far the floor's height may wander per metre travelled horizontally (ramps, thresholds, the floor
+  /// update's own scene-dependent bias) [m/sqrt(m)]
+  double floor_height_random_walk = 0.005;
 
   StateLayout layout() const {
-    return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height, map_height && map_climb);
+    return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height, map_height && map_climb,
+                       floor_height);
   }
 };
 

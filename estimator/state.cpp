@@ -6,7 +6,7 @@ namespace mrio {
 
 int block_size(StateBlock b) {
   return b == StateBlock::kTimeOffset || b == StateBlock::kBaroBias || b == StateBlock::kMapHeight ||
-                 b == StateBlock::kMapClimb
+                 b == StateBlock::kMapClimb || b == StateBlock::kFloorHeight
              ? 1
              : 3;
 }
@@ -24,15 +24,16 @@ std::string_view block_name(StateBlock b) {
     case StateBlock::kBaroBias: return "baro_bias";
     case StateBlock::kMapHeight: return "map_height";
     case StateBlock::kMapClimb: return "map_climb";
+    case StateBlock::kFloorHeight: return "floor_height";
   }
   return "?";
 }
 
 StateLayout::StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias, bool map_height,
-                         bool map_climb) {
+                         bool map_climb, bool floor_height) {
   offset_.fill(-1);
   const bool active[kStateBlocks] = {true,      true,      true,      true,       accel_bias, time_offset,
-                                     extrinsic, extrinsic, baro_bias, map_height, map_climb};
+                                     extrinsic, extrinsic, baro_bias, map_height, map_climb,  floor_height};
   for (int i = 0; i < kStateBlocks; ++i) {
     if (!active[i]) continue;
     offset_[static_cast<std::size_t>(i)] = dim_;
@@ -92,6 +93,7 @@ NavState boxplus(const NavState& x, const StateVec& d, const StateLayout& L) {
   if (L.has(StateBlock::kBaroBias)) y.baro_bias_m = x.baro_bias_m + d[L.offset(StateBlock::kBaroBias)];
   if (L.has(StateBlock::kMapHeight)) y.map_height_m = x.map_height_m + d[L.offset(StateBlock::kMapHeight)];
   if (L.has(StateBlock::kMapClimb)) y.map_climb = x.map_climb + d[L.offset(StateBlock::kMapClimb)];
+  if (L.has(StateBlock::kFloorHeight)) y.floor_height_m = x.floor_height_m + d[L.offset(StateBlock::kFloorHeight)];
   return y;
 }
 
@@ -112,6 +114,7 @@ StateVec boxminus(const NavState& a, const NavState& b, const StateLayout& L) {
   if (L.has(StateBlock::kBaroBias)) d[L.offset(StateBlock::kBaroBias)] = a.baro_bias_m - b.baro_bias_m;
   if (L.has(StateBlock::kMapHeight)) d[L.offset(StateBlock::kMapHeight)] = a.map_height_m - b.map_height_m;
   if (L.has(StateBlock::kMapClimb)) d[L.offset(StateBlock::kMapClimb)] = a.map_climb - b.map_climb;
+  if (L.has(StateBlock::kFloorHeight)) d[L.offset(StateBlock::kFloorHeight)] = a.floor_height_m - b.floor_height_m;
   return d;
 }
 

@@ -1,12 +1,11 @@
 #pragma once
 /// The filter state as a composite manifold of named blocks (OpenVINS' shape): position, attitude, velocity,
 /// gyro bias, and the blocks a configuration switches on: accelerometer bias, radar-IMU time offset, radar
-/// extrinsic (rotation and translation of T_body_radar), barometer bias. A StateLayout says which blocks are active and where
-/// each sits in the tangent vector; boxplus/boxminus and the manifold mean work on the active blocks only.
-/// Tangent convention: position, velocity, biases (the barometer's too), time offset and extrinsic translation
-/// additive; attitude
-/// q_world_body * exp(dtheta) (body-frame perturbation); extrinsic rotation q_body_radar * exp(dphi)
-/// (radar-frame perturbation).
+/// extrinsic (rotation and translation of T_body_radar), barometer bias, map height and climb, floor height. A
+/// StateLayout says which blocks are active and where each sits in the tangent vector; boxplus/boxminus and the
+/// manifold mean work on the active blocks only. Tangent convention: position, velocity, biases (the barometer's too),
+/// time offset and extrinsic translation additive; attitude q_world_body * exp(dtheta) (body-frame perturbation);
+/// extrinsic rotation q_body_radar * exp(dphi) (radar-frame perturbation).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -29,14 +28,16 @@ enum class StateBlock : int {
   kBaroBias,              ///< barometric height minus the world height [m]
   kMapHeight,             ///< the registration map's height minus the world's [m]
   kMapClimb,              ///< how fast the map height grows per metre moved along the radar's boresight [m/m]
+  kFloorHeight,           ///< the world height of the floor the radar sees [m]
 };
-constexpr int kStateBlocks = 11;
-constexpr int kMaxStateDim = 25;  ///< every block active
+constexpr int kStateBlocks = 12;
+constexpr int kMaxStateDim = 26;  ///< every block active
 
-/// Tangent size of a block (3, or 1 for the time offset, the barometer bias, the map height and climb).
+/// Tangent size of a block (3, or 1 for the time offset, the barometer bias, the map height and climb, the floor).
 int block_size(StateBlock b);
 /// Lower-case name ("position", "attitude", "velocity", "gyro_bias", "accel_bias", "time_offset",
-/// "extrinsic_rotation", "extrinsic_translation", "baro_bias", "map_height", "map_climb").
+/// "extrinsic_rotation", "extrinsic_translation", "baro_bias", "map_height", "map_climb",
+/// "floor_height").
 std::string_view block_name(StateBlock b);
 
 /// Tangent vectors and covariances: dynamic size up to kMaxStateDim, no heap allocation.
@@ -51,7 +52,7 @@ class StateLayout {
  public:
   StateLayout() : StateLayout(false, false, false) {}
   StateLayout(bool accel_bias, bool time_offset, bool extrinsic, bool baro_bias = false, bool map_height = false,
-              bool map_climb = false);
+              bool map_climb = false, bool floor_height = false);
   bool has(StateBlock b) const { return offset_[static_cast<std::size_t>(b)] >= 0; }
   /// Offset of an active block in the tangent vector (-1 when inactive).
   int offset(StateBlock b) const { return offset_[static_cast<std::size_t>(b)]; }
@@ -80,6 +81,9 @@ struct NavState {
   /// d map_height / d s, s the distance moved along the radar's horizontal boresight, signed by the radar's up
   /// axis (an elevation bias of the array climbs the map at this rate) [m/m]
   double map_climb = 0.0;
+  /// The world height of the floor under the radar (the floor updater's reference; it starts unknown and is
+  /// set from the first scans that see the floor) [m]
+  double floor_height_m = 0.0;
 
   Eigen::Isometry3d T_world_body() const;
   /// The body in the registration map's frame: T_world_body raised by map_height_m.

@@ -128,6 +128,36 @@ TEST(Pipeline, BarometerHoldsTheHeightWhereTheDataHasOne) {
   EXPECT_GE(pipe.stats().non_finite_baro, static_cast<int>(ds.baro.size() / 50));
 }
 
+TEST(Pipeline, TheFloorHoldsTheHeightWhereNothingElseDoes) {
+  // GIVEN the 25 s lab circle with 0.1 m/s^2 added to every accelerometer's vertical reading (a bias the radar
+  // variants do not estimate: it lifts the velocity, and with it the height), run by the constant-velocity
+  // variant (no learned model's vertical) with the map height free to follow the registration (a random walk of
+  // 1 m/sqrt(m): the registration says nothing about the world's height)
+  Dataset ds =
+      sim::simulate(sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/t1_lab_circle.yaml"), 2).dataset;
+  for (ImuSample& s : ds.imu) s.accel.z() += 0.1;
+  PipelineConfig on = config_for(ds, "cv"), off = on;
+  on.state.map_height_random_walk = off.state.map_height_random_walk = 1.0;
+  // WHEN it runs with the floor update and without it
+  off.floor.enabled = false;
+  const RunResult with_floor = run_dataset(ds, on), without = run_dataset(ds, off);
+  // THEN only the first has the floor in its state, located within a few decimetres of the lab's floor (the body
+  // starts 0.5 m above it; the band's mean sits above the floor by the wall feet and low objects in it)
+  ASSERT_TRUE(with_floor.layout.has(StateBlock::kFloorHeight));
+  EXPECT_FALSE(without.layout.has(StateBlock::kFloorHeight));
+  EXPECT_GT(with_floor.final_state.floor_height_m, -0.6);
+  EXPECT_LT(with_floor.final_state.floor_height_m, -0.2);
+  const auto h = std::find_if(with_floor.health.updaters.begin(), with_floor.health.updaters.end(),
+                              [](const UpdaterHealth& u) { return u.name == "floor"; });
+  ASSERT_NE(h, with_floor.health.updaters.end());
+  EXPECT_GT(h->accepted, static_cast<int>(ds.radar.size()) / 2);
+  // AND the height stays within centimetres where without it the bias carries it away by metres
+  const double z_on = height_rmse(ds, with_floor), z_off = height_rmse(ds, without);
+  std::printf("height RMSE: %.3f m with the floor, %.3f m without\n", z_on, z_off);
+  EXPECT_LT(z_on, 0.1);
+  EXPECT_GT(z_off, 10.0 * z_on);
+}
+
 TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
   // Radar scans arrive before the IMU that covers them (as a live radar may): same poses as in order.
   const Dataset ds = short_run();
@@ -444,6 +474,8 @@ StillRun still_run(bool standstill, double turn = 0.0, double accel = 0.0, TimeN
   c.standstill.enabled = standstill;
   c.standstill.turn_in_place = turn_in_place;
   c.registration.enabled = registration;
+  // The standstill decision's own effect: the floor update would hold the vertical part of the drift at rest.
+  c.floor.enabled = false;
   OdometryPipeline pipe(c);
   StillRun r;
   const TimeNs dt_imu = 5'000'000, dt_radar = 50'000'000;

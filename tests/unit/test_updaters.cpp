@@ -10,6 +10,7 @@
 #include "estimator/health.hpp"
 #include "estimator/updaters/baro.hpp"
 #include "estimator/updaters/doppler_velocity.hpp"
+#include "estimator/updaters/floor.hpp"
 #include "estimator/updaters/gravity.hpp"
 #include "estimator/updaters/learned_velocity.hpp"
 #include "estimator/updaters/registration.hpp"
@@ -271,6 +272,172 @@ TEST(BaroUpdater, PullsTheHeightRefusesAnOutlierAndIsConsistent) {
   std::vector<UpdaterResult> rs;
   const NavState mean = nominal();
   for (int i = 0; i < 400; ++i) rs.push_back(baro_trial(draw(mean, prior(L), L, rng), mean, prior(L), rng, {}, 5));
+  expect_consistent(rs);
+}
+
+// The floor: returns from a floor at world height `floor_z` (ranges 1.5-6 m around the radar) and from walls
+// (heights spread from the floor to a metre above the radar), seen from the state `truth`. Each floor return's
+// height carries the updater's own per-point noise, and the whole scan `scene_offset_m` more (what the floor band's
+// mean is off by).
+RadarScan floor_scan(const NavState& truth, double floor_z, int floor_points, int wall_points, std::mt19937& rng,
+                     const FloorConfig& cfg = {}, double scene_offset_m = 0.0) {
+  const Eigen::Isometry3d T_wr = truth.T_world_body() * truth.T_body_radar();
+  const Eigen::Vector3d o = T_wr.translation();
+  std::uniform_real_distribution<double> az(-1.0, 1.0), range(1.5, 6.0), u(0.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d fwd = T_wr.linear().col(0);
+  const double yaw = std::atan2(fwd.y(), fwd.x());
+  RadarScan scan;
+  scan.t = 50'000'000;
+  const auto add = [&](const Eigen::Vector3d& world) {
+    RadarDetection d;
+    d.p_radar = T_wr.inverse() * world;
+    d.snr_db = 15.0;
+    scan.detections.push_back(d);
+  };
+  for (int i = 0; i < floor_points; ++i) {
+    const double a = yaw + az(rng), r = range(rng);
+    Eigen::Vector3d p(o.x() + r * std::cos(a), o.y() + r * std::sin(a), floor_z);
+    const double slant = (p - o).norm();
+    p.z() += scene_offset_m + std::hypot(cfg.point_sigma_m, cfg.elevation_sigma_rad * slant) * n(rng);
+    add(p);
+  }
+  for (int i = 0; i < wall_points; ++i) {
+    const double a = yaw + az(rng);
+    add({o.x() + 5.0 * std::cos(a), o.y() + 5.0 * std::sin(a), floor_z + u(rng) * (o.z() - floor_z + 1.0)});
+  }
+  return scan;
+}
+
+const StateLayout kFloor(false, false, false, false, false, false, true);
+
+// The prior with the floor unknown (before it is located) or known to `floor_sigma`.
+StateCov floor_prior(double floor_sigma) {
+  StateCov P = prior(kFloor);
+  const int of = kFloor.offset(StateBlock::kFloorHeight);
+  P(of, of) = floor_sigma * floor_sigma;
+  return P;
+}
+
+TEST(FloorUpdater, TheDensestBandIsTheFloorsLayer) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> layer(-0.6, 0.1);
+  std::uniform_real_distribution<double> wall(-0.6, 1.4);
+  std::vector<double> h;
+  for (int i = 0; i < 200; ++i) h.push_back(layer(rng));
+  for (int i = 0; i < 200; ++i) h.push_back(wall(rng));
+  EXPECT_NEAR(densest_band(h, 0.3), -0.6, 0.06);
+  EXPECT_TRUE(std::isnan(densest_band({}, 0.3)));
+  EXPECT_DOUBLE_EQ(densest_band({0.25}, 0.3), 0.25);
+}
+
+TEST(FloorUpdater, LocatesTheFloorThenHoldsTheHeightOnlyAndRefusesAnOutlier) {
+  std::mt19937 rng(11);
+  const NavState truth = nominal();  // body at 0.3 m, radar about 0.38 m
+  const double floor_z = -0.6;
+  FloorConfig cfg;
+  Ukf ukf(UkfConfig{}, kFloor);
+  ukf.reset(truth, floor_prior(kFloorUnknownSigma));
+  EXPECT_FALSE(FloorUpdater::located(ukf));
+  FloorUpdater floor(cfg);
+  // GIVEN scans of 10 floor and 10 wall returns: nothing is measured while the floor is located (40 returns
+  // below the radar), then the block sits at the floor (the wall feet in its band lift it by centimetres),
+  // correlated with the body's height.
+  int scans = 0;
+  while (!FloorUpdater::located(ukf) && scans < 10) {
+    const RadarScan scan = floor_scan(truth, floor_z, 10, 10, rng, cfg);
+    EXPECT_FALSE(floor.update(ukf, context(&scan)).attempted);
+    ++scans;
+  }
+  ASSERT_TRUE(FloorUpdater::located(ukf));
+  EXPECT_LE(scans, 4);
+  EXPECT_GT(ukf.state().floor_height_m, floor_z - 0.02);
+  EXPECT_LT(ukf.state().floor_height_m, floor_z + 0.1);
+  const int of = kFloor.offset(StateBlock::kFloorHeight);
+  EXPECT_NEAR(ukf.covariance()(of, 2), ukf.covariance()(2, 2), 1e-12);
+  // WHEN the body's height is 0.2 m off (its sigma 0.2 m), the floor known
+  NavState est = ukf.state();
+  est.floor_height_m = floor_z;
+  est.p_world.z() += 0.2;
+  StateCov P = ukf.covariance();
+  P(2, 2) = 0.04;
+  P(of, 2) = P(2, of) = 0.0;
+  P(of, of) = 0.02 * 0.02;
+  ukf.reset(est, P);
+  // THEN a few scans' floor returns bring it back, and leave the attitude alone (the floor measures height only)
+  for (int i = 0; i < 5; ++i) {
+    const RadarScan scan = floor_scan(truth, floor_z, 10, 0, rng, cfg);
+    const UpdaterResult r = floor.update(ukf, context(&scan));
+    EXPECT_TRUE(r.accepted) << i;
+    EXPECT_EQ(r.dof, 1);
+  }
+  EXPECT_NEAR(ukf.state().p_world.z(), truth.p_world.z(), 0.05);
+  EXPECT_LT(Eigen::AngleAxisd(ukf.state().q_world_body.conjugate() * truth.q_world_body).angle(), 1e-9);
+  // AND a floor 0.28 m higher than the filter knows it (inside the band) is refused by the gate
+  FloorConfig exact;
+  exact.point_sigma_m = 1e-6;
+  exact.elevation_sigma_rad = 0.0;
+  const RadarScan raised = floor_scan(ukf.state(), floor_z + 0.28, 20, 0, rng, exact);
+  const UpdaterResult o = floor.update(ukf, context(&raised));
+  EXPECT_TRUE(o.attempted);
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(o.reason, "gated");
+  // AND two floor returns are too few; a state without the block or a context without a scan has nothing to do
+  const RadarScan sparse = floor_scan(truth, floor_z, 2, 0, rng, cfg);
+  EXPECT_EQ(floor.update(ukf, context(&sparse)).reason, "too few floor points");
+  Ukf plain(UkfConfig{}, kFull);
+  plain.reset(truth, prior(kFull));
+  EXPECT_FALSE(FloorUpdater(cfg).update(plain, context(&sparse)).attempted);
+  EXPECT_FALSE(floor.update(ukf, context()).attempted);
+}
+
+TEST(FloorUpdater, AFloorThatIsNoLayerIsNotLocatedWhenAPeakIsAskedFor) {
+  // Returns spread evenly from the floor to above the radar: no layer. With min_peak_ratio the updater keeps
+  // gathering; without it (the default) it takes the densest band all the same.
+  std::mt19937 rng(4);
+  const NavState truth = nominal();
+  FloorConfig strict;
+  strict.min_peak_ratio = 1.5;
+  Ukf a(UkfConfig{}, kFloor), b(UkfConfig{}, kFloor);
+  a.reset(truth, floor_prior(kFloorUnknownSigma));
+  b.reset(truth, floor_prior(kFloorUnknownSigma));
+  FloorUpdater fa(strict), fb(FloorConfig{});
+  for (int i = 0; i < 10; ++i) {
+    const RadarScan scan = floor_scan(truth, -0.6, 0, 20, rng);
+    fa.update(a, context(&scan));
+    fb.update(b, context(&scan));
+  }
+  EXPECT_FALSE(FloorUpdater::located(a));
+  EXPECT_TRUE(FloorUpdater::located(b));
+  // A real floor passes the same test.
+  for (int i = 0; i < 10 && !FloorUpdater::located(a); ++i) {
+    const RadarScan scan = floor_scan(truth, -0.6, 10, 10, rng);
+    fa.update(a, context(&scan));
+  }
+  EXPECT_TRUE(FloorUpdater::located(a));
+}
+
+TEST(FloorUpdater, NisIsChiSquareOverMonteCarlo) {
+  // Truth drawn from the filter's covariance (attitude tight: the measurement leaves its uncertainty out, see
+  // floor.cpp), floor returns with the updater's own noise and a scene offset of scene_sigma_m per scan.
+  std::mt19937 rng(23);
+  FloorConfig cfg;
+  cfg.elevation_sigma_rad = 0.02;  // the returns' noise well inside the band, which would truncate it
+  NavState mean = nominal();
+  mean.floor_height_m = -0.6;
+  StateCov P = floor_prior(0.03);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 1e-8;
+  std::normal_distribution<double> scene(0.0, cfg.scene_sigma_m);
+  std::vector<UpdaterResult> rs;
+  for (int i = 0; i < 400; ++i) {
+    const NavState truth = draw(mean, P, kFloor, rng);
+    const RadarScan scan = floor_scan(truth, truth.floor_height_m, 8, 0, rng, cfg, scene(rng));
+    Ukf ukf(UkfConfig{}, kFloor);
+    ukf.reset(mean, P);
+    const UpdaterResult r = FloorUpdater(cfg).update(ukf, context(&scan));
+    ASSERT_TRUE(r.attempted) << i;
+    rs.push_back(r);
+  }
   expect_consistent(rs);
 }
 

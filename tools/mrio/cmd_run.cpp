@@ -88,6 +88,7 @@ nlohmann::json run_json(const RunResult& r) {
                         {"baro_bias_m", x.baro_bias_m},
                         {"map_height_m", x.map_height_m},
                         {"map_climb", x.map_climb},
+                        {"floor_height_m", x.floor_height_m},
                         {"T_body_radar",
                          {{"translation", {x.p_body_radar.x(), x.p_body_radar.y(), x.p_body_radar.z()}},
                           {"rotation_xyzw", {q.x(), q.y(), q.z(), q.w()}}}}};
