@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "estimator/config_schema.hpp"
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "estimator/runner.hpp"
@@ -243,9 +244,10 @@ Runner register_run(CLI::App& app) {
   cmd->add_option("--variant", opt->variants,
                   "Variants to run (milli-rio milli-rio-doppler icp cv imu-only no-association doppler-imu)")
       ->capture_default_str();
+  std::string sections;
+  for (const std::string& s : pipeline_config_sections()) sections += (sections.empty() ? "" : ", ") + s;
   cmd->add_option("--config", opt->config,
-                  "Pipeline parameters YAML (sections pipeline, state, doppler, motion_check, standstill, association, "
-                  "matcher, noise, ukf, health; docs/pipeline-config.md)")
+                  "Pipeline parameters YAML (sections " + sections + "; docs/pipeline-config.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--calibration", opt->calibration,
                   "mrio calibrate's calibration.yaml: its T_body_radar and radar_time_offset_s seed the rig and the "
