@@ -259,13 +259,15 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   c.t1 = imu_time(scan.t);
   c.t0 = initialised_ ? last_time_ : c.t1;
   c.imu_mean = propagator_.mean(c.t0, c.t1);
+  c.imu = &propagator_.samples();
   c.imu_now = propagator_.at(c.t1);
   c.gravity_mps2 = config_.gravity_mps2;
   c.T_world_body_prev = ukf_.state().T_world_body();
   c.T_body_radar = initialised_ ? ukf_.state().T_body_radar() : config_.rig.T_body_radar;
   // At standstill the position holds instead of following the motion model: the learned one was trained on
   // motion and drifts 4.5 cm/s at rest.
-  const Stillness still = initialised_ ? standstill_->classify(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2)
+  const Stillness still = initialised_ ? standstill_->classify(scan, c.imu_mean, ukf_.state(), config_.gravity_mps2,
+                                                              c.imu, c.t0, c.t1)
                                        : Stillness::kMoving;
   c.standstill = still == Stillness::kStandstill;
   c.turning_in_place = still == Stillness::kTurningInPlace;

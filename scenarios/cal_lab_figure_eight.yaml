@@ -20,10 +20,11 @@ trajectory:
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and rotation: the larger of
 # the earlier single-seed thresholds (15 cm, 1.0 deg) and 20% over the worst of seeds 101-808
-# (18.7 cm, 1.81 deg on 2026-12-22; their means 12.3 cm, 0.92 deg; worst precision 0.880; with the floor
-# update, session 14: 12.5 cm, 2.17 deg, means 9.4 cm, 1.21 deg: its heading is the one the floor costs):
+# (18.7 cm, 1.81 deg on 2026-12-22; their means 12.3 cm, 0.92 deg; worst precision 0.880; session 14, with the
+# floor update and the standstill's heading rate: 11.6 cm, 2.32 deg, means 9.3 cm, 1.20 deg: its heading is
+# what the floor costs, docs/filter.md):
 # one seed's ATE moves by centimetres whenever the simulator redraws its noise, and a threshold inside
 # that spread fails on changes that are no regression.
 # The precision from measurement (0.876 on 2026-12-13) with a 30% margin.
 # See scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.23, max_ate_rot_rmse_deg: 2.7, min_association_precision: 0.84}
+thresholds: {max_ate_trans_rmse_m: 0.23, max_ate_rot_rmse_deg: 2.8, min_association_precision: 0.84}

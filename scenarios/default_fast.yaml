@@ -19,6 +19,6 @@ trajectory:
   vibration: {roll_pitch_deg: 0.2, z: 0.002, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
 # (6.9 cm, 0.83 deg, precision 0.901 on 2026-12-13) with a 30% margin, and ATE at least 20% over the worst
-# of seeds 101-808 (with the floor update, session 14: 8.6 cm, 0.66 deg; means 5.8 cm, 0.58 deg; without
-# it 7.6 cm, 5.4 cm mean); see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.11, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.87}
+# of seeds 101-808 (session 14, with the floor update and the standstill's heading rate: 9.4 cm, 0.67 deg;
+# means 5.6 cm, 0.58 deg; before them 7.6 cm, mean 5.4 cm); see scenarios/RESULTS.md.
+thresholds: {max_ate_trans_rmse_m: 0.12, max_ate_rot_rmse_deg: 1.5, min_association_precision: 0.87}

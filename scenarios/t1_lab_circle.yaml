@@ -20,10 +20,9 @@ trajectory:
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE). ATE and rotation: the larger of
 # the earlier single-seed thresholds (10 cm, 1.5 deg) and 20% over the worst of seeds 101-808
-# (11.9 cm, 2.01 deg on 2026-12-22; their means 8.7 cm, 0.93 deg; worst precision 0.886; with the floor
-# update, 2026-12-22 session 14: 10.7 cm, 2.10 deg, means 7.4 cm, 0.95 deg):
+# (11.9 cm, 2.01 deg on 2026-12-22; their means 8.7 cm, 0.93 deg; worst precision 0.886):
 # one seed's ATE moves by centimetres whenever the simulator redraws its noise, and a threshold inside
 # that spread fails on changes that are no regression.
 # The precision from measurement (0.890 on 2026-12-13) with a 30% margin.
 # See scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.15, max_ate_rot_rmse_deg: 2.6, min_association_precision: 0.85}
+thresholds: {max_ate_trans_rmse_m: 0.15, max_ate_rot_rmse_deg: 2.5, min_association_precision: 0.85}

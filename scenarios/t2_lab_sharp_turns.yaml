@@ -23,5 +23,7 @@ trajectory:
     - {type: straight, length: 4.0}
   vibration: {roll_pitch_deg: 0.2, z: 0.0015, frequency: 2.5}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
-# (12.9 cm, 1.30 deg, precision 0.904 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md.
-thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 2.0, min_association_precision: 0.87}
+# (12.9 cm, 1.30 deg, precision 0.904 on 2026-12-13) with a 30% margin; see scenarios/RESULTS.md. Rotation at
+# least 20% over the worst of seeds 101-808 (session 14, with the floor update and the standstill's heading
+# rate: 13.2 cm, 1.72 deg; means 8.7 cm, 0.81 deg).
+thresholds: {max_ate_trans_rmse_m: 0.20, max_ate_rot_rmse_deg: 2.1, min_association_precision: 0.87}

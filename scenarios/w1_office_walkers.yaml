@@ -30,6 +30,4 @@ walkers: {count: 4, seed: 3}
 # Regression thresholds for the main variant (milli-rio, origin-aligned ATE), set from measurement
 # (13.7 cm, 1.37 deg, precision 0.857 on 2026-12-17; t6 on the same seed 6.6 cm, 0.75 deg, 0.927) with a 30%
 # margin; see scenarios/RESULTS.md. Over seeds 101-404 the walkers cost no ATE (t6 10.6 cm mean, w1 6.9 cm).
-# Rotation at least 20% over the worst of seeds 101-808 (with the floor update, session 14: 2.04 deg on seed
-# 707, the others 0.35-0.72; mean 0.75 deg, 0.74 without the floor, whose worst was 1.36).
-thresholds: {max_ate_trans_rmse_m: 0.18, max_ate_rot_rmse_deg: 2.5, min_association_precision: 0.82}
+thresholds: {max_ate_trans_rmse_m: 0.18, max_ate_rot_rmse_deg: 1.8, min_association_precision: 0.82}

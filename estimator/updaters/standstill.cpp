@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "estimator/motion_model.hpp"
+
 namespace mrio {
 
 bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
@@ -14,10 +16,26 @@ bool shows_standstill(const RadarScan& scan, const StandstillConfig& c) {
   return n >= c.min_points && still >= c.min_fraction * n;
 }
 
-Stillness StandstillUpdater::classify(const RadarScan& scan, const ImuMean& imu, const NavState& x, double g) const {
+namespace {
+double heading_of(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+}  // namespace
+
+double heading_rate(const Eigen::Quaterniond& q_start, const Eigen::Vector3d& b_g, const std::vector<BodyImu>& imu,
+                    TimeNs t0, TimeNs t1) {
+  if (t1 <= t0) return 0.0;
+  const Eigen::Quaterniond q_end = integrate_gyro(q_start, b_g, imu, t0, t1);
+  return std::remainder(heading_of(q_end) - heading_of(q_start), 2.0 * M_PI) / ns_to_seconds(t1 - t0);
+}
+
+Stillness StandstillUpdater::classify(const RadarScan& scan, const ImuMean& imu, const NavState& x, double g,
+                                      const std::vector<BodyImu>* samples, TimeNs t0, TimeNs t1) const {
   if (!config_.enabled || imu.n == 0) return Stillness::kMoving;
   const Eigen::Vector3d a_world = x.q_world_body * (imu.accel - x.b_a) - Eigen::Vector3d(0.0, 0.0, g);
-  const double yaw_rate = (x.q_world_body * (imu.gyro - x.b_g)).z();
+  const double yaw_rate = samples && t1 > t0 ? heading_rate(x.q_world_body, x.b_g, *samples, t0, t1)
+                                             : (x.q_world_body * (imu.gyro - x.b_g)).z();
   if (a_world.head<2>().norm() > config_.max_horizontal_accel_mps2 || !shows_standstill(scan, config_))
     return Stillness::kMoving;
   if (std::abs(yaw_rate) <= config_.max_yaw_rate_radps) return Stillness::kStandstill;
@@ -35,10 +53,15 @@ UpdaterResult StandstillUpdater::update(Ukf& ukf, const ScanContext& ctx) {
                                                         Eigen::MatrixXd(sv2 * Eigen::Matrix3d::Identity()),
                                                         c.gate_chi2));
   if (!r.accepted || !ctx.standstill || ctx.imu_mean.duration_s <= 0.0) return r;
-  // At standstill the mean rate about world-vertical is the bias seen through the attitude.
+  // At standstill the heading does not turn: its rate over the interval is the bias seen through the attitude.
+  // The state is at t1: the attitude at t0 is its own, turned back through the interval's samples.
   const Eigen::Vector3d mean_gyro = ctx.imu_mean.gyro;
+  const std::vector<BodyImu>* samples = ctx.imu;
   const auto hw = [&](const NavState& x) -> Eigen::VectorXd {
-    return Eigen::VectorXd::Constant(1, (x.q_world_body * (mean_gyro - x.b_g)).z());
+    if (!samples || ctx.t1 <= ctx.t0)
+      return Eigen::VectorXd::Constant(1, (x.q_world_body * (mean_gyro - x.b_g)).z());
+    const Eigen::Quaterniond turn = integrate_gyro(Eigen::Quaterniond::Identity(), x.b_g, *samples, ctx.t0, ctx.t1);
+    return Eigen::VectorXd::Constant(1, heading_rate(x.q_world_body * turn.conjugate(), x.b_g, *samples, ctx.t0, ctx.t1));
   };
   const double sg = gyro_noise_density_;
   const double sw2 = sg * sg / ctx.imu_mean.duration_s + c.yaw_rate_sigma_radps * c.yaw_rate_sigma_radps;

@@ -34,6 +34,14 @@ enum class Stillness { kMoving, kStandstill, kTurningInPlace };
 /// True when at least min_points points of the scan pass min_snr_db and min_fraction of them show no Doppler.
 bool shows_standstill(const RadarScan& scan, const StandstillConfig& config);
 
+/// The heading's mean rate over [t0, t1] of a body whose attitude is q_start at t0 and whose gyro (less b_g) turns
+/// it through the samples: (heading at t1 - heading at t0) / (t1 - t0), the heading being the body x axis'
+/// azimuth about world-vertical [rad/s]. A body that rolls and pitches without turning (a hand's sway) has a
+/// world-vertical rate (-d roll/dt sin pitch for ZYX angles: 0.016 rad/s at 2 deg and 1.8 Hz) but no heading
+/// rate; the gyro's bias shows in the heading rate alone.
+double heading_rate(const Eigen::Quaterniond& q_start, const Eigen::Vector3d& b_g, const std::vector<BodyImu>& imu,
+                    TimeNs t0, TimeNs t1);
+
 class StandstillUpdater : public Updater {
  public:
   /// `gyro_noise_density` [rad/s/sqrt(Hz)]: the white noise of the interval's mean rate.
@@ -45,8 +53,12 @@ class StandstillUpdater : public Updater {
   /// 0.5 m/s^2 start), so the accelerometer must agree; turning in place shows no Doppler either (the radar's
   /// lever arm is short), so the gyro tells standstill (yaw rate under max_yaw_rate_radps) from a turn in
   /// place (above it, with turn_in_place on).
-  Stillness classify(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2) const;
-  /// On a standstill scan (ctx.standstill): zero velocity, then the yaw rate as the gyro's bias. The result
+  /// With the interval's samples (`samples`, covering [t0, t1]) the yaw rate is the heading rate over it;
+  /// without them, the mean rate about world-vertical.
+  Stillness classify(const RadarScan& scan, const ImuMean& imu, const NavState& mean, double gravity_mps2,
+                     const std::vector<BodyImu>* samples = nullptr, TimeNs t0 = 0, TimeNs t1 = 0) const;
+  /// On a standstill scan (ctx.standstill): zero velocity, then the yaw rate as the gyro's bias (the heading
+  /// rate over the interval where ctx.imu has its samples, else the mean rate about world-vertical). The result
   /// is the zero-velocity update's acceptance, with the two innovations' NIS summed (3 + 1 dof: the joint
   /// NIS of independent measurements taken in sequence). Turning in place (ctx.turning_in_place): the
   /// zero-velocity update alone.

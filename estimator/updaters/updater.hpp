@@ -41,6 +41,9 @@ struct ScanContext {
   TimeNs t0 = 0, t1 = 0;            ///< the filter's interval on the IMU clock (t1: the scan's IMU time) [ns]
   double time_offset_s = 0.0;       ///< the radar-IMU time offset t1 was computed with [s]
   ImuMean imu_mean;                 ///< over [t0, t1]
+  /// The propagator's body-frame samples (covering [t0, t1]; null where a caller has none): what a measurement
+  /// that needs the rotation over the interval, not only the mean rate, integrates.
+  const std::vector<BodyImu>* imu = nullptr;
   BodyImu imu_now;                  ///< the sample in force at t1 (body frame)
   double gravity_mps2 = 9.81;       ///< [m/s^2]
   bool standstill = false;          ///< the standstill detector's decision for this scan

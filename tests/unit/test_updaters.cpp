@@ -520,6 +520,71 @@ TEST(StandstillUpdater, StopsTheVelocityAndIsConsistent) {
   EXPECT_EQ(u.update(ukf, c).reason, "gated");
 }
 
+// A hand's sway at rest: roll and pitch 2 deg at 1.8 Hz, a quarter period apart, the heading fixed. The body
+// turns about world-vertical at -d roll/dt sin pitch (ZYX angles), on average -A^2 w / 2 = -0.0069 rad/s, with no
+// heading change. The gyro reads the body rate plus a bias; the samples are exact for the zero-order hold the
+// propagator integrates with.
+Eigen::Quaterniond sway_attitude(double t) {
+  const double a = 2.0 * M_PI / 180.0, w = 2.0 * M_PI * 1.8;
+  return Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(a * std::cos(w * t), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(a * std::sin(w * t), Eigen::Vector3d::UnitX()));
+}
+
+TEST(StandstillUpdater, AHandsSwayAtRestIsNoYawRate) {
+  const Eigen::Vector3d bias(0.002, -0.003, 0.0015);
+  const TimeNs dt = 5'000'000;
+  std::vector<BodyImu> imu;
+  for (TimeNs t = 0; t <= 3'000'000'000; t += dt) {
+    BodyImu s;
+    s.t = t;
+    s.gyro = so3_log((sway_attitude(ns_to_seconds(t)).conjugate() * sway_attitude(ns_to_seconds(t + dt)))
+                         .toRotationMatrix()) /
+                 ns_to_seconds(dt) +
+             bias;
+    s.accel = sway_attitude(ns_to_seconds(t)).conjugate() * Eigen::Vector3d(0, 0, 9.81);
+    imu.push_back(s);
+  }
+  // The heading rate of the true attitude through the true rates is zero; the world-vertical rate is not.
+  double world_z = 0.0;
+  for (const BodyImu& s : imu) world_z += (sway_attitude(ns_to_seconds(s.t)) * (s.gyro - bias)).z();
+  world_z /= static_cast<double>(imu.size());
+  EXPECT_NEAR(world_z, -0.0069, 0.0005);
+  EXPECT_NEAR(heading_rate(sway_attitude(0.4), bias, imu, 400'000'000, 450'000'000), 0.0, 1e-9);
+  // GIVEN 2 s of standstill scans, the filter's gyro bias starting at 0 (sigma 5 mrad/s)
+  const auto run = [&](bool with_samples) {
+    StandstillConfig cfg;
+    StandstillUpdater u(cfg, 1e-4);
+    NavState x;
+    StateCov P = prior(StateLayout());
+    P.block<3, 3>(9, 9) = Eigen::Matrix3d::Identity() * 0.005 * 0.005;
+    Ukf ukf(UkfConfig{}, StateLayout());
+    ukf.reset(x, P);
+    for (int k = 1; k <= 40; ++k) {
+      ScanContext c = context();
+      c.t0 = (k - 1) * 50'000'000LL;
+      c.t1 = k * 50'000'000LL;
+      c.standstill = true;
+      c.imu_mean.n = 0;
+      c.imu_mean.gyro.setZero();
+      for (const BodyImu& s : imu)
+        if (s.t >= c.t0 && s.t < c.t1) c.imu_mean.gyro += s.gyro, ++c.imu_mean.n;
+      c.imu_mean.gyro /= c.imu_mean.n;
+      c.imu_mean.duration_s = 0.05;
+      c.imu = with_samples ? &imu : nullptr;
+      NavState at = ukf.state();
+      at.q_world_body = sway_attitude(ns_to_seconds(c.t1));  // the attitude known, as the gravity update keeps it
+      ukf.reset(at, ukf.covariance());
+      EXPECT_TRUE(u.update(ukf, c).accepted) << k;
+    }
+    return ukf.state().b_g.z();
+  };
+  // THEN the heading rate over each interval finds the bias; the mean rate about world-vertical, the old model,
+  // took the sway's -0.0069 rad/s for bias
+  EXPECT_NEAR(run(true), bias.z(), 3e-4);
+  EXPECT_LT(run(false), bias.z() - 3e-3);
+}
+
 // Static points all around the radar whose radial velocities follow its velocity (radar frame).
 RadarScan doppler_scan(const Eigen::Vector3d& v_radar, double sigma, std::mt19937& rng) {
   RadarScan s;
