@@ -1,8 +1,8 @@
 #pragma once
 /// Standstill: when (nearly) every point of a scan has zero Doppler and the IMU agrees (no horizontal
 /// acceleration, no yaw rate), the position holds through the prediction, and the filter takes a
-/// zero-velocity update (body velocity 0) and a zero-yaw-rate update (the gyro's mean rate about
-/// world-vertical is its bias). They hold the pose while registration against a young map would wander,
+/// zero-velocity update (body velocity 0) and a zero-yaw-rate update (the heading's rate over the interval,
+/// the gyro integrated through it, is its bias). They hold the pose while registration against a young map would wander,
 /// and the last observes the yaw-rate bias, which nothing else does. Turning in place (the same zero Doppler and
 /// no horizontal acceleration, but the gyro turning) holds the position and takes the zero-velocity update
 /// alone.
