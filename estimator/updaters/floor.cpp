@@ -62,9 +62,9 @@ UpdaterResult FloorUpdater::update(Ukf& ukf, const ScanContext& ctx) {
 
   if (!located(ukf)) {
     for (const auto& d : ctx.scan->detections) {
-      const double z = in_world(x, d.p_radar).z();
       if (d.p_radar.norm() >= config_.max_range_m) continue;
-      if (usable(d.p_radar, z)) below_.push_back(z - x.p_world.z());
+      const double z = in_world(x, d.p_radar).z();
+      if (z < radar_z - config_.min_below_radar_m) below_.push_back(z - x.p_world.z());
       if (z < radar_z + config_.band_m) around_.push_back(z - x.p_world.z());
     }
     if (below_.size() < static_cast<std::size_t>(std::max(config_.init_points, 1))) return not_attempted(name());
