@@ -304,6 +304,12 @@ std::vector<ConfigKey> build_schema() {
              "or this much time"));
   add(number("matcher", "max_keyframes", "", MRIO_MEMBER(matcher.max_keyframes), at_least(1),
              "local window of the map"));
+  add(number("matcher", "revisit_radius_m", "m", MRIO_MEMBER(matcher.revisit_radius_m), kNonNegative,
+             "archived keyframes laid within this of the position join the map again (0: off)"));
+  add(number("matcher", "max_revisit_keyframes", "", MRIO_MEMBER(matcher.max_revisit_keyframes), at_least(0),
+             "at most this many archived keyframes in the map, nearest first"));
+  add(number("matcher", "max_archived_keyframes", "", MRIO_MEMBER(matcher.max_archived_keyframes), at_least(0),
+             "the archive's bound (the oldest go first)"));
   add(number("matcher", "map_voxel_m", "m", MRIO_MEMBER(matcher.map_voxel_m), kPositive, "map downsampling"));
   add(number("matcher", "min_point_sigma_m", "m", MRIO_MEMBER(matcher.min_point_sigma_m), kPositive,
              "floor of the per-point residual sigma in the covariance"));

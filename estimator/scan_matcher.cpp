@@ -13,6 +13,7 @@
 #include <pcl/registration/icp.h>
 #include <pcl/registration/ndt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -42,19 +43,40 @@ using Cloud = pcl::PointCloud<MapPoint>;
 
 struct ScanMatcher::Impl {
   MatcherConfig config;
-  std::deque<std::pair<Eigen::Isometry3d, std::vector<Eigen::Vector3d>>> keyframes;  // pose, world points
+  using Keyframe = std::pair<Eigen::Isometry3d, std::vector<Eigen::Vector3d>>;  // pose, world points
+  std::deque<Keyframe> keyframes;                                               // the window, oldest first
+  std::deque<Keyframe> archive;      // keyframes that left the window, oldest first
+  std::vector<std::size_t> revisit;  // indices into the archive of those in the map, nearest first
   Cloud::Ptr map{new Cloud};
   pcl::NormalDistributionsTransform<MapPoint, MapPoint> ndt;
   pcl::IterativeClosestPoint<MapPoint, MapPoint> icp;
   pcl::KdTreeFLANN<MapPoint> kdtree;
   double last_keyframe_s = -1e300;
 
+  // The archived keyframes laid within revisit_radius_m of position, nearest first, at most
+  // max_revisit_keyframes of them.
+  std::vector<std::size_t> near(const Eigen::Vector3d& position) const {
+    std::vector<std::pair<double, std::size_t>> d;
+    const double r2 = config.revisit_radius_m * config.revisit_radius_m;
+    for (std::size_t i = 0; i < archive.size(); ++i) {
+      const double e = (archive[i].first.translation() - position).squaredNorm();
+      if (e <= r2) d.emplace_back(e, i);
+    }
+    const std::size_t n = std::min(d.size(), static_cast<std::size_t>(std::max(config.max_revisit_keyframes, 0)));
+    std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n), d.end());
+    std::vector<std::size_t> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = d[i].second;
+    return out;
+  }
+
   void rebuild() {
     Cloud::Ptr raw(new Cloud);
-    for (const auto& kf : keyframes) {
+    const auto add = [&](const Keyframe& kf) {
       for (const auto& p : kf.second)
         raw->push_back(MapPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-    }
+    };
+    for (const auto& kf : keyframes) add(kf);
+    for (std::size_t i : revisit) add(archive[i]);
     map.reset(new Cloud);
     if (raw->empty()) return;
     pcl::VoxelGrid<MapPoint> vg;
@@ -231,7 +253,14 @@ bool ScanMatcher::maybe_add_keyframe(const std::vector<Eigen::Vector3d>& points_
   world.reserve(points_body.size());
   for (const auto& p : points_body) world.push_back(T_world_body * p);
   kfs.emplace_back(T_world_body, std::move(world));
-  while (static_cast<int>(kfs.size()) > impl_->config.max_keyframes) kfs.pop_front();
+  const bool revisits = impl_->config.revisit_radius_m > 0.0;
+  while (static_cast<int>(kfs.size()) > impl_->config.max_keyframes) {
+    if (revisits) impl_->archive.push_back(std::move(kfs.front()));
+    kfs.pop_front();
+  }
+  auto& archive = impl_->archive;
+  while (static_cast<int>(archive.size()) > std::max(impl_->config.max_archived_keyframes, 0)) archive.pop_front();
+  impl_->revisit = revisits ? impl_->near(T_world_body.translation()) : std::vector<std::size_t>{};
   impl_->rebuild();
   return true;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// Scan-to-map matching behind one interface: PCL's NDT (Milli-RIO) or ICP (the ablation). The map is a
-/// bounded local window of keyframes, voxel-downsampled, so the cost per frame does not grow with the run.
+/// bounded window of the latest keyframes plus the archived ones laid near the current position (a place
+/// seen before), voxel-downsampled, so the cost per frame does not grow with the run.
 /// PCL stays in scan_matcher.cpp.
 
 #include <Eigen/Core>
@@ -47,6 +48,12 @@ struct MatcherConfig {
   double keyframe_angle_deg = 10.0;       ///< or this much rotation [deg]
   double keyframe_interval_s = 0.5;       ///< or this much time (densifies the map while standing still) [s]
   int max_keyframes = 50;                 ///< local window of the map (30 was 24.2 against 18.8 cm on long runs)
+  /// Keyframes that left the window stay archived, and those laid within this of the current position join
+  /// the map again, so a place seen before holds the pose (and the heading) it was mapped with [m] (0: off).
+  /// Chosen on the tuning set's 48 runs (docs/pipeline.md, "The map"): 8.1 -> 7.3 cm ATE, 0.94 -> 0.79 deg.
+  double revisit_radius_m = 15.0;
+  int max_revisit_keyframes = 50;         ///< at most this many archived keyframes in the map (nearest first)
+  int max_archived_keyframes = 20000;     ///< the archive's bound (the oldest go first)
   double map_voxel_m = 0.1;               ///< map downsampling [m]
   double min_point_sigma_m = 0.05;        ///< floor of the per-point residual std in the covariance [m]
   MatcherCovariance covariance = MatcherCovariance::kDistribution;

@@ -1,5 +1,6 @@
 // Per-frame latency of the full pipeline (milli-rio variant) on one core, on a ~10 m and a ~100 m run,
-// to show the cost does not grow with run length (bounded local map).   build/bin/bench_pipeline
+// to show the cost does not grow with run length (bounded map), with the revisits and without them.
+//   build/bin/bench_pipeline
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -29,7 +30,9 @@ void BM_PipelineLatency(benchmark::State& state) {
   const Dataset& ds = dataset(static_cast<int>(state.range(0)));
   RunResult r;
   for (auto _ : state) {
-    r = run_dataset(ds, config_for(ds, "milli-rio"));
+    PipelineConfig c = config_for(ds, "milli-rio");
+    if (state.range(1) == 0) c.matcher.revisit_radius_m = 0.0;  // the window alone, as before the revisits
+    r = run_dataset(ds, c);
     benchmark::DoNotOptimize(r);
   }
   state.counters["path_m"] = ds.groundtruth->path_length();
@@ -43,8 +46,9 @@ void BM_PipelineLatency(benchmark::State& state) {
   std::sort(late.begin(), late.end());
   if (!late.empty()) state.counters["late_p99_ms"] = late[late.size() * 99 / 100];
 }
-// 1 lap ~ 12 m, 8 laps ~ 100 m.
-BENCHMARK(BM_PipelineLatency)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+// 1 lap ~ 12 m, 8 laps ~ 100 m; the second argument 1: archived keyframes near the pose join the map (the
+// default; every lap revisits the first), 0: the window of the latest keyframes alone.
+BENCHMARK(BM_PipelineLatency)->Args({1, 1})->Args({8, 0})->Args({8, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // One prediction of the learned motion model (bi-LSTM over 20 IMU samples) at a given size, Eigen on one
 // core: the double reference (LstmMotionNet::predict) and the float inference the pipeline runs

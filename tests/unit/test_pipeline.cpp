@@ -234,7 +234,9 @@ TEST(Pipeline, TheMapHeightIsAStateWhereTheVariantRegisters) {
     // THEN the block is in the state exactly where there is a map to float, and the matches move it
     EXPECT_EQ(r.layout.has(StateBlock::kMapHeight), registers) << v;
     EXPECT_FALSE(r.layout.has(StateBlock::kMapClimb)) << v;  // off by default
-    if (registers) EXPECT_NE(r.final_state.map_height_m, 0.0) << v;
+    if (registers) {
+      EXPECT_NE(r.final_state.map_height_m, 0.0) << v;
+    }
   }
   // AND switched off, milli-rio runs the state without it
   PipelineConfig off = config_for(ds, "milli-rio");

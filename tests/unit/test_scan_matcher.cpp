@@ -2,6 +2,7 @@
 // keeps the tilt where radar alone cannot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -140,6 +141,48 @@ TEST(ScanMatcherNdt, SparseMapNeedsCellsOfThreePoints) {
   }
   std::printf("mean error: 3 points %.4f m, 6 points %.4f m\n", sum3 / trials, sum6 / trials);
   EXPECT_LT(sum3, 0.8 * sum6);
+}
+
+// Keyframes along a line, one marker point each (5 m to the left of the pose), then back to the start.
+// Returns the markers at whole x the map holds after the return.
+std::vector<int> markers_after_return(const MatcherConfig& c, double back_to_x) {
+  ScanMatcher m(c);
+  const std::vector<Eigen::Vector3d> marker = {Eigen::Vector3d(0.0, 5.0, 0.0)};
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 10; ++k) {
+    T.translation().x() = k;
+    EXPECT_TRUE(m.maybe_add_keyframe(marker, T, k));
+  }
+  T.translation().x() = back_to_x;
+  EXPECT_TRUE(m.maybe_add_keyframe(marker, T, 10.0));
+  std::vector<int> held;
+  for (const Eigen::Vector3d& p : m.map_points()) {
+    if (std::abs(p.x() - std::round(p.x())) < 0.05) held.push_back(static_cast<int>(std::lround(p.x())));
+  }
+  std::sort(held.begin(), held.end());
+  return held;
+}
+
+TEST(ScanMatcherMap, APlaceSeenBeforeJoinsTheMapAgainWithinTheRevisitRadius) {
+  // GIVEN a window of 3 keyframes laid 1 m apart along x = 0..9, and the platform back at x = 0.2
+  MatcherConfig c;
+  c.max_keyframes = 3;
+  c.keyframe_interval_s = 0.0;
+  // WITHOUT revisits the map is the window: x = 8, 9 and the new keyframe (whose marker, off the integers,
+  // is not counted)
+  c.revisit_radius_m = 0.0;
+  EXPECT_EQ(markers_after_return(c, 3.5), (std::vector<int>{8, 9}));
+  // WITH a 2 m revisit radius the archived keyframes within 2 m come back: x = 0, 1 (and 2 at 1.8 m)
+  c.revisit_radius_m = 2.0;
+  EXPECT_EQ(markers_after_return(c, 0.2), (std::vector<int>{0, 1, 2, 8, 9}));
+  // nearest first, at most max_revisit_keyframes of them
+  c.max_revisit_keyframes = 2;
+  EXPECT_EQ(markers_after_return(c, 0.2), (std::vector<int>{0, 1, 8, 9}));
+  // and the archive keeps only the newest max_archived_keyframes (x = 6, 7): nothing near the start is left
+  c.max_revisit_keyframes = 50;
+  c.max_archived_keyframes = 2;
+  EXPECT_EQ(markers_after_return(c, 0.2), (std::vector<int>{8, 9}));
+  EXPECT_EQ(markers_after_return(c, 6.4), (std::vector<int>{6, 7, 8, 9}));
 }
 
 double tilt_after_static_run(bool use_gravity, Eigen::Vector3d* bias_estimate) {
