@@ -50,7 +50,7 @@ struct MatcherConfig {
   int max_keyframes = 50;                 ///< local window of the map (30 was 24.2 against 18.8 cm on long runs)
   /// Keyframes that left the window stay archived, and those laid within this of the current position join
   /// the map again, so a place seen before holds the pose (and the heading) it was mapped with [m] (0: off).
-  /// Chosen on the tuning set's 48 runs (docs/pipeline.md, "The map"): 8.1 -> 7.3 cm ATE, 0.94 -> 0.79 deg.
+  /// Chosen on the tuning set's 48 runs (docs/pipeline.md, "the revisits"): 8.1 -> 7.3 cm ATE, 0.94 -> 0.79 deg.
   double revisit_radius_m = 15.0;
   int max_revisit_keyframes = 50;         ///< at most this many archived keyframes in the map (nearest first)
   int max_archived_keyframes = 20000;     ///< the archive's bound (the oldest go first)

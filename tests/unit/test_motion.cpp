@@ -1,10 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "estimator/error.hpp"
 #include "estimator/geometry.hpp"
 #include "sim/motion.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scene.hpp"
 
 namespace mrio::sim {
 namespace {
@@ -118,6 +123,41 @@ TEST(Motion, RefusesMotionsWithoutBoundInsteadOfPlanningThem) {
   c.rest_s = 1.0;
   c.knot_interval_s = 1e-9;
   refused(c, "knot interval must be at least");
+}
+
+// Every scenario of the suite, the tuning set and the generalisation set keeps the platform inside its scene's
+// walls (a radar inside a wall sees nothing a user could): sampled every 0.1 s, at least 0.3 m from the box
+// the walls span. The tuning set's runs are the long ones: 50 m or more.
+TEST(ScenarioFiles, EveryPathStaysInsideItsScenesWallsAndTheTuningRunsAreLong) {
+  namespace fs = std::filesystem;
+  int checked = 0;
+  for (const char* dir : {"", "tuning/", "generalisation/"}) {
+    for (const auto& e : fs::directory_iterator(std::string(MRIO_SOURCE_DIR) + "/scenarios/" + dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      const Scenario s = load_scenario(e.path().string());
+      const Scene scene = load_scene(s.scene_file);
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
+      for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
+        if (scene.objects[static_cast<std::size_t>(scene.triangle_object[t])].type != "wall") continue;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector2d v = scene.vertices[static_cast<std::size_t>(scene.triangles[t][k])].head<2>().cast<double>();
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+      }
+      if (lo.x() > hi.x()) continue;  // no walls: an open scene
+      const MotionTrajectory m(s.motion);
+      for (double t = 0.0; t <= m.duration_s(); t += 0.1) {
+        const Eigen::Vector2d p = m.state(t).T_world_body.translation().head<2>();
+        ASSERT_TRUE((p.array() > lo.array() + 0.3).all() && (p.array() < hi.array() - 0.3).all())
+            << e.path() << " at t = " << t << " s: " << p.transpose() << " outside " << lo.transpose() << " .. "
+            << hi.transpose();
+      }
+      if (std::string(dir) == "tuning/") EXPECT_GE(m.path_length_m(), 50.0) << e.path();
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 20);
 }
 
 }  // namespace
