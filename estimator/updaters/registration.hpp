@@ -22,8 +22,9 @@ struct RegistrationConfig {
   double position_floor_m = 0.01;    ///< floor of the matcher's position sigma [m]
   /// Floor of its world-vertical position sigma [m]: a point's height is its range times its elevation, whose
   /// error (6 deg and the array's phase-mismatch bias) is decimetres at a few metres; the matcher's own
-  /// covariance claimed centimetres. 0.1 m: chosen on the shipped runs (docs/filter.md), checked on the real bag.
-  double vertical_floor_m = 0.1;
+  /// covariance claimed centimetres, and the map's climb makes it a drift. 0.5 m: chosen on the 48 tuning runs
+  /// with the floor and the revisits (docs/filter.md), checked on the real bag (0.1 m before).
+  double vertical_floor_m = 0.5;
   double rotation_floor_rad = 0.005;  ///< floor of its rotation sigma [rad]
   double gate_chi2 = 22.46;           ///< chi^2, 6 dof, 99.9%
   /// The associated set must hold this many points, or the scan is matched another way (the fallback, counted
