@@ -236,6 +236,10 @@ std::vector<ConfigKey> build_schema() {
              "the model's velocity error allowed for"));
   add(number("motion_check", "min_inliers", "", MRIO_MEMBER(motion_check.min_inliers), at_least(3),
              "Doppler fits from fewer inliers are not compared"));
+  add(number("motion_check", "max_sway_ratio", "", MRIO_MEMBER(motion_check.max_sway_ratio), kNonNegative,
+             "fall back when the roll and pitch rates' RMS exceeds this many times the training data's (0: off)"));
+  add(number("motion_check", "sway_window_s", "s", MRIO_MEMBER(motion_check.sway_window_s), kPositive,
+             "the window of that RMS"));
   // standstill
   add(flag("standstill", "enabled", MRIO_MEMBER(standstill.enabled), "the standstill detector and its updates"));
   add(number("standstill", "max_doppler_mps", "m/s", MRIO_MEMBER(standstill.max_doppler_mps), kNonNegative,

@@ -6,8 +6,35 @@
 #include <cstdio>
 
 #include "estimator/health.hpp"
+#include "estimator/time.hpp"
 
 namespace mrio {
+
+std::optional<std::string> MotionCheck::check_inputs(const std::vector<ImuSample>& imu, TimeNs t1) {
+  if (config_.max_sway_ratio <= 0.0 || !(trained_sigma_.array() > 0.0).all()) return std::nullopt;
+  for (const ImuSample& s : imu) {
+    if (s.t <= last_imu_ || s.t > t1) continue;
+    rates_.emplace_back(s.t, s.gyro.head<2>());
+    last_imu_ = s.t;
+  }
+  const TimeNs span = seconds_to_ns(config_.sway_window_s);
+  while (!rates_.empty() && rates_.front().first < last_imu_ - span) rates_.pop_front();
+  if (rates_.size() < 2 || rates_.back().first - rates_.front().first < span * 9 / 10) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
+  for (const auto& r : rates_) mean += r.second;
+  mean /= static_cast<double>(rates_.size());
+  for (const auto& r : rates_) sq += (r.second - mean).cwiseAbs2();
+  const Eigen::Vector2d rms = (sq / static_cast<double>(rates_.size())).cwiseSqrt();
+  sway_ratio_ = std::sqrt(0.5 * rms.cwiseQuotient(trained_sigma_).squaredNorm());
+  if (latched_ || sway_ratio_ <= config_.max_sway_ratio) return std::nullopt;
+  latched_ = true;
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "the IMU's roll and pitch rates over the last %.1f s (%.3f, %.3f rad/s RMS) are %.1f times those the "
+                "learned model was trained on (%.1f allowed)",
+                config_.sway_window_s, rms.x(), rms.y(), sway_ratio_, config_.max_sway_ratio);
+  return std::string(buf);
+}
 
 int MotionCheck::disagreeing() const {
   return static_cast<int>(std::count(window_.begin(), window_.end(), true));

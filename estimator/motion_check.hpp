@@ -35,6 +35,13 @@ struct MotionCheckConfig {
   /// A Doppler fit from fewer inliers is not compared: on the simulated long runs the disagreeing scans are
   /// mostly fits of 6-9 points locked onto ghosts (1-1.6 m/s off the truth where the model was right).
   int min_inliers = 15;
+  /// The model's inputs against its training data: the platform does not move like the training runs when
+  /// the roll and pitch rates (the gyro's body x and y, their mean over sway_window_s removed) have an RMS over
+  /// that window above this many times the training data's sigma of those rates (0: no such check). A hand's
+  /// sway and gait do that while the lateral and vertical velocity still agree with the Doppler's: ground runs
+  /// reach 1.8x, hand-held ones 3-8x (docs/filter.md).
+  double max_sway_ratio = 3.0;
+  double sway_window_s = 2.0;  ///< [s]
 };
 
 /// One scan's comparison, and whether the window now calls a mismatch.
@@ -49,7 +56,11 @@ struct MotionCheckResult {
 
 class MotionCheck {
  public:
-  explicit MotionCheck(const MotionCheckConfig& config) : config_(config) {}
+  /// `trained_tilt_rate_sigma`: the model's training data's sigma of the body x and y rates [rad/s] (zero:
+  /// the input check is off).
+  explicit MotionCheck(const MotionCheckConfig& config,
+                       const Eigen::Vector2d& trained_tilt_rate_sigma = Eigen::Vector2d::Zero())
+      : config_(config), trained_sigma_(trained_tilt_rate_sigma) {}
   static constexpr std::string_view kName = "motion_check";
 
   /// `observation`: the model's velocity for this step (none: nothing to compare); `ego`: the scan's Doppler
@@ -57,6 +68,13 @@ class MotionCheck {
   /// body: v_body = R_br v_radar - omega x t_br. A scan at standstill is not compared (both are zero there).
   MotionCheckResult check(const std::optional<BodyVelocityObservation>& observation, const EgoVelocityResult& ego,
                           const Eigen::Isometry3d& T_body_radar, const Eigen::Vector3d& omega_body, bool standstill);
+
+  /// Takes the IMU samples after the last ones seen, up to t1 (body frame), and says why the model does not
+  /// fit when their roll and pitch rates leave its training data (reported once, as a mismatch is).
+  std::optional<std::string> check_inputs(const std::vector<ImuSample>& imu, TimeNs t1);
+  /// The roll and pitch rates' RMS over the last sway_window_s in units of the training sigma (NaN until the
+  /// window is full).
+  double sway_ratio() const { return sway_ratio_; }
 
   /// How many of the window's scans disagree, and how many it holds.
   int disagreeing() const;
@@ -66,6 +84,10 @@ class MotionCheck {
   MotionCheckConfig config_;
   std::deque<bool> window_;  // whether each of the last scans compared disagreed
   bool latched_ = false;
+  Eigen::Vector2d trained_sigma_;
+  std::deque<std::pair<TimeNs, Eigen::Vector2d>> rates_;  // the body x, y rates over the last sway window
+  TimeNs last_imu_ = std::numeric_limits<TimeNs>::min();
+  double sway_ratio_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace mrio

@@ -40,6 +40,9 @@ class MotionModel {
   /// Whether propagate() itself integrates the accelerometer into the velocity (the strapdown model); the
   /// propagator then leaves the velocity to it.
   virtual bool integrates_accelerometer() const { return false; }
+  /// The sigma of the body x and y rates (roll, pitch) in the data the model was trained on [rad/s] (zero
+  /// for the physical models, which were not trained on anything).
+  virtual Eigen::Vector2d trained_tilt_rate_sigma() const { return Eigen::Vector2d::Zero(); }
 };
 
 /// q <- q * prod exp((omega_k - b_g) dt_k) over [t0, t1] (piecewise-constant gyro, samples held forward).

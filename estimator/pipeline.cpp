@@ -106,7 +106,7 @@ OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
   if (config_.floor.enabled) own(std::make_unique<FloorUpdater>(config_.floor));
   // Only a model that predicts velocity from the IMU alone (the learned one) has something to check.
   if (config_.motion_check.enabled && propagator_.model().observes_velocity()) {
-    motion_check_.emplace(config_.motion_check);
+    motion_check_.emplace(config_.motion_check, propagator_.model().trained_tilt_rate_sigma());
     if (!config_.doppler.enabled) {
       doppler_standby_ = std::make_unique<DopplerVelocityUpdater>(config_.doppler);
       doppler_ = doppler_standby_.get();
@@ -345,11 +345,17 @@ void OdometryPipeline::remember(RadarScan scan, Rewind before) {
   }
 }
 
-PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why) {
+PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why,
+                                                    bool whole_history) {
   // Back to just before the earliest disagreeing scan of the window that called the mismatch: the model's
-  // error entered the state there.
+  // error entered the state there. A platform that moves unlike the training runs has spoiled every scan
+  // remembered: back to the oldest (after the filter's initialisation: the first scan's state has none).
   std::size_t start = history_.size();
-  for (std::size_t i = 0; i < history_.size(); ++i) {
+  if (whole_history) {
+    start = 0;
+    while (start < history_.size() && history_[start].last_time == 0) ++start;
+  }
+  for (std::size_t i = 0; i < history_.size() && !whole_history; ++i) {
     if (history_[i].disagreed) {
       start = i;
       break;
@@ -410,6 +416,10 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     propagator_.propagate(ukf_, ctx.t0, ctx.t1, ctx.standstill || ctx.turning_in_place);
     const std::optional<BodyVelocityObservation> predicted =
         motion_check_ ? propagator_.model().velocity_observation() : std::nullopt;
+    if (motion_check_ && ctx.imu) {
+      if (std::optional<std::string> why = motion_check_->check_inputs(*ctx.imu, ctx.t1))
+        return rewind_and_fall_back(std::move(scan), std::move(before), *why, true);
+    }
     if (predicted) {
       if (!ctx.ego) ctx.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
       const MotionCheckResult m = motion_check_->check(predicted, *ctx.ego, ctx.T_body_radar,

@@ -138,7 +138,7 @@ class OdometryPipeline {
   void remember(RadarScan scan, Rewind before);
   /// The motion check gave up on the model at `scan`: back to before the window's first disagreeing scan, fall
   /// back, and run the remembered scans and this one again.
-  PoseEstimate rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why);
+  PoseEstimate rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why, bool whole_history = false);
 
   PipelineConfig config_;
   Ukf ukf_;

@@ -165,15 +165,17 @@ for v in ("milli-rio", "milli-rio-doppler", "icp", "doppler-imu"):
     if v == "doppler-imu":  # no learned model to check
         check(fb is None, f"{v}: a fallback without a learned model: {fb}")
         continue
-    check(fb is not None and "disagreed with the Doppler" in fb["reason"] and "went back" in fb["reason"] and
+    # the hand's sway gives the learned model away as the walk starts (its roll and pitch rates 3.5x the
+    # training data's)
+    check(fb is not None and "roll and pitch rates" in fb["reason"] and "went back" in fb["reason"] and
           fb["at_s"] > ref[0][0],
           f"{v}: the motion check did not fall back after the static start: {fb}")
     if v != "icp":
         check(ate < 0.20, f"{v}: ATE RMSE {ate:.3f} m against ekf_rio")
         check(abs(ratio - 1.0) < 0.10, f"{v}: path length {ratio:.3f} of the reference's")
 # The Doppler + IMU core alone (ekf_rio's idea in our filter) gains the most from the barometer (32.8 -> 19.9 cm:
-# its height was its weak axis: 20.6 cm) and is close behind the full pipeline (milli-rio 18.7 cm,
-# milli-rio-doppler 16.8), within the ~4 cm one run of this recording moves by. The README says so; this fails
+# its height was its weak axis: 20.6 cm) and is close behind the full pipeline (milli-rio 18.3 cm,
+# milli-rio-doppler 18.2), within the ~4 cm one run of this recording moves by. The README says so; this fails
 # a change that makes registration cost more than that.
 check(ates["doppler-imu"] < 0.25, f"doppler-imu: ATE RMSE {ates['doppler-imu']:.3f} m against ekf_rio")
 check(ates["milli-rio"] < ates["doppler-imu"] + 0.05, f"milli-rio {ates['milli-rio']:.3f} m vs doppler-imu "

@@ -3,10 +3,12 @@
 // scan, and exact about carrying the radar's velocity into the body (rotated mounting, lever arm, rate).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "estimator/geometry.hpp"
 #include "estimator/motion_check.hpp"
+#include "estimator/time.hpp"
 
 namespace mrio {
 namespace {
@@ -126,6 +128,62 @@ TEST(MotionCheck, NothingToCompareIsNotAttempted) {
   EXPECT_FALSE(c2.check(lateral_vertical(Eigen::Vector3d::Zero()), doppler_of(v, w, 0.05), mounting(), w, false)
                    .result.attempted);
   EXPECT_EQ(c.compared(), 0);
+}
+
+// 200 Hz gyro samples from t_from to t_to seconds: roll and pitch rates swaying at 1.9 Hz with amplitude
+// `amplitude` [rad/s] (RMS amplitude / sqrt(2)) on top of a constant turn (which the check must ignore).
+std::vector<ImuSample> swaying(double t_from, double t_to, double amplitude) {
+  std::vector<ImuSample> out;
+  for (double t = t_from; t < t_to - 1e-9; t += 0.005) {
+    ImuSample s;
+    s.t = seconds_to_ns(t);
+    s.gyro = Eigen::Vector3d(0.02 + amplitude * std::sin(2 * M_PI * 1.9 * t),
+                             -0.01 + amplitude * std::cos(2 * M_PI * 1.9 * t), 0.5);
+    s.accel = Eigen::Vector3d(0.0, 0.0, 9.81);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(MotionCheck, RollAndPitchRatesFarOutsideTheTrainingDataAreAMismatchOnceTheWindowIsFull) {
+  const Eigen::Vector2d trained(0.04, 0.05);  // the shipped model's training sigma of the x, y rates [rad/s]
+  MotionCheckConfig c;                        // 3x allowed over 2 s
+  {
+    // GIVEN a ground vehicle's vibration, 1.2x the training sigma (0.054 rad/s RMS), and a steady turn
+    MotionCheck m(c, trained);
+    const auto imu = swaying(0.0, 10.0, 0.054 * std::sqrt(2.0));
+    // THEN no scan of 10 s calls a mismatch, and the ratio is the RMS over the sigma
+    for (double t = 0.05; t <= 10.0; t += 0.05) EXPECT_FALSE(m.check_inputs(imu, seconds_to_ns(t))) << t;
+    EXPECT_NEAR(m.sway_ratio(), std::sqrt(0.5 * (std::pow(0.054 / 0.04, 2) + std::pow(0.054 / 0.05, 2))), 0.02);
+  }
+  {
+    // GIVEN a hand's sway, 0.25 rad/s RMS (5-6x)
+    MotionCheck m(c, trained);
+    const auto imu = swaying(0.0, 10.0, 0.25 * std::sqrt(2.0));
+    // THEN nothing is said until the 2 s window is (nine tenths) full, then one mismatch naming the rates,
+    // and nothing after it
+    int said = 0;
+    double at = -1.0;
+    for (double t = 0.05; t <= 10.0 + 1e-9; t += 0.05) {
+      if (const auto why = m.check_inputs(imu, seconds_to_ns(t))) {
+        ++said;
+        at = t;
+        EXPECT_NE(why->find("roll and pitch rates"), std::string::npos) << *why;
+      }
+    }
+    EXPECT_EQ(said, 1);
+    EXPECT_NEAR(at, 1.8, 0.06);
+    EXPECT_GT(m.sway_ratio(), 5.0);
+  }
+  {
+    // AND switched off (ratio 0), or without training statistics (a physical model), it says nothing
+    MotionCheckConfig off = c;
+    off.max_sway_ratio = 0.0;
+    MotionCheck a(off, trained), b(c);
+    const auto imu = swaying(0.0, 4.0, 0.5);
+    EXPECT_FALSE(a.check_inputs(imu, seconds_to_ns(4.0)));
+    EXPECT_FALSE(b.check_inputs(imu, seconds_to_ns(4.0)));
+  }
 }
 
 }  // namespace
