@@ -39,7 +39,7 @@ struct MotionCheckConfig {
   /// the roll and pitch rates (the gyro's body x and y, their mean over sway_window_s removed) have an RMS over
   /// that window above this many times the training data's sigma of those rates (0: no such check). A hand's
   /// sway and gait do that while the lateral and vertical velocity still agree with the Doppler's: ground runs
-  /// reach 1.8x, hand-held ones 3-8x (docs/filter.md).
+  /// reach 1.8x, hand-held ones 3.5-7x (docs/filter.md).
   double max_sway_ratio = 3.0;
   double sway_window_s = 2.0;  ///< [s]
 };
