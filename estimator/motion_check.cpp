@@ -12,10 +12,11 @@ namespace mrio {
 
 std::optional<std::string> MotionCheck::check_inputs(const std::vector<ImuSample>& imu, TimeNs t1) {
   if (config_.max_sway_ratio <= 0.0 || !(trained_sigma_.array() > 0.0).all()) return std::nullopt;
-  for (const ImuSample& s : imu) {
-    if (s.t <= last_imu_ || s.t > t1) continue;
-    rates_.emplace_back(s.t, s.gyro.head<2>());
-    last_imu_ = s.t;
+  // The samples are in time order: only those after the last one taken are new.
+  auto it = std::upper_bound(imu.begin(), imu.end(), last_imu_, [](TimeNs t, const ImuSample& s) { return t < s.t; });
+  for (; it != imu.end() && it->t <= t1; ++it) {
+    rates_.emplace_back(it->t, it->gyro.head<2>());
+    last_imu_ = it->t;
   }
   const TimeNs span = seconds_to_ns(config_.sway_window_s);
   while (!rates_.empty() && rates_.front().first < last_imu_ - span) rates_.pop_front();

@@ -350,17 +350,9 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   // Back to just before the earliest disagreeing scan of the window that called the mismatch: the model's
   // error entered the state there. A platform that moves unlike the training runs has spoiled every scan
   // remembered: back to the oldest (after the filter's initialisation: the first scan's state has none).
-  std::size_t start = history_.size();
-  if (whole_history) {
-    start = 0;
-    while (start < history_.size() && history_[start].last_time == 0) ++start;
-  }
-  for (std::size_t i = 0; i < history_.size() && !whole_history; ++i) {
-    if (history_[i].disagreed) {
-      start = i;
-      break;
-    }
-  }
+  const auto from = std::find_if(history_.begin(), history_.end(),
+                                 [&](const Rewind& r) { return whole_history ? r.initialised : r.disagreed; });
+  const std::size_t start = static_cast<std::size_t>(from - history_.begin());
   const Rewind& to = start < history_.size() ? history_[start] : current;
   ukf_ = to.ukf;
   last_time_ = to.last_time;
@@ -402,6 +394,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     before.ukf = ukf_;
     before.last_time = last_time_;
     before.last_stamp = last_stamp_;
+    before.initialised = initialised_;
   }
   ScanContext ctx = context(scan);
   before.t = ctx.t1;

@@ -134,6 +134,7 @@ class OdometryPipeline {
     TimeNs last_time = 0, last_stamp = 0;
     TimeNs t = 0;                              // the scan's IMU time
     bool compared = false, disagreed = false;  // the motion check's verdict on it
+    bool initialised = false;                  // the filter had been initialised before it
   };
   void remember(RadarScan scan, Rewind before);
   /// The motion check gave up on the model at `scan`: back to before the window's first disagreeing scan, fall
