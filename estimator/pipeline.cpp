@@ -350,7 +350,11 @@ PoseEstimate OdometryPipeline::rewind_and_fall_back(RadarScan scan, Rewind curre
   // Back to just before the earliest disagreeing scan of the window that called the mismatch: the model's
   // error entered the state there. A platform that moves unlike the training runs has spoiled every scan
   // remembered: back to the oldest (after the filter's initialisation: the first scan's state has none).
-  const auto from = std::find_if(history_.begin(), history_.end(),
+  // At most the last window of scans either way: a live node stalls while the scans run again (80 of them
+  // held up the ROS node's next radar message past the one after it on the real bag).
+  const std::size_t keep = static_cast<std::size_t>(std::max(config_.motion_check.window_scans, 1));
+  const auto first = history_.size() > keep ? history_.end() - static_cast<std::ptrdiff_t>(keep) : history_.begin();
+  const auto from = std::find_if(first, history_.end(),
                                  [&](const Rewind& r) { return whole_history ? r.initialised : r.disagreed; });
   const std::size_t start = static_cast<std::size_t>(from - history_.begin());
   const Rewind& to = start < history_.size() ? history_[start] : current;

@@ -227,9 +227,9 @@ def real_bag():
             check(abs(statistics.median(dt)) < 0.02, f"real: radar times {statistics.median(dt):.4f} s off")
     est = mrio_run(recorded, os.path.join(WORK, "real_run_recorded"))
     odom, _, _, n_revised = published(out)
-    # The hand's sway makes the motion check fall back as the walk starts and go back over every scan it
-    # remembers, the standing start's included: 80 (docs/filter.md).
-    check(n_revised == 80, f"real: {n_revised} poses revised, the rewind ran 80 scans again")
+    # The hand's sway makes the motion check fall back as the walk starts and go back a window, 20 scans
+    # (docs/filter.md).
+    check(n_revised == 20, f"real: {n_revised} poses revised, the rewind ran 20 scans again")
     check_poses_equal("real", odom, est)
     # For the record: how far the stream's clock choices move the estimate from the import's (not asserted).
     mrio_run(imported, os.path.join(WORK, "real_run_imported"))

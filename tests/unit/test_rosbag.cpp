@@ -344,7 +344,7 @@ TEST(RosbagImport, RealRecordingImportsAndRuns) {
   for (auto& p : pipe.flush()) first.push_back(p);
   EXPECT_TRUE(pipe.take_revised().empty());
   // as many as the health report says the filter went back (the hand's sway trips the check at the start of
-  // the walk, and the history then holds the standing start as well)
+  // the walk)
   const std::string& why = r.health.motion_fallback_reason;
   const std::size_t at = why.find("went back ");
   ASSERT_NE(at, std::string::npos) << why;
