@@ -14,6 +14,7 @@ std::string_view to_string(Alignment a) {
   switch (a) {
     case Alignment::kNone: return "none";
     case Alignment::kOrigin: return "origin";
+    case Alignment::kOriginYaw: return "origin-yaw";
     case Alignment::kSE3: return "se3";
     case Alignment::kSim3: return "sim3";
   }
@@ -21,10 +22,15 @@ std::string_view to_string(Alignment a) {
 }
 
 std::optional<Alignment> parse_alignment(std::string_view name) {
-  for (Alignment a : {Alignment::kNone, Alignment::kOrigin, Alignment::kSE3, Alignment::kSim3}) {
+  for (Alignment a : {Alignment::kNone, Alignment::kOrigin, Alignment::kOriginYaw, Alignment::kSE3, Alignment::kSim3}) {
     if (name == to_string(a)) return a;
   }
   return std::nullopt;
+}
+
+double best_yaw(const Eigen::Matrix3d& C) {
+  // trace(Rz(theta) C) = cos(theta) (C00 + C11) + sin(theta) (C01 - C10) + C22.
+  return std::atan2(C(0, 1) - C(1, 0), C(0, 0) + C(1, 1));
 }
 
 ErrorStats compute_stats(std::vector<double> v) {
@@ -133,6 +139,12 @@ AlignedPairs align_pairs(const Trajectory& reference, const Trajectory& estimate
       const Eigen::Isometry3d T = out.T_world_ref.front() * out.T_world_est.front().inverse();
       a.R = T.linear();
       a.t = T.translation();
+      break;
+    }
+    case Alignment::kOriginYaw: {
+      const Eigen::Matrix3d C = out.T_world_est.front().linear() * out.T_world_ref.front().linear().transpose();
+      a.R = Eigen::AngleAxisd(best_yaw(C), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.t = out.T_world_ref.front().translation() - a.R * out.T_world_est.front().translation();
       break;
     }
     case Alignment::kSE3:

@@ -1,7 +1,7 @@
 #pragma once
 /// Trajectory evaluation with the conventions of the field's standard tool (evo): timestamp association,
-/// alignment (none / origin / SE(3) Umeyama / Sim(3)), absolute pose error statistics, and relative error
-/// over sub-trajectories of fixed path length.
+/// alignment (none / origin / SE(3) Umeyama / Sim(3), and the visual-inertial convention origin-yaw), absolute
+/// pose error statistics, and relative error over sub-trajectories of fixed path length.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,12 +19,17 @@ namespace mrio {
 enum class Alignment {
   kNone,    ///< as is
   kOrigin,  ///< first matched estimate pose moved onto the first matched reference pose
-  kSE3,     ///< Umeyama least squares on the matched positions, no scale
-  kSim3,    ///< Umeyama with scale
+  /// First matched positions made equal and the estimate turned about the vertical only, by the yaw that best maps
+  /// its first rotation onto the reference's (rpg_trajectory_evaluation's "posyaw" on one pose, the convention of
+  /// Zhang & Scaramuzza 2018 for visual-inertial odometry): an estimator whose z axis is gravity keeps its own
+  /// roll and pitch, so an error in its first attitude is not turned into height error along the whole path.
+  kOriginYaw,
+  kSE3,   ///< Umeyama least squares on the matched positions, no scale
+  kSim3,  ///< Umeyama with scale
 };
 
 std::string_view to_string(Alignment a);
-/// Parses "none", "origin", "se3", "sim3"; nullopt otherwise.
+/// Parses "none", "origin", "origin-yaw", "se3", "sim3"; nullopt otherwise.
 std::optional<Alignment> parse_alignment(std::string_view name);
 
 /// Evaluation settings.
@@ -54,6 +59,10 @@ struct AlignmentResult {
 /// With with_scale false the scale is fixed at 1. Throws Error for fewer than 2 points (3 for a
 /// rotation that is not determined) or mismatched sizes.
 AlignmentResult umeyama_alignment(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& y, bool with_scale);
+
+/// The yaw theta that maximises trace(Rz(theta) C) (rpg_trajectory_evaluation's get_best_yaw). With
+/// C = R_est R_ref^T, Rz(theta) is the rotation about the vertical that best maps R_est onto R_ref.
+double best_yaw(const Eigen::Matrix3d& C);
 
 /// Pairs of (reference index, estimate index), matched by nearest timestamp within max_dt the way evo
 /// does it: the shorter trajectory's poses each take the nearest pose of the longer one.

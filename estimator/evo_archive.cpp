@@ -66,6 +66,7 @@ std::string title_of(Alignment a) {
   switch (a) {
     case Alignment::kNone: return t + "\n(not aligned)";
     case Alignment::kOrigin: return t + "\n(with origin alignment)";
+    case Alignment::kOriginYaw: return t + "\n(with origin position and yaw alignment)";
     case Alignment::kSE3: return t + "\n(with SE(3) Umeyama alignment)";
     case Alignment::kSim3: return t + "\n(with Sim(3) Umeyama alignment)";
   }

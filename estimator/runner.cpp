@@ -152,15 +152,17 @@ RunResult run_dataset(const Dataset& ds, const PipelineConfig& config, const Eva
   if (ds.groundtruth && r.estimate.size() >= 3) {
     r.eval = evaluate(*ds.groundtruth, r.estimate, eval);
     r.evaluated = true;
-    // Drift is always taken after origin alignment; reuse the scores when they already are.
+    // Drift is taken after a first-pose alignment: the run's when it is one (origin, origin-yaw), origin
+    // otherwise; the scores are reused when they already are.
+    const bool first_pose = eval.alignment == Alignment::kOrigin || eval.alignment == Alignment::kOriginYaw;
     EvalResult origin_eval;
-    if (eval.alignment != Alignment::kOrigin) {
+    if (!first_pose) {
       EvalConfig origin = eval;
       origin.alignment = Alignment::kOrigin;
       origin.rpe_segments_m.clear();
       origin_eval = evaluate(*ds.groundtruth, r.estimate, origin);
     }
-    const EvalResult& o = eval.alignment == Alignment::kOrigin ? r.eval : origin_eval;
+    const EvalResult& o = first_pose ? r.eval : origin_eval;
     if (o.reference_length_m > 0.0) r.drift_pct = 100.0 * o.trans_errors_m.back() / o.reference_length_m;
   }
   return r;

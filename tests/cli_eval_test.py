@@ -113,9 +113,13 @@ rc, out, err = run("eval", "--gt", euroc, "--gt-format", "tum", "--est", est)
 check(rc == 1 and euroc + ":2: expected 8 fields" in err, "a format forced wrongly names the line (%s)" % err.strip())
 
 # Each alignment is accepted and reported; the table names what it shows.
-for a in ("none", "origin", "se3", "sim3"):
+for a in ("none", "origin", "origin-yaw", "se3", "sim3"):
     rc, out, _ = run("eval", "--gt", gt, "--est", est, "--align", a, "--json")
     check(rc == 0 and json.loads(out)["alignment"] == a, "--align %s is reported" % a)
+    if rc == 0:
+        r = json.loads(out)
+        check(r["ate_trans_m"]["min"] - 1e-12 <= r["end_error_m"] <= r["ate_trans_m"]["max"] + 1e-12,
+              "--align %s: the end-point error is one of the errors (%s)" % (a, r["end_error_m"]))
 rc, out, _ = run("eval", "--gt", gt, "--est", est)
 check(rc == 0 and "ATE translation [cm]" in out and "RPE 1 m trans [%]" in out, "table output has ATE and RPE rows")
 

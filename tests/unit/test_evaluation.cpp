@@ -291,10 +291,62 @@ TEST(Rpe, ConstantYawRateErrorShowsAsDegreesPerMetre) {
 }
 
 TEST(Alignment, NamesRoundTrip) {
-  for (Alignment a : {Alignment::kNone, Alignment::kOrigin, Alignment::kSE3, Alignment::kSim3}) {
+  for (Alignment a : {Alignment::kNone, Alignment::kOrigin, Alignment::kOriginYaw, Alignment::kSE3, Alignment::kSim3}) {
     EXPECT_EQ(parse_alignment(to_string(a)), a);
   }
   EXPECT_FALSE(parse_alignment("umeyama"));
+  EXPECT_FALSE(parse_alignment("posyaw"));
+}
+
+TEST(Alignment, BestYawMaximisesTheTraceAsRpgDefinesIt) {
+  // rpg_trajectory_evaluation's get_best_yaw: the theta that maximises trace(Rz(theta) C). Checked against a
+  // search over theta, for rotations with tilt (where the yaw of C alone is not the answer).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const auto trace_at = [](const Eigen::Matrix3d& C, double th) {
+    return (Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix() * C).trace();
+  };
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Matrix3d C = so3_exp(Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), u(rng)));
+    const double th = best_yaw(C);
+    double best = -1e9;
+    for (int i = 0; i < 100000; ++i) best = std::max(best, trace_at(C, -M_PI + 2 * M_PI * i / 100000.0));
+    EXPECT_GE(trace_at(C, th), best - 1e-9) << k;
+  }
+  // A pure yaw: C = Rz(a) needs Rz(-a).
+  EXPECT_NEAR(best_yaw(so3_exp(Eigen::Vector3d(0, 0, 0.7))), -0.7, 1e-12);
+}
+
+TEST(Evaluate, OriginYawKeepsTheEstimatesTiltAndTurnsOnlyItsYaw) {
+  // GIVEN an estimate that is the reference in a frame yawed by 40 deg and moved, except that its first attitude
+  // is wrong by 1.3 deg of pitch (an estimator whose z axis is gravity, started while the platform swayed)
+  const Trajectory ref = reference_path();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = so3_exp(Eigen::Vector3d(0, 0, deg_to_rad(40.0)));
+  T.translation() = Eigen::Vector3d(1.0, -2.0, 0.5);
+  const Trajectory moved = transformed(ref, T);
+  Trajectory est;
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    StampedPose p = moved[i];
+    if (i == 0) p.q_world_body = p.q_world_body * Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0, deg_to_rad(1.3), 0)));
+    est.push_back(p);
+  }
+  EvalConfig c;
+  c.rpe_segments_m.clear();
+  // WHEN it is aligned by its first position and yaw
+  c.alignment = Alignment::kOriginYaw;
+  const EvalResult yaw = evaluate(ref, est, c);
+  // THEN the positions fit exactly (the pitch error shows only as the first pose's rotational error), and the
+  // alignment is the frame's inverse: a turn about z alone
+  EXPECT_NEAR(yaw.ate_trans_m.max, 0.0, 1e-9);
+  EXPECT_NEAR(yaw.ate_rot_deg.max, 1.3, 1e-6);
+  EXPECT_NEAR(yaw.T_ref_est.R(2, 2), 1.0, 1e-12);
+  EXPECT_TRUE(yaw.T_ref_est.R.isApprox(T.linear().transpose(), 1e-3));
+  // AND the full first-pose alignment tilts the whole path by the pitch error: height error grows along it
+  c.alignment = Alignment::kOrigin;
+  const EvalResult origin = evaluate(ref, est, c);
+  EXPECT_GT(origin.ate_vertical_m.max, 0.02);
+  EXPECT_GT(origin.ate_vertical_m.rmse, 0.5 * origin.ate_trans_m.rmse);
 }
 
 }  // namespace

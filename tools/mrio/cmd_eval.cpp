@@ -73,8 +73,10 @@ Runner register_eval(CLI::App& app) {
   cmd->add_option("--gt-times", opt->gt_times, "KITTI times.txt for a KITTI --gt (one time [s] per pose)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--est-times", opt->est_times, "KITTI times.txt for a KITTI --est")->check(CLI::ExistingFile);
-  cmd->add_option("--align", opt->align, "Alignment of the estimate onto the reference")
-      ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
+  cmd->add_option("--align", opt->align,
+                  "Alignment of the estimate onto the reference (origin-yaw: first positions made equal, the yaw "
+                  "alone turned)")
+      ->check(CLI::IsMember({"none", "origin", "origin-yaw", "se3", "sim3"}))
       ->capture_default_str();
   cmd->add_option("--max-dt", opt->max_dt_s, "Max timestamp difference to associate poses [s]")
       ->check(CLI::NonNegativeNumber)

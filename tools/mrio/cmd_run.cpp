@@ -255,8 +255,9 @@ Runner register_run(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", opt->seed, "Seed replacing the scenario's (scenario input only)");
   cmd->add_option("--align", opt->align,
-                  "Alignment for the scores (origin: first poses made equal, the odometry convention)")
-      ->check(CLI::IsMember({"none", "origin", "se3", "sim3"}))
+                  "Alignment for the scores (origin: first poses made equal, the odometry convention; origin-yaw: "
+                  "first positions made equal and the yaw alone turned, the visual-inertial convention)")
+      ->check(CLI::IsMember({"none", "origin", "origin-yaw", "se3", "sim3"}))
       ->capture_default_str();
   cmd->add_flag("--no-figures", opt->no_figures, "Skip the figures (PNG, SVG, PDF; report.md keeps the tables)");
   cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");

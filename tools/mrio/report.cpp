@@ -26,6 +26,8 @@ nlohmann::json eval_json(const EvalResult& r) {
           {"alignment", std::string(to_string(r.alignment))},
           {"max_dt_s", ns_to_seconds(r.max_dt)},
           {"reference_length_m", r.reference_length_m},
+          // the last matched pose's translational error after the alignment (the end-point drift)
+          {"end_error_m", r.trans_errors_m.empty() ? 0.0 : r.trans_errors_m.back()},
           {"ate_trans_m", stats_json(r.ate_trans_m)},
           {"ate_rot_deg", stats_json(r.ate_rot_deg)},
           {"ate_vertical_m", stats_json(r.ate_vertical_m)},
