@@ -20,9 +20,11 @@ class Planner {
  public:
   explicit Planner(const MotionConfig& c) : c_(c) {}
 
-  std::vector<Eigen::Vector3d> run() {
+  using Knot = Eigen::Matrix<double, 5, 1>;  // x, y, yaw, climb, pitch
+  std::vector<Knot> run() {
     const int rest = std::max(3, knots_for(c_.rest_s, "the rest"));
-    Eigen::Vector3d s(c_.start_xy.x(), c_.start_xy.y(), c_.start_yaw_rad);
+    Knot s;
+    s << c_.start_xy.x(), c_.start_xy.y(), c_.start_yaw_rad, 0.0, 0.0;
     for (int i = 0; i < rest; ++i) push(s);
     x_ = s;
     for (std::size_t k = 0; k < c_.segments.size(); ++k) {
@@ -46,7 +48,7 @@ class Planner {
     const double n = seconds / c_.knot_interval_s;
     return static_cast<int>(nearest ? std::round(n) : std::ceil(n));
   }
-  void push(const Eigen::Vector3d& x) {
+  void push(const Knot& x) {
     if (static_cast<double>(out_.size()) * c_.knot_interval_s > kMaxMotionS) too_long(where());
     out_.push_back(x);
   }
@@ -87,6 +89,8 @@ class Planner {
     const double curvature =
         seg.type == MotionSegment::Type::kArc ? (seg.angle_rad >= 0.0 ? 1.0 : -1.0) / seg.radius_m : 0.0;
     const double v_next = entry_limit(k + 1);
+    // A ramp climbs with the path and pitches the body nose up (ZYX pitch is positive nose down).
+    x_[4] = -std::atan(seg.grade);
     double done = 0.0;
     while (done < length - 1e-9) {
       const double rem = length - done;
@@ -108,16 +112,18 @@ class Planner {
         x_.y() += (std::cos(x_.z()) - std::cos(x_.z() + dyaw)) / curvature;
       }
       x_.z() += dyaw;
+      x_[3] += seg.grade * ds;
       done += ds;
       push(x_);
     }
+    x_[4] = 0.0;  // level again where the next segment does not climb
     if (!moving(k + 1 < c_.segments.size() ? c_.segments[k + 1] : MotionSegment{MotionSegment::Type::kPause})) v_ = 0.0;
   }
 
   const MotionConfig& c_;
   std::size_t segment_ = 0;
-  std::vector<Eigen::Vector3d> out_;
-  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
+  std::vector<Knot> out_;
+  Knot x_ = Knot::Zero();
   double v_ = 0.0;
 };
 
@@ -142,6 +148,9 @@ MotionTrajectory::MotionTrajectory(const MotionConfig& config) : config_(config)
       throw Error(where + "arc needs radius > 0 and a non-zero angle");
     if (s.type == MotionSegment::Type::kTurn && s.angle_rad == 0.0) throw Error(where + "turn needs a non-zero angle");
     if (s.type == MotionSegment::Type::kPause && s.duration_s <= 0.0) throw Error(where + "pause needs duration > 0");
+    if (!(std::fabs(s.grade) <= 0.3)) throw Error(where + "grade must be within -0.3..0.3");
+    if (s.grade != 0.0 && s.type != MotionSegment::Type::kStraight && s.type != MotionSegment::Type::kArc)
+      throw Error(where + "only a straight or an arc climbs");
   }
   control_ = Planner(config_).run();
   duration_s_ = static_cast<double>(control_.size() - 3) * config_.knot_interval_s;
@@ -157,7 +166,7 @@ MotionTrajectory::Planar MotionTrajectory::planar(double t) const {
   const int segments = static_cast<int>(control_.size()) - 3;
   int i = std::min(static_cast<int>(std::floor(t / dt)), segments - 1);
   const double u = t / dt - i;
-  const Eigen::Vector3d &c0 = control_[i], &c1 = control_[i + 1], &c2 = control_[i + 2], &c3 = control_[i + 3];
+  const Knot &c0 = control_[i], &c1 = control_[i + 1], &c2 = control_[i + 2], &c3 = control_[i + 3];
   const double u2 = u * u, u3 = u2 * u, w = 1.0 - u;
   Planar p;
   // Uniform cubic B-spline basis and its first two derivatives (de Boor).
@@ -176,11 +185,11 @@ MotionState MotionTrajectory::state(double t) const {
   // Roll, pitch and z vibrate at incommensurate multiples of the base frequency.
   const double wr = w, wp = 1.31 * w, wz = 0.87 * w;
   const double roll = A * std::sin(wr * t), droll = A * wr * std::cos(wr * t), ddroll = -A * wr * wr * std::sin(wr * t);
-  const double pitch = A * std::sin(wp * t + 0.7), dpitch = A * wp * std::cos(wp * t + 0.7),
-               ddpitch = -A * wp * wp * std::sin(wp * t + 0.7);
+  const double pitch = A * std::sin(wp * t + 0.7) + p.p[4], dpitch = A * wp * std::cos(wp * t + 0.7) + p.dp[4],
+               ddpitch = -A * wp * wp * std::sin(wp * t + 0.7) + p.ddp[4];
   const double Z = vib.z_amplitude_m;
-  const double z = config_.height_m + Z * std::sin(wz * t + 1.3), dz = Z * wz * std::cos(wz * t + 1.3),
-               ddz = -Z * wz * wz * std::sin(wz * t + 1.3);
+  const double z = config_.height_m + p.p[3] + Z * std::sin(wz * t + 1.3),
+               dz = Z * wz * std::cos(wz * t + 1.3) + p.dp[3], ddz = -Z * wz * wz * std::sin(wz * t + 1.3) + p.ddp[3];
   const double yaw = p.p.z(), dyaw = p.dp.z(), ddyaw = p.ddp.z();
 
   MotionState s;

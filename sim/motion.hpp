@@ -1,7 +1,8 @@
 #pragma once
 /// Smooth 6-DoF platform motion for scenarios: motion primitives (straight, arc, turn in place, pause,
 /// figure-eight) under a speed profile with acceleration limits, sampled into control points of uniform
-/// cubic B-splines for x, y and yaw (C2-continuous), plus optional platform vibration in roll, pitch and z.
+/// cubic B-splines for x, y, yaw, the climb of a graded (ramp) segment and the pitch it gives (C2-continuous),
+/// plus optional platform vibration in roll, pitch and z.
 /// Velocity, acceleration, angular velocity and angular acceleration are exact at any time.
 
 #include <Eigen/Core>
@@ -21,6 +22,8 @@ struct MotionSegment {
   double duration_s = 0.0;  ///< pause [s]
   double speed_mps = 0.0;   ///< straight, arc: cruise speed; 0 = the motion's default [m/s]
   double rate_rad_s = 0.0;  ///< turn: yaw rate; 0 = the motion's default [rad/s]
+  /// straight, arc: rise per metre of the planar path (a ramp; positive uphill); the body pitches with it
+  double grade = 0.0;
 };
 
 /// Small periodic platform motion (wheels, footsteps, a hand).
@@ -63,18 +66,19 @@ class MotionTrajectory {
   double duration_s() const { return duration_s_; }
   /// State at t seconds from the start (clamped to [0, duration]).
   MotionState state(double t_s) const;
-  /// Length of the planar path [m], integrated from the spline.
+  /// Length of the planar path [m], integrated from the spline (a ramp's climb not counted).
   double path_length_m() const { return path_length_m_; }
   const MotionConfig& config() const { return config_; }
 
  private:
+  using Knot = Eigen::Matrix<double, 5, 1>;  // x, y, unwrapped yaw, climb, the climb's pitch
   struct Planar {
-    Eigen::Vector3d p, dp, ddp;  // x, y, yaw and their time derivatives
+    Knot p, dp, ddp;  // the spline and its time derivatives
   };
   Planar planar(double t_s) const;
 
   MotionConfig config_;
-  std::vector<Eigen::Vector3d> control_;  // x, y, unwrapped yaw
+  std::vector<Knot> control_;
   double duration_s_ = 0.0;
   double path_length_m_ = 0.0;
 };

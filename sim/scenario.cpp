@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -48,6 +49,14 @@ void read_seed(YamlReader& y, const YAML::Node& n, const char* key, const std::s
   out = static_cast<std::uint64_t>(d);
 }
 
+// A straight's or an arc's grade (rise per metre of path, a ramp): at most 0.3 either way (17 deg, steeper
+// than any drivable ramp).
+double load_grade(YamlReader& y, const YAML::Node& n, const std::string& path) {
+  const double g = y.get_double(n, "grade", path, 0.0);
+  if (!(std::fabs(g) <= 0.3)) y.error(YamlReader::at(n, "grade"), path + ".grade", "must be within -0.3..0.3");
+  return std::isfinite(g) ? std::clamp(g, -0.3, 0.3) : 0.0;
+}
+
 void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
   if (!list.IsSequence()) {
     y.error(list, "trajectory.segments", "expected a list of motion segments");
@@ -59,17 +68,19 @@ void load_segments(YamlReader& y, const YAML::Node& list, MotionConfig& m) {
     const std::string type = y.get_string(n, "type", path, "", true);
     MotionSegment s;
     if (type == "straight") {
-      y.check_keys(n, path, {"type", "length", "speed"});
+      y.check_keys(n, path, {"type", "length", "speed", "grade"});
       s.type = MotionSegment::Type::kStraight;
       s.length_m = y.get_double(n, "length", path, 0.0, true);
       s.speed_mps = y.get_double(n, "speed", path, 0.0);
+      s.grade = load_grade(y, n, path);
       if (s.length_m <= 0.0) y.error(YamlReader::at(n, "length"), path + ".length", "must be > 0");
     } else if (type == "arc") {
-      y.check_keys(n, path, {"type", "radius", "angle_deg", "speed"});
+      y.check_keys(n, path, {"type", "radius", "angle_deg", "speed", "grade"});
       s.type = MotionSegment::Type::kArc;
       s.radius_m = y.get_double(n, "radius", path, 0.0, true);
       s.angle_rad = y.get_double(n, "angle_deg", path, 0.0, true) * kDeg;
       s.speed_mps = y.get_double(n, "speed", path, 0.0);
+      s.grade = load_grade(y, n, path);
       if (s.radius_m <= 0.0) y.error(YamlReader::at(n, "radius"), path + ".radius", "must be > 0");
       if (s.angle_rad == 0.0) y.error(YamlReader::at(n, "angle_deg"), path + ".angle_deg", "must not be 0");
     } else if (type == "turn") {
@@ -360,11 +371,13 @@ std::string resolved_yaml(const Scenario& s) {
         e << YAML::Key << "type" << YAML::Value << "straight" << YAML::Key << "length" << YAML::Value
           << num(g.length_m);
         if (g.speed_mps > 0) e << YAML::Key << "speed" << YAML::Value << num(g.speed_mps);
+        if (g.grade != 0) e << YAML::Key << "grade" << YAML::Value << num(g.grade);
         break;
       case MotionSegment::Type::kArc:
         e << YAML::Key << "type" << YAML::Value << "arc" << YAML::Key << "radius" << YAML::Value << num(g.radius_m)
           << YAML::Key << "angle_deg" << YAML::Value << num(g.angle_rad / kDeg);
         if (g.speed_mps > 0) e << YAML::Key << "speed" << YAML::Value << num(g.speed_mps);
+        if (g.grade != 0) e << YAML::Key << "grade" << YAML::Value << num(g.grade);
         break;
       case MotionSegment::Type::kTurn:
         e << YAML::Key << "type" << YAML::Value << "turn" << YAML::Key << "angle_deg" << YAML::Value

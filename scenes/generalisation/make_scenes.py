@@ -208,7 +208,30 @@ def tunnel(rng):
     return s
 
 
+def ramp(rng):
+    s = Scene("garage_ramp", "30 x 5.4 m garage ramp: a 12 m ramp at 6% between two levels, pillars, 3.5 m ceiling",
+              ["A garage ramp, 30 x 5.4 m, 3.5 m high: the lower level (z = 0) for 8 m, a 12 m ramp rising 0.72 m",
+               "(6%), the upper level (z = 0.72) for 10 m. Pillars along both walls every 5 m, a few cabinets. The",
+               "floor the radar sees climbs under it: the floor and height models meet a slope."],
+              3.5)
+    s.room(0, 0, 30, 5.4, "concrete")
+    # The ramp's surface (meshes/garage_ramp.obj, two triangles) and the upper level as a slab.
+    os.makedirs(os.path.join(HERE, "meshes"), exist_ok=True)
+    with open(os.path.join(HERE, "meshes", "garage_ramp.obj"), "w") as out:
+        out.write("# The ramp of garage_ramp.yaml: 12 m long, 5.4 m wide, rising 0.72 m. Written by make_scenes.py.\n"
+                  "v 0 0 0\nv 12 0 0.72\nv 12 5.4 0.72\nv 0 5.4 0\nf 1 2 3\nf 1 3 4\n")
+    s.mesh("ramp", "meshes/garage_ramp.obj", (8.0, 0.0, 0.0), 0, "floor")
+    s.box("upper_level", (25.0, 2.7, 0.36), (10.0, 5.4, 0.72), "floor")
+    for i in range(6):
+        x = 2.5 + 5.0 * i
+        for side, y in (("s", 0.3), ("n", 5.1)):
+            s.box("pillar_%s%d" % (side, i), (x, y, 1.75), (0.5, 0.5, 3.5), "concrete")
+    for i, (x, y, z0) in enumerate(((4.0, 0.25, 0.0), (23.5, 5.15, 0.72), (28.5, 0.25, 0.72))):
+        s.box("cabinet_%d" % i, (x + rng.uniform(-0.3, 0.3), y, z0 + 0.8), (0.8, 0.3, 1.6), "metal")
+    return s
+
+
 if __name__ == "__main__":
     rng = random.Random(15)
-    for make in (warehouse, garage, hall, office_ring, cafeteria, tunnel):
+    for make in (warehouse, garage, hall, office_ring, cafeteria, tunnel, ramp):
         make(rng).write()

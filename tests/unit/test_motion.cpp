@@ -48,6 +48,52 @@ TEST(Motion, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(Motion, ARampClimbsWithThePathAndPitchesTheBodyAlongIt) {
+  // GIVEN a level straight, a 6% ramp up of 10 m, a level straight, then down an arc at 4%
+  MotionConfig c;
+  c.height_m = 0.5;
+  c.speed_mps = 0.6;
+  MotionSegment up{MotionSegment::Type::kStraight, 10.0};
+  up.grade = 0.06;
+  MotionSegment down{MotionSegment::Type::kArc, 0.0, 3.0, M_PI};
+  down.grade = -0.04;
+  c.segments = {{MotionSegment::Type::kStraight, 3.0}, up, {MotionSegment::Type::kStraight, 3.0}, down};
+  const MotionTrajectory m(c);
+  // THEN the end height is the climbs summed (10 m x 0.06 - 3 pi m x 0.04), the path length is the planar one
+  EXPECT_NEAR(m.state(m.duration_s()).T_world_body.translation().z(), 0.5 + 0.6 - 3 * M_PI * 0.04, 0.01);
+  EXPECT_NEAR(m.path_length_m(), 16.0 + 3 * M_PI, 0.05);
+  // AND on the ramp the velocity climbs at the grade and the body's x axis points along it (nose up)
+  bool on_ramp = false;
+  for (double t = 0; t < m.duration_s(); t += 0.05) {
+    const MotionState s = m.state(t);
+    const double z = s.T_world_body.translation().z();
+    if (z < 0.6 || z > 1.0 || s.v_world.z() <= 0.0 || s.v_world.head<2>().norm() < 0.1) continue;  // mid-ramp, going up
+    on_ramp = true;
+    EXPECT_NEAR(s.v_world.z() / s.v_world.head<2>().norm(), 0.06, 1e-3) << t;
+    const Eigen::Vector3d x_axis = s.T_world_body.linear().col(0);
+    EXPECT_NEAR(x_axis.z() / x_axis.head<2>().norm(), 0.06, 1e-3) << t;
+  }
+  EXPECT_TRUE(on_ramp);
+  // AND the derivatives stay exact through the ramp's ends (velocity, acceleration, body rates)
+  const double h = 1e-5;
+  for (double t = 0.05; t < m.duration_s() - 0.05; t += 0.113) {
+    const MotionState s = m.state(t), sp = m.state(t + h), sm = m.state(t - h);
+    EXPECT_LT(((sp.T_world_body.translation() - sm.T_world_body.translation()) / (2 * h) - s.v_world).norm(), 1e-6);
+    EXPECT_LT(((sp.v_world - sm.v_world) / (2 * h) - s.a_world).norm(), 1e-4);
+    const Eigen::Vector3d w_num = so3_log(sm.T_world_body.linear().transpose() * sp.T_world_body.linear()) / (2 * h);
+    EXPECT_LT((w_num - s.omega_body).norm(), 1e-6) << "t=" << t;
+    EXPECT_LT(((sp.omega_body - sm.omega_body) / (2 * h) - s.alpha_body).norm(), 1e-4) << "t=" << t;
+  }
+  // AND a turn cannot climb, nor can anything steeper than 0.3
+  MotionSegment turn{MotionSegment::Type::kTurn, 0.0, 0.0, 1.0};
+  turn.grade = 0.1;
+  c.segments = {turn};
+  EXPECT_THROW(MotionTrajectory{c}, Error);
+  up.grade = 0.31;
+  c.segments = {up};
+  EXPECT_THROW(MotionTrajectory{c}, Error);
+}
+
 TEST(Motion, IsC2AcrossKnots) {
   const MotionTrajectory m(mixed_motion());
   const double dt = m.config().knot_interval_s;

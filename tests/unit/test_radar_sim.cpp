@@ -527,7 +527,7 @@ TEST(Determinism, SameSeedSameBytesAtAnyThreadCountOtherSeedOtherBytes) {
 }
 
 TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
-  for (const char* name : {"t3_lab_s_curves", "w1_office_walkers"}) {
+  for (const char* name : {"t3_lab_s_curves", "w1_office_walkers", "generalisation/g7_garage_ramp"}) {
     Scenario s = load_scenario(kScenarios + name + ".yaml");
     s.radar.speckle = Speckle::kGeometric;
     s.radar.speckle_cell_m = 0.035;
@@ -537,6 +537,8 @@ TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
     const Scenario back = load_scenario(f.string());
     EXPECT_EQ(resolved_yaml(back), resolved_yaml(s)) << name;
     EXPECT_EQ(back.motion.segments.size(), s.motion.segments.size());
+    for (std::size_t k = 0; k < s.motion.segments.size(); ++k)
+      EXPECT_EQ(back.motion.segments[k].grade, s.motion.segments[k].grade) << name << " segment " << k;
     EXPECT_EQ(back.walkers.count, s.walkers.count);
     EXPECT_EQ(back.walkers.seed, s.walkers.seed);
     EXPECT_NEAR(back.walkers.leg_swing_rad, s.walkers.leg_swing_rad, 1e-12);
@@ -580,6 +582,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"no_trajectory", HEAD, ":1: 'trajectory': missing required key"},
         BadScenario{"segment_type", HEAD "trajectory: {start: [1, 1], segments: [{type: hop}]}\n",
                     ":5: 'trajectory.segments[0].type': unknown segment type 'hop'"},
+        BadScenario{"grade",
+                    HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: straight, length: 2, grade: 0.5}\n",
+                    ":8: 'trajectory.segments[0].grade': must be within -0.3..0.3"},
+        BadScenario{"grade_on_a_turn",
+                    HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: turn, angle_deg: 90, grade: 0.1}\n",
+                    ":8: 'trajectory.segments[0].grade': unknown key"},
         BadScenario{"arc_radius",
                     HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: arc, radius: -1, angle_deg: 90}\n",
                     ":8: 'trajectory.segments[0].radius': must be > 0"},
@@ -600,9 +608,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "thermal}\n",
                     ":6: 'radar.false_alarm_model': 'thermal' is not one of uniform, cfar"},
         BadScenario{"walkers",
-                    HEAD
-                    "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nwalkers: {count: 3, "
-                    "speed: 0}\n",
+                    HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nwalkers: {count: 3, "
+                         "speed: 0}\n",
                     ":6: 'walkers.speed': must be > 0"},
         BadScenario{"walkers_count",
                     HEAD "trajectory: {start: [1, 1], segments: [{type: pause, duration: 1}]}\nwalkers: {speed: 1}\n",
