@@ -137,8 +137,9 @@ class OdometryPipeline {
     bool initialised = false;                  // the filter had been initialised before it
   };
   void remember(RadarScan scan, Rewind before);
-  /// The motion check gave up on the model at `scan`: back to before the window's first disagreeing scan, fall
-  /// back, and run the remembered scans and this one again.
+  /// The motion check gave up on the model at `scan`: back to before the first disagreeing scan of the last
+  /// window (`whole_history`: the oldest scan of it the filter was initialised before: the inputs spoil them
+  /// all), fall back, and run the remembered scans and this one again.
   PoseEstimate rewind_and_fall_back(RadarScan scan, Rewind current, const std::string& why, bool whole_history = false);
 
   PipelineConfig config_;

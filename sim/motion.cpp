@@ -20,7 +20,7 @@ class Planner {
  public:
   explicit Planner(const MotionConfig& c) : c_(c) {}
 
-  using Knot = Eigen::Matrix<double, 5, 1>;  // x, y, yaw, climb, pitch
+  using Knot = MotionTrajectory::Knot;
   std::vector<Knot> run() {
     const int rest = std::max(3, knots_for(c_.rest_s, "the rest"));
     Knot s;

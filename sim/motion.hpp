@@ -60,6 +60,8 @@ struct MotionState {
 /// The trajectory: evaluate at any time in [0, duration].
 class MotionTrajectory {
  public:
+  using Knot = Eigen::Matrix<double, 5, 1>;  ///< a spline control point: x, y, unwrapped yaw, climb, its pitch
+
   /// Plans and splines the motion. Throws Error on an impossible primitive (zero radius, no segments...).
   explicit MotionTrajectory(const MotionConfig& config);
 
@@ -71,7 +73,6 @@ class MotionTrajectory {
   const MotionConfig& config() const { return config_; }
 
  private:
-  using Knot = Eigen::Matrix<double, 5, 1>;  // x, y, unwrapped yaw, climb, the climb's pitch
   struct Planar {
     Knot p, dp, ddp;  // the spline and its time derivatives
   };
