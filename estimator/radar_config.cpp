@@ -98,8 +98,12 @@ class CfgParser {
       p.hpf1 = integer(12, "hpfCornerFreq1");
       p.hpf2 = integer(13, "hpfCornerFreq2");
       p.rx_gain_db = num(14, "rxGain");
-      if (p.start_freq_ghz < 76.0 || p.start_freq_ghz > 81.0)
-        r_.fail("profileCfg: start frequency " + format_double(p.start_freq_ghz) + " GHz outside the 76-81 GHz band");
+      // The xWR18xx chips sweep 76-81 GHz, the xWR68xx (IWR6843, its AOP) 60-64 GHz.
+      const bool band_60 = p.start_freq_ghz >= 60.0 && p.start_freq_ghz <= 64.0;
+      const double band_top_ghz = band_60 ? 64.0 : 81.0;
+      if (!band_60 && (p.start_freq_ghz < 76.0 || p.start_freq_ghz > 81.0))
+        r_.fail("profileCfg: start frequency " + format_double(p.start_freq_ghz) +
+                " GHz outside the 76-81 GHz (xWR18xx) and 60-64 GHz (xWR68xx) bands");
       if (p.freq_slope_mhz_per_us <= 0.0) r_.fail("profileCfg: frequency slope must be positive");
       if (p.num_adc_samples < 2) r_.fail("profileCfg: numAdcSamples must be at least 2");
       if (p.dig_out_sample_rate_ksps <= 0.0) r_.fail("profileCfg: digOutSampleRate must be positive");
@@ -111,7 +115,9 @@ class CfgParser {
                 format_double(p.ramp_end_time_us) + " us");
       }
       const double stop_ghz = p.start_freq_ghz + p.freq_slope_mhz_per_us * p.ramp_end_time_us * 1e-3;
-      if (stop_ghz > 81.0 + 1e-9) r_.fail("profileCfg: ramp ends at " + format_double(stop_ghz) + " GHz, above 81 GHz");
+      if (stop_ghz > band_top_ghz + 1e-9)
+        r_.fail("profileCfg: ramp ends at " + format_double(stop_ghz) + " GHz, above " + format_double(band_top_ghz) +
+                " GHz");
       seen_.insert(c);
     } else if (c == "chirpCfg") {
       expect_args(8, "startIdx endIdx profileId startFreqVar freqSlopeVar idleTimeVar adcStartTimeVar txEnable");

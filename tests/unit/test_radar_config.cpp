@@ -60,6 +60,26 @@ TEST(RadarConfig, CalibrationConfigTradesRangeForDopplerResolution) {
   EXPECT_DOUBLE_EQ(fine.frame_rate_hz, 20.0);
 }
 
+TEST(RadarConfig, AopHandheldConfigQuantisesAsTheRealBag) {
+  // The figures its header gives, which `mrio stats` measures on the real bag: range steps of 0.0782 m and
+  // Doppler steps of 0.1249 m/s (docs/simulator.md), in the 60-64 GHz band.
+  const RadarConfig cfg = read_radar_cfg(kConfigs + "iwr6843aop_handheld_10fps.cfg");
+  const RadarDerived d = derive(cfg);
+  EXPECT_NEAR(d.range_resolution_m, 299792458.0 * 5e6 / (2 * 37.5e12 * 256), 1e-12);
+  EXPECT_NEAR(d.range_resolution_m, 0.0782, 0.0005);
+  EXPECT_NEAR(d.radial_velocity_resolution_mps, 0.1249, 0.0005);
+  EXPECT_NEAR(d.max_radial_velocity_mps, 4.0, 0.01);
+  EXPECT_NEAR(d.max_range_m, 20.0, 0.05);
+  EXPECT_NEAR(d.wavelength_m, 299792458.0 / 60.75e9, 1e-12);
+  EXPECT_DOUBLE_EQ(d.frame_rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(d.cfar_threshold_db, 6.0);
+  EXPECT_EQ(d.num_virtual_antennas, 12);
+  EXPECT_EQ(d.num_doppler_bins, 64);
+  // RX2 and RX4 inverted, as TI's Visualizer writes the compensation for the AOP.
+  for (std::size_t n = 0; n < 12; ++n)
+    EXPECT_EQ(cfg.range_phase_comp.coefficients[n], std::complex<double>(n % 2 ? -1.0 : 1.0, 0.0)) << n;
+}
+
 TEST(RadarConfig, SummaryForDatasets) {
   const RadarSummary s = summarize(read_radar_cfg(kConfigs + "awr1843_milli_rio_20fps.cfg"));
   EXPECT_EQ(s.config, "awr1843_milli_rio_20fps.cfg");
@@ -106,7 +126,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCfg{"arg_count", "channelCfg 15 7\n", "bad.cfg:1: channelCfg: expected 3 arguments"},
         BadCfg{"not_number", "channelCfg 15 x 0\n", "bad.cfg:1: column 'txChannelEn': 'x' is not a number"},
         BadCfg{"band", "channelCfg 15 7 0\nprofileCfg 0 82 100 6 60 0 0 60 1 256 6000 0 0 30\n",
-               "bad.cfg:2: profileCfg: start frequency 82 GHz outside the 76-81 GHz band"},
+               "bad.cfg:2: profileCfg: start frequency 82 GHz outside the 76-81 GHz (xWR18xx) and 60-64 GHz"},
+        BadCfg{"band_between", "channelCfg 15 7 0\nprofileCfg 0 70 100 6 60 0 0 60 1 256 6000 0 0 30\n",
+               "bad.cfg:2: profileCfg: start frequency 70 GHz outside"},
+        BadCfg{"ramp_high_60", "channelCfg 15 7 0\nprofileCfg 0 62 100 6 60 0 0 60 1 256 6000 0 0 30\n",
+               "bad.cfg:2: profileCfg: ramp ends at 65.6 GHz, above 64 GHz"},
         BadCfg{"ramp_short", "channelCfg 15 7 0\nprofileCfg 0 77 100 6 40 0 0 60 1 256 6000 0 0 30\n",
                "bad.cfg:2: profileCfg: sampling ends at"},
         BadCfg{"ramp_high", "channelCfg 15 7 0\nprofileCfg 0 79 100 6 60 0 0 60 1 256 6000 0 0 30\n",
@@ -130,7 +154,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCfg{"int_range", "frameCfg 0 0 1.4e45 0 100 1 0\n", "bad.cfg:1: frameCfg: numLoops 1.4e+45 is out of range"},
         BadCfg{"chirp_range", "channelCfg 15 7 0\n" GOOD_PROFILE "chirpCfg 0 100000000 0 0 0 0 0 1\n",
                "bad.cfg:3: chirpCfg: endIdx 100000000 beyond the chip's 512 chirp configurations"},
-        BadCfg{"frame_chirp_range", "frameCfg 0 600 16 0 100 1 0\n", "bad.cfg:1: frameCfg: chirp indices must be in 0..511"},
+        BadCfg{"frame_chirp_range", "frameCfg 0 600 16 0 100 1 0\n",
+               "bad.cfg:1: frameCfg: chirp indices must be in 0..511"},
         BadCfg{"nan", "frameCfg 0 0 16 0 nan 1 0\n", "bad.cfg:1: column 'framePeriodicity': non-finite value"},
         BadCfg{"comp_count", "compRangeBiasAndRxChanPhase 0.0 1 0 1 0\n",
                "bad.cfg:1: compRangeBiasAndRxChanPhase: expected 25 arguments"},
