@@ -6,6 +6,7 @@ add_library(sim STATIC
   motion.cpp
   imu_sim.cpp
   baro_sim.cpp
+  antenna_array.cpp
   radar_sim.cpp
   cfar_noise.cpp
   walkers.cpp

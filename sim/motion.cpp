@@ -176,6 +176,28 @@ MotionTrajectory::Planar MotionTrajectory::planar(double t) const {
   return p;
 }
 
+Envelope vibration_envelope(const VibrationConfig& vib, double t, double duration_s) {
+  // Quintic smoothstep s(x) = 10x^3 - 15x^4 + 6x^5: zero first and second derivatives at both ends.
+  auto step = [fade = std::max(vib.fade_s, 1e-3)](double x, double sign) {
+    const double u = std::clamp(x / fade, 0.0, 1.0);
+    Envelope s;
+    s.e = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+    if (u > 0.0 && u < 1.0) {
+      s.de = sign * 30.0 * u * u * (1.0 - u) * (1.0 - u) / fade;
+      s.dde = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (fade * fade);
+    }
+    return s;
+  };
+  Envelope rise = vib.start_s > 0.0 ? step(t - vib.start_s, 1.0) : Envelope{};
+  const double end = vib.end_s > 0.0 ? vib.end_s : duration_s + 2.0 * vib.fade_s;
+  const Envelope fall = step(end - t, -1.0);  // e(end - t): its derivative in t changes sign, its second does not
+  Envelope out;
+  out.e = rise.e * fall.e;
+  out.de = rise.de * fall.e + rise.e * fall.de;
+  out.dde = rise.dde * fall.e + 2.0 * rise.de * fall.de + rise.e * fall.dde;
+  return out;
+}
+
 MotionState MotionTrajectory::state(double t) const {
   t = std::clamp(t, 0.0, duration_s_);
   const Planar p = planar(t);
@@ -184,12 +206,27 @@ MotionState MotionTrajectory::state(double t) const {
   const double w = 2.0 * M_PI * vib.frequency_hz;
   // Roll, pitch and z vibrate at incommensurate multiples of the base frequency.
   const double wr = w, wp = 1.31 * w, wz = 0.87 * w;
-  const double roll = A * std::sin(wr * t), droll = A * wr * std::cos(wr * t), ddroll = -A * wr * wr * std::sin(wr * t);
-  const double pitch = A * std::sin(wp * t + 0.7) + p.p[4], dpitch = A * wp * std::cos(wp * t + 0.7) + p.dp[4],
-               ddpitch = -A * wp * wp * std::sin(wp * t + 0.7) + p.ddp[4];
+  double roll = A * std::sin(wr * t), droll = A * wr * std::cos(wr * t), ddroll = -A * wr * wr * std::sin(wr * t);
+  double pitch = A * std::sin(wp * t + 0.7) + p.p[4], dpitch = A * wp * std::cos(wp * t + 0.7) + p.dp[4],
+         ddpitch = -A * wp * wp * std::sin(wp * t + 0.7) + p.ddp[4];
   const double Z = vib.z_amplitude_m;
-  const double z = config_.height_m + p.p[3] + Z * std::sin(wz * t + 1.3),
-               dz = Z * wz * std::cos(wz * t + 1.3) + p.dp[3], ddz = -Z * wz * wz * std::sin(wz * t + 1.3) + p.ddp[3];
+  double z = config_.height_m + p.p[3] + Z * std::sin(wz * t + 1.3), dz = Z * wz * std::cos(wz * t + 1.3) + p.dp[3],
+         ddz = -Z * wz * wz * std::sin(wz * t + 1.3) + p.ddp[3];
+  if (vib.windowed()) {
+    // The envelope e(t) and its derivatives; each vibration term a e sin(w t + phi) with its exact derivatives.
+    const Envelope e = vibration_envelope(vib, t, duration_s_);
+    auto term = [&](double a, double w_, double phi, double& x, double& dx, double& ddx) {
+      const double sn = std::sin(w_ * t + phi), cs = std::cos(w_ * t + phi);
+      x = a * e.e * sn;
+      dx = a * (e.de * sn + e.e * w_ * cs);
+      ddx = a * (e.dde * sn + 2.0 * e.de * w_ * cs - e.e * w_ * w_ * sn);
+    };
+    term(A, wr, 0.0, roll, droll, ddroll);
+    term(A, wp, 0.7, pitch, dpitch, ddpitch);
+    term(Z, wz, 1.3, z, dz, ddz);
+    pitch += p.p[4], dpitch += p.dp[4], ddpitch += p.ddp[4];
+    z += config_.height_m + p.p[3], dz += p.dp[3], ddz += p.ddp[3];
+  }
   const double yaw = p.p.z(), dyaw = p.dp.z(), ddyaw = p.ddp.z();
 
   MotionState s;

@@ -31,7 +31,19 @@ struct VibrationConfig {
   double roll_pitch_amplitude_deg = 0.0;  ///< [deg]
   double z_amplitude_m = 0.0;             ///< [m]
   double frequency_hz = 2.0;              ///< [Hz]
+  /// It runs from `start_s` to `end_s` after the motion begins (0: from the start; end_s <= 0: to the end),
+  /// faded in and out over `fade_s` each (a quintic smoothstep): a hand sways while its carrier walks and
+  /// stops when the sensor is put down [s].
+  double start_s = 0.0, end_s = 0.0, fade_s = 1.0;
+  bool windowed() const { return start_s > 0.0 || end_s > 0.0; }
 };
+
+/// A factor over time and its first two time derivatives.
+struct Envelope {
+  double e = 1.0, de = 0.0, dde = 0.0;
+};
+/// The vibration's envelope at time t of a motion lasting duration_s (1 outside any fade when not windowed).
+Envelope vibration_envelope(const VibrationConfig& vibration, double t, double duration_s);
 
 /// Everything that defines the motion.
 struct MotionConfig {

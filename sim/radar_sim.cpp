@@ -75,11 +75,12 @@ struct Workspace {
   std::vector<RayHit> bounce_hits;
 };
 
-// Normalised |array factor| of the 8-element azimuth array at spatial-frequency offset dw.
-float array_factor(float dw) {
+// Normalised |array factor| of an n-element uniform azimuth row (the BOOST's 8, the AOP's 4) at spatial-frequency
+// offset dw.
+float array_factor(float dw, int n = kAz) {
   const float s = std::sin(static_cast<float>(kPi) * dw * 0.5f);
   if (std::fabs(s) < 1e-6f) return 1.0f;
-  return std::fabs(std::sin(static_cast<float>(kPi) * dw * kAz * 0.5f) / (kAz * s));
+  return std::fabs(std::sin(static_cast<float>(kPi) * dw * static_cast<float>(n) * 0.5f) / (static_cast<float>(n) * s));
 }
 
 // Complex product without the C99 Annex G recovery of infinities (std::complex's operator* tests every
@@ -120,7 +121,11 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
                                const RadarSimConfig& config, std::uint64_t seed)
     : scene_(scene), caster_(caster), cfg_(cfg), derived_(derive(cfg)), config_(config), seed_(seed) {
   if (config_.ray_step_az_deg <= 0.0 || config_.ray_step_el_deg <= 0.0) throw Error("radar sim: ray steps must be > 0");
-  if (derived_.num_azimuth_antennas != kAz) {
+  if (config_.array == ArrayBoard::kIwr6843Aop) {
+    grid_ = true;
+    array_ = virtual_array(config_.array, cfg);  // throws unless the .cfg runs the 3 TX x 4 RX it needs
+    if (array_.columns > 4 || array_.rows > 4) throw Error("radar sim: the grid's angle FFTs take at most 4 x 4");
+  } else if (derived_.num_azimuth_antennas != kAz) {
     throw Error("radar sim: " + cfg.name + " uses " + std::to_string(derived_.num_azimuth_antennas) +
                 " azimuth virtual antennas; the simulator models the AWR1843BOOST's 8 (TX1 and TX3 with 4 RX)");
   }
@@ -180,6 +185,7 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
   Rng rng(derive_seed(device_seed_of(config_, seed_), 201));
   for (int n = 0; n < kAnt; ++n) {
     mismatch_[n] = std::polar(1.0f, static_cast<float>(rng.normal(config_.array_phase_error_deg * kPi / 180)));
+    if (grid_) mismatch_[n] *= static_cast<float>(array_.antennas[static_cast<std::size_t>(n)].polarity);
     // The chip multiplies each antenna's samples by its coefficient; applied here to the signal, which
     // differs from scaling signal and noise alike only by the coefficients' departure from unit magnitude.
     calibration_[n] = mismatch_[n] * cf(cfg_.range_phase_comp.coefficients[static_cast<std::size_t>(n)]);
@@ -357,9 +363,20 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const Steering st = ray >= 0 ? ray_steering_[static_cast<std::size_t>(ray)] : steering(u_radar);
     const cf step_x = st.step_x, el_phase = st.el_phase;
     cf steer[kAnt];
-    cf p = base;
-    for (int n = 0; n < kAz; ++n, p = mul(p, step_x)) steer[n] = p;
-    for (int n = 0; n < kEl; ++n) steer[kAz + n] = mul(steer[2 + n], el_phase);
+    if (grid_) {
+      // Each antenna at its column and row: the phase steps' powers (columns and rows 0..3).
+      cf px[4] = {1.0f, step_x, mul(step_x, step_x), {}}, pz[4] = {1.0f, el_phase, mul(el_phase, el_phase), {}};
+      px[3] = mul(px[2], step_x);
+      pz[3] = mul(pz[2], el_phase);
+      for (int n = 0; n < kAnt; ++n) {
+        const VirtualAntenna& a = array_.antennas[static_cast<std::size_t>(n)];
+        steer[n] = mul(base, mul(px[a.az], pz[a.el]));
+      }
+    } else {
+      cf p = base;
+      for (int n = 0; n < kAz; ++n, p = mul(p, step_x)) steer[n] = p;
+      for (int n = 0; n < kEl; ++n) steer[kAz + n] = mul(steer[2 + n], el_phase);
+    }
     for (int s = 0; s < 2; ++s) {
       const int rb = rb0 + s;
       const float w = static_cast<float>(std::sqrt(s == 0 ? 1.0 - frac : frac));
@@ -676,10 +693,12 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     int range_bin = 0;
   };
   std::vector<Candidate> found;
-  // Hann taper over the 8 azimuth elements when sidelobes are switched off (sidelobes near -31 dB).
+  // Hann taper over the 8 azimuth elements (the AOP's 4 columns) when sidelobes are switched off (sidelobes near
+  // -31 dB).
+  const int n_columns = grid_ ? array_.columns : kAz;
   float taper[kAz];
   for (int n = 0; n < kAz; ++n)
-    taper[n] = ph.sidelobes ? 1.0f : static_cast<float>(0.5 - 0.5 * std::cos(2 * kPi * (n + 0.5) / kAz));
+    taper[n] = ph.sidelobes ? 1.0f : static_cast<float>(0.5 - 0.5 * std::cos(2 * kPi * (n + 0.5) / n_columns));
 
   for (const Cell& c : cells) {
     const double cut = c.signal_power;
@@ -712,14 +731,33 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     const double doppler = d_signed * v_res;
     if (range < cfg_.cfar_range_min_m || range > max_range) continue;
     if (doppler < cfg_.cfar_vel_min_mps || doppler > cfg_.cfar_vel_max_mps) continue;
-    // Azimuth: 64-point zero-padded FFT over the 8 azimuth antennas; one or two peaks.
+    // Azimuth: 64-point zero-padded FFT over the 8 azimuth antennas; one or two peaks. The AOP: the same FFT
+    // over each row of its grid, its power summed over the rows.
     float mag[kAngleFft];  // squared magnitudes
-    cf tapered[kAz];
-    for (int n = 0; n < kAz; ++n) tapered[n] = taper[n] * c.x[n];
-    for (int k = 0; k < kAngleFft; ++k) {
-      cf acc = 0.0f;
-      for (int n = 0; n < kAz; ++n) acc += mul(tapered[n], twiddle_[k][n]);
-      mag[k] = std::norm(acc);
+    cf row_fft[kAngleFft][4];  // the AOP: per azimuth bin, each row's FFT value
+    if (grid_) {
+      cf g[4][4] = {};
+      for (int n = 0; n < kAnt; ++n) {
+        const VirtualAntenna& a = array_.antennas[static_cast<std::size_t>(n)];
+        g[a.el][a.az] = taper[a.az] * c.x[n];
+      }
+      for (int k = 0; k < kAngleFft; ++k) {
+        mag[k] = 0.0f;
+        for (int r = 0; r < array_.rows; ++r) {
+          cf acc = 0.0f;
+          for (int n = 0; n < array_.columns; ++n) acc += mul(g[r][n], twiddle_[k][n]);
+          row_fft[k][r] = acc;
+          mag[k] += std::norm(acc);
+        }
+      }
+    } else {
+      cf tapered[kAz];
+      for (int n = 0; n < kAz; ++n) tapered[n] = taper[n] * c.x[n];
+      for (int k = 0; k < kAngleFft; ++k) {
+        cf acc = 0.0f;
+        for (int n = 0; n < kAz; ++n) acc += mul(tapered[n], twiddle_[k][n]);
+        mag[k] = std::norm(acc);
+      }
     }
     int peaks[2] = {-1, -1};
     for (int k = 0; k < kAngleFft; ++k) {
@@ -740,7 +778,16 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       const int k = peaks[pi];
       const float w = (k < kAngleFft / 2 ? k : k - kAngleFft) * 2.0f / kAngleFft;
       float wz = 0.0f;
-      if (derived_.has_elevation) {
+      if (grid_) {
+        // Elevation: 64-point zero-padded FFT across the rows at the azimuth peak (twiddle_ holds its kernel).
+        float best_e = -1.0f;
+        for (int m = 0; m < kAngleFft; ++m) {
+          cf acc = 0.0f;
+          for (int r = 0; r < array_.rows; ++r) acc += mul(row_fft[k][r], twiddle_[m][r]);
+          if (std::norm(acc) > best_e)
+            best_e = std::norm(acc), wz = (m < kAngleFft / 2 ? m : m - kAngleFft) * 2.0f / kAngleFft;
+        }
+      } else if (derived_.has_elevation) {
         cf s_az = 0.0f, s_el = 0.0f;
         for (int n = 0; n < kEl; ++n) {
           const cf e = std::polar(1.0f, -static_cast<float>(kPi) * w * (2 + n));
@@ -763,7 +810,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       for (int l = c.first_hit; l >= 0; l = links[static_cast<std::size_t>(l)].next) {
         const int hi = links[static_cast<std::size_t>(l)].hit;
         const float dw = wrap_w(w - hits[hi].w_x);
-        const float resp = hits[hi].amp * array_factor(dw);
+        const float resp = hits[hi].amp * array_factor(dw, n_columns);
         if (resp > best_resp) best_resp = resp, best = hi, best_dw = dw;
       }
       Candidate cand;
@@ -777,7 +824,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
         cand.p_true = cand.det.p_radar;
       } else {
         const Hit& h = hits[best];
-        const bool sidelobe = std::fabs(best_dw) > 2.0f / kAz;
+        const bool sidelobe = std::fabs(best_dw) > 2.0f / static_cast<float>(n_columns);
         if (sidelobe && !ph.sidelobes) continue;
         cand.det.truth = DetectionTruth{sidelobe ? SourceKind::kSidelobe : h.kind, h.object};
         cand.p_true = h.p_radar.cast<double>();

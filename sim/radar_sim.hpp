@@ -1,12 +1,14 @@
 #pragma once
-/// Geometric-mode FMCW radar simulation of a TI AWR1843 running the SDK 3.x out-of-box chain.
+/// Geometric-mode FMCW radar simulation of a TI AWR1843 (or IWR6843AOP) running the SDK 3.x out-of-box chain.
 ///
 /// Rays over the antenna's field of view hit the scene; each hit returns power by the radar equation with
 /// the two-way antenna gain and the material's diffuse and specular backscatter, and a phase. Hits are
-/// summed coherently into range-Doppler cells of the .cfg's resolution, per virtual antenna of the BOOST
-/// array (8 azimuth + 4 elevated), with receiver noise. Detection runs CFAR along range (CASO) and Doppler
+/// summed coherently into range-Doppler cells of the .cfg's resolution, per virtual antenna of the board's
+/// array (`RadarSimConfig::array`, sim/antenna_array.hpp: the BOOST's 8 azimuth + 4 elevated, or the AOP's
+/// 4 x 4 grid with four holes), with receiver noise. Detection runs CFAR along range (CASO) and Doppler
 /// (CA) with the .cfg's thresholds and peak grouping; angles come from a 64-point azimuth FFT and the
-/// elevation phase, as on the chip. Multipath (mirror images via specular surfaces), angle sidelobes,
+/// elevation phase (BOOST) or a 64-point azimuth FFT per row and a 64-point elevation FFT across the rows
+/// at the azimuth peak (AOP). Multipath (mirror images via specular surfaces), angle sidelobes,
 /// CFAR false alarms and Swerling fluctuation are switchable. Every point carries its truth.
 
 #include <Eigen/Core>
@@ -18,6 +20,7 @@
 
 #include "estimator/radar_config.hpp"
 #include "estimator/types.hpp"
+#include "sim/antenna_array.hpp"
 #include "sim/cfar_noise.hpp"
 #include "sim/raycaster.hpp"
 #include "sim/scene.hpp"
@@ -62,6 +65,7 @@ enum class FalseAlarmModel {
 
 /// Simulator parameters beyond the .cfg.
 struct RadarSimConfig {
+  ArrayBoard array = ArrayBoard::kAwr1843Boost;  ///< the board's antennas (the .cfg cannot say which)
   double ray_step_az_deg = 0.7;          ///< ray spacing in azimuth [deg] (statistics hold down to ~1 deg)
   double ray_step_el_deg = 1.4;          ///< ray spacing in elevation [deg]
   double fov_az_deg = 120.0;             ///< full azimuth span of the rays (cut further by aoaFovCfg) [deg]
@@ -142,8 +146,8 @@ class RadarSimulator {
                       const Eigen::Vector3d& v_radar, std::uint64_t stream, ZeroDopplerProfile* zero_doppler = nullptr,
                       const std::vector<WalkerPose>* walkers = nullptr, RadarSimTimings* timings = nullptr) const;
 
-  /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order), before
-  /// compensation: the truth a phase calibration is scored against.
+  /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order; the AOP's inverted
+  /// RX included), before compensation: the truth a phase calibration is scored against.
   const std::array<std::complex<float>, 12>& antenna_mismatch() const { return mismatch_; }
 
   int rays_per_frame() const { return static_cast<int>(directions_.size()); }
@@ -186,6 +190,8 @@ class RadarSimulator {
   int fa_rb_[2] = {0, -1}, fa_db_[2] = {0, -1};
   std::complex<float> calibration_[12];           // mismatch times the .cfg's compensation coefficient
   std::complex<float> twiddle_[64][8];            // azimuth DFT twiddles
+  bool grid_ = false;                             // the AOP: angles from the 2-D grid of array_
+  VirtualArray array_;                            // its antennas (grid_ only)
   double max_backscatter_ = 0.0;                  // brightest backscatter of any scene material (bounds multipath)
 };
 

@@ -171,10 +171,18 @@ Scenario load_scenario(const std::string& path) {
     }
     if (YAML::Node segs = y.child(t, "segments", p, true)) load_segments(y, segs, m);
     if (YAML::Node v = y.child(t, "vibration", p, false)) {
-      y.check_keys(v, p + ".vibration", {"roll_pitch_deg", "z", "frequency"});
-      m.vibration.roll_pitch_amplitude_deg = y.get_double(v, "roll_pitch_deg", p + ".vibration", 0.0);
-      m.vibration.z_amplitude_m = y.get_double(v, "z", p + ".vibration", 0.0);
-      m.vibration.frequency_hz = y.get_double(v, "frequency", p + ".vibration", m.vibration.frequency_hz);
+      const std::string pv = p + ".vibration";
+      y.check_keys(v, pv, {"roll_pitch_deg", "z", "frequency", "start", "end", "fade"});
+      m.vibration.roll_pitch_amplitude_deg = y.get_double(v, "roll_pitch_deg", pv, 0.0);
+      m.vibration.z_amplitude_m = y.get_double(v, "z", pv, 0.0);
+      m.vibration.frequency_hz = y.get_double(v, "frequency", pv, m.vibration.frequency_hz);
+      m.vibration.start_s = y.get_double(v, "start", pv, m.vibration.start_s);
+      m.vibration.end_s = y.get_double(v, "end", pv, m.vibration.end_s);
+      m.vibration.fade_s = y.get_double(v, "fade", pv, m.vibration.fade_s);
+      if (!(m.vibration.start_s >= 0.0)) y.error(YamlReader::at(v, "start"), pv + ".start", "must be >= 0 s");
+      if (!(m.vibration.fade_s > 0.0)) y.error(YamlReader::at(v, "fade"), pv + ".fade", "must be > 0 s");
+      if (m.vibration.end_s > 0.0 && !(m.vibration.end_s >= m.vibration.start_s + 2.0 * m.vibration.fade_s))
+        y.error(YamlReader::at(v, "end"), pv + ".end", "must be 0 (to the end) or at least start + 2 fade");
     }
   }
 
@@ -222,12 +230,38 @@ Scenario load_scenario(const std::string& path) {
   RadarSimConfig& r = s.radar;
   if (YAML::Node n = y.child(root, "radar", "", false)) {
     const std::string p = "radar";
-    y.check_keys(
-        n, p,
-        {"ray_step_az_deg", "ray_step_el_deg", "fov_az_deg", "fov_el_deg", "beamwidth_az_deg", "beamwidth_el_deg",
-         "snr_reference_db", "max_points", "false_alarms_per_frame", "multipath_min_specular", "platform_radius",
-         "array_phase_error_deg", "device_seed", "noise_floor_db", "stamp_jitter", "time_offset", "near_field_returns",
-         "near_field_min", "near_field_max", "near_field_snr_db", "speckle", "speckle_cell", "false_alarm_model"});
+    y.check_keys(n, p,
+                 {"ray_step_az_deg",
+                  "ray_step_el_deg",
+                  "fov_az_deg",
+                  "fov_el_deg",
+                  "beamwidth_az_deg",
+                  "beamwidth_el_deg",
+                  "snr_reference_db",
+                  "max_points",
+                  "false_alarms_per_frame",
+                  "multipath_min_specular",
+                  "platform_radius",
+                  "array_phase_error_deg",
+                  "device_seed",
+                  "noise_floor_db",
+                  "stamp_jitter",
+                  "time_offset",
+                  "near_field_returns",
+                  "near_field_min",
+                  "near_field_max",
+                  "near_field_snr_db",
+                  "speckle",
+                  "speckle_cell",
+                  "false_alarm_model",
+                  "array"});
+    if (YamlReader::at(n, "array")) {
+      try {
+        r.array = board_from_name(y.get_string(n, "array", p, ""));
+      } catch (const Error& e) {
+        y.error(YamlReader::at(n, "array"), p + ".array", e.what());
+      }
+    }
     r.ray_step_az_deg = y.get_double(n, "ray_step_az_deg", p, r.ray_step_az_deg);
     r.ray_step_el_deg = y.get_double(n, "ray_step_el_deg", p, r.ray_step_el_deg);
     r.fov_az_deg = y.get_double(n, "fov_az_deg", p, r.fov_az_deg);
@@ -396,6 +430,9 @@ std::string resolved_yaml(const Scenario& s) {
   e << YAML::Key << "roll_pitch_deg" << YAML::Value << num(m.vibration.roll_pitch_amplitude_deg);
   e << YAML::Key << "z" << YAML::Value << num(m.vibration.z_amplitude_m);
   e << YAML::Key << "frequency" << YAML::Value << num(m.vibration.frequency_hz);
+  e << YAML::Key << "start" << YAML::Value << num(m.vibration.start_s);
+  e << YAML::Key << "end" << YAML::Value << num(m.vibration.end_s);
+  e << YAML::Key << "fade" << YAML::Value << num(m.vibration.fade_s);
   e << YAML::EndMap << YAML::EndMap;
   const ImuSimConfig& i = s.imu;
   e << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
@@ -425,6 +462,7 @@ std::string resolved_yaml(const Scenario& s) {
   }
   const RadarSimConfig& r = s.radar;
   e << YAML::Key << "radar" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "array" << YAML::Value << std::string(board_name(r.array));
   e << YAML::Key << "ray_step_az_deg" << YAML::Value << num(r.ray_step_az_deg);
   e << YAML::Key << "ray_step_el_deg" << YAML::Value << num(r.ray_step_el_deg);
   e << YAML::Key << "fov_az_deg" << YAML::Value << num(r.fov_az_deg);
@@ -500,7 +538,7 @@ SimulationResult simulate(const Scenario& s, int threads, std::uint64_t seed_ove
   Dataset& ds = result.dataset;
   ds.info.source = "simulation";
   ds.info.rig = s.rig;
-  ds.info.radar = summarize(cfg);
+  ds.info.radar = summarize(cfg, s.radar.array == ArrayBoard::kIwr6843Aop ? "IWR6843AOP" : "AWR1843");
   ds.info.imu = s.imu.noise_summary();
   ds.info.provenance = {{"tool", "mrio simulate 0.1.0"},
                         {"scenario", s.name},

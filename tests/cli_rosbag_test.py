@@ -102,6 +102,32 @@ check(stat["points off zero Doppler, still [share]"] == "0.0000", f"off zero: {s
 check(abs(float(stat["points per frame, moving"]) - 49.4) <= 1.0, f"points per moving frame: {stat}")
 check(stat["Doppler bin [m/s]"].startswith("0.1249 (from the data)"), f"Doppler bin: {stat}")
 
+# The simulator against the chip (issue 16's acceptance): scenarios/realism/r1_bag_handheld.yaml is the bag's
+# set-up (the IWR6843AOP array, a .cfg that quantises as the bag's, its mounting, a hand carrying it, a hall
+# of its size); mrio stats puts the two side by side, and each figure lies within the issue's bounds of the
+# real one. docs/simulator.md states them.
+r1 = os.path.join(WORK, "r1_bag_handheld")
+rc, so, se = run("simulate", os.path.join(SRC, "scenarios", "realism", "r1_bag_handheld.yaml"), "--out", r1,
+                 "--no-figures", "--quiet")
+check(rc == 0, f"simulate r1 exit {rc}: {se}")
+rc, so, se = run("stats", out, r1)
+check(rc == 0, f"stats bag r1 exit {rc}: {se}")
+pair = {l.split("|")[1].strip(): (l.split("|")[2].strip(), l.split("|")[3].strip())
+        for l in so.splitlines() if l.startswith("| ") and "---" not in l}
+num = lambda k: tuple(float(v.split()[0]) for v in pair[k])  # noqa: E731
+for key, lo, hi in (("points per frame, moving", 0.5, 2.0), ("median range, moving [m]", 0.67, 1.5),
+                    ("Doppler outliers, moving [share of points]", 0.5, 2.0)):
+    real, sim = num(key)
+    check(lo <= sim / real <= hi, f"{key}: simulated {sim} is {sim / real:.2f} x the bag's {real} (want {lo}-{hi})")
+real, sim = num("persistence, still")
+check(abs(sim - real) <= 0.15, f"persistence standing still: simulated {sim}, the bag {real} (want +-0.15)")
+real, sim = num("median SNR above the floor, moving [dB]")
+check(abs(sim - real) <= 5.0, f"median SNR above the floor: simulated {sim} dB, the bag {real} (want +-5 dB)")
+real, sim = num("Doppler bin [m/s]")
+check(abs(sim - real) < 0.001, f"Doppler bin: simulated {sim}, the bag {real}")
+real, sim = num("detection floor [dB SNR]")
+check(abs(sim - real) < 1.0, f"detection floor: simulated {sim} dB, the bag {real}")
+
 # mrio run completes on the real data with finite poses for every scan.
 run_dir = os.path.join(WORK, "bag_run")
 rc, so, se = run("run", out, "--out", run_dir, "--variant", "milli-rio", "milli-rio-doppler", "icp", "doppler-imu")

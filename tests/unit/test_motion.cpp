@@ -48,6 +48,46 @@ TEST(Motion, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(Motion, AWindowedVibrationFadesInAndOutWithExactDerivatives) {
+  // GIVEN the mixed motion whose sway (2 deg, 2 cm) runs from 1.5 s to 4 s, fading over 0.6 s each way
+  MotionConfig c = mixed_motion();
+  c.vibration = {2.0, 0.02, 1.8};
+  c.vibration.start_s = 1.5;
+  c.vibration.end_s = 4.0;
+  c.vibration.fade_s = 0.6;
+  const MotionTrajectory m(c);
+  MotionConfig calm = c;
+  calm.vibration = {};
+  const MotionTrajectory still(calm);
+  const double h = 1e-5;
+  double max_sway_inside = 0.0;
+  for (double t = 0.05; t < m.duration_s() - 0.05; t += 0.0371) {
+    const MotionState s = m.state(t), sp = m.state(t + h), sm = m.state(t - h);
+    // THEN velocity, acceleration and body rates are still the derivatives of what they should be (the
+    // envelope's terms included, in the fades too)
+    const Eigen::Vector3d v_num = (sp.T_world_body.translation() - sm.T_world_body.translation()) / (2 * h);
+    EXPECT_LT((v_num - s.v_world).norm(), 1e-6) << "t=" << t;
+    EXPECT_LT(((sp.v_world - sm.v_world) / (2 * h) - s.a_world).norm(), 1e-4) << "t=" << t;
+    const Eigen::Vector3d w_num = so3_log(sm.T_world_body.linear().transpose() * sp.T_world_body.linear()) / (2 * h);
+    EXPECT_LT((w_num - s.omega_body).norm(), 1e-6) << "t=" << t;
+    EXPECT_LT(((sp.omega_body - sm.omega_body) / (2 * h) - s.alpha_body).norm(), 1e-4) << "t=" << t;
+    // AND outside the window the pose is the calm motion's, inside it sways
+    const double sway = so3_log(still.state(t).T_world_body.linear().transpose() * s.T_world_body.linear()).norm();
+    if (t < 1.5 || t > 4.0) {
+      EXPECT_LT(sway, 1e-12) << "t=" << t;
+    }
+    if (t > 2.1 && t < 3.4) max_sway_inside = std::max(max_sway_inside, sway);
+  }
+  EXPECT_GT(max_sway_inside, 1.5 * M_PI / 180);
+  // AND the envelope itself rises from 0 to 1 through the fade, with its derivatives at the ends zero
+  const Envelope in = vibration_envelope(c.vibration, 1.8, m.duration_s());
+  EXPECT_NEAR(in.e, 0.5, 1e-12);  // the smoothstep's midpoint
+  EXPECT_NEAR(in.de, 30.0 / 16.0 / 0.6, 1e-9);
+  const Envelope full = vibration_envelope(c.vibration, 2.5, m.duration_s());
+  EXPECT_EQ(full.e, 1.0);
+  EXPECT_EQ(full.de, 0.0);
+}
+
 TEST(Motion, ARampClimbsWithThePathAndPitchesTheBodyAlongIt) {
   // GIVEN a level straight, a 6% ramp up of 10 m, a level straight, then down an arc at 4%
   MotionConfig c;
@@ -199,7 +239,9 @@ TEST(ScenarioFiles, EveryPathStaysInsideItsScenesWallsAndTheTuningRunsAreLong) {
             << e.path() << " at t = " << t << " s: " << p.transpose() << " outside " << lo.transpose() << " .. "
             << hi.transpose();
       }
-      if (std::string(dir) == "tuning/") EXPECT_GE(m.path_length_m(), 50.0) << e.path();
+      if (std::string(dir) == "tuning/") {
+        EXPECT_GE(m.path_length_m(), 50.0) << e.path();
+      }
       ++checked;
     }
   }

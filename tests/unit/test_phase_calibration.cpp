@@ -9,6 +9,7 @@
 #include "estimator/error.hpp"
 #include "sim/phase_calibration.hpp"
 #include "sim/raycaster.hpp"
+#include "tests/support/reflector_shots.hpp"
 
 namespace mrio::sim {
 namespace {
@@ -27,24 +28,12 @@ RadarSimConfig mismatched_radar(double rms_deg, std::uint64_t device) {
 
 /// Mean angle [deg] between the reflector's true direction and the strongest detection near its range.
 double mean_direction_error_deg(const RadarConfig& cfg, const RadarSimConfig& radar, const Eigen::Vector3f& p) {
-  const Scene scene = reflector_room(p, 10.0f);
-  const RayCaster caster(scene);
-  const RadarSimulator sim(scene, caster, cfg, radar, 5);
+  const std::vector<Eigen::Vector3d> shots = test::reflector_shots(cfg, radar, p, 20);
   double sum = 0.0;
-  int n = 0;
-  for (int f = 0; f < 20; ++f) {
-    const RadarFrame fr = sim.simulate(0, static_cast<std::uint64_t>(f), Eigen::Isometry3d::Identity(),
-                                       Eigen::Vector3d::Zero(), static_cast<std::uint64_t>(f));
-    const RadarDetection* best = nullptr;
-    for (const RadarDetection& d : fr.scan.detections)
-      if (std::fabs(d.p_radar.norm() - p.norm()) < 0.3 && (!best || d.snr_db > best->snr_db)) best = &d;
-    if (!best) continue;
-    const double c = best->p_radar.normalized().dot(p.cast<double>().normalized());
-    sum += std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi;
-    ++n;
-  }
-  EXPECT_GT(n, 15);
-  return sum / std::max(n, 1);
+  for (const Eigen::Vector3d& u : shots)
+    sum += std::acos(std::clamp(u.dot(p.cast<double>().normalized()), -1.0, 1.0)) * 180.0 / kPi;
+  EXPECT_GT(shots.size(), 15u);
+  return sum / std::max<double>(static_cast<double>(shots.size()), 1.0);
 }
 
 TEST(PhaseCalibration, TheMismatchBelongsToTheDeviceNotToTheRun) {

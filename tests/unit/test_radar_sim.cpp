@@ -527,7 +527,8 @@ TEST(Determinism, SameSeedSameBytesAtAnyThreadCountOtherSeedOtherBytes) {
 }
 
 TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
-  for (const char* name : {"t3_lab_s_curves", "w1_office_walkers", "generalisation/g7_garage_ramp"}) {
+  for (const char* name :
+       {"t3_lab_s_curves", "w1_office_walkers", "generalisation/g7_garage_ramp", "realism/r1_bag_handheld"}) {
     Scenario s = load_scenario(kScenarios + name + ".yaml");
     s.radar.speckle = Speckle::kGeometric;
     s.radar.speckle_cell_m = 0.035;
@@ -544,7 +545,11 @@ TEST(Scenario, ResolvedYamlReadsBackToTheSameScenario) {
     EXPECT_NEAR(back.walkers.leg_swing_rad, s.walkers.leg_swing_rad, 1e-12);
     EXPECT_EQ(back.radar.speckle, Speckle::kGeometric);
     EXPECT_EQ(back.radar.false_alarm_model, FalseAlarmModel::kCfar);
+    EXPECT_EQ(back.radar.array, s.radar.array);
+    EXPECT_EQ(back.motion.vibration.start_s, s.motion.vibration.start_s);
+    EXPECT_EQ(back.motion.vibration.fade_s, s.motion.vibration.fade_s);
   }
+  EXPECT_EQ(load_scenario(kScenarios + "realism/r1_bag_handheld.yaml").radar.array, ArrayBoard::kIwr6843Aop);
 }
 
 struct BadScenario {
@@ -585,6 +590,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"grade",
                     HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: straight, length: 2, grade: 0.5}\n",
                     ":8: 'trajectory.segments[0].grade': must be within -0.3..0.3"},
+        BadScenario{"array",
+                    HEAD
+                    "trajectory: {start: [1, 1], segments: [{type: straight, length: 1}]}\nradar: {array: boost}\n",
+                    ":6: 'radar.array': 'boost' is not one of awr1843boost, iwr6843aop"},
+        BadScenario{"vibration_end",
+                    HEAD "trajectory:\n  start: [1, 1]\n  segments: [{type: straight, length: 1}]\n"
+                         "  vibration: {roll_pitch_deg: 1, start: 2, end: 2.5, fade: 1}\n",
+                    ":8: 'trajectory.vibration.end': must be 0 (to the end) or at least start + 2 fade"},
         BadScenario{"grade_on_a_turn",
                     HEAD "trajectory:\n  start: [1, 1]\n  segments:\n    - {type: turn, angle_deg: 90, grade: 0.1}\n",
                     ":8: 'trajectory.segments[0].grade': unknown key"},
