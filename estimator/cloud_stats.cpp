@@ -49,24 +49,7 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
     for (const auto& d : scan.detections) snr_all.push_back(d.snr_db);
   s.points = snr_all.size();
   s.snr_floor_db = quantile(snr_all, c.floor_quantile);
-  s.doppler_bin_mps = ds.info.radar.radial_velocity_resolution_mps;
-  if (!(s.doppler_bin_mps > 0)) {
-    // Unknown (a ROS bag carries no .cfg): the chip's whole bins show in the data. The smallest non-zero
-    // |Doppler| is one bin if every other is a whole multiple of it.
-    double smallest = 0;
-    for (const auto& scan : ds.radar)
-      for (const auto& d : scan.detections)
-        if (const double a = std::abs(d.doppler_mps); a > 1e-9 && (smallest == 0 || a < smallest)) smallest = a;
-    bool whole = smallest > 0;
-    for (const auto& scan : ds.radar) {
-      for (const auto& d : scan.detections) {
-        const double m = std::abs(d.doppler_mps) / (whole ? smallest : 1.0);
-        whole = whole && std::abs(m - std::round(m)) < 0.01;
-      }
-    }
-    s.doppler_bin_mps = whole ? smallest : kNaN;
-    s.doppler_bin_inferred = whole;
-  }
+  s.doppler_bin_mps = doppler_bin_mps(ds, &s.doppler_bin_inferred);
   const double bin = s.doppler_bin_mps;
 
   std::vector<FrameKind> kind(ds.radar.size(), FrameKind::kOther);

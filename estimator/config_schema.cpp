@@ -210,7 +210,12 @@ std::vector<ConfigKey> build_schema() {
   add(number("doppler", "min_inliers", "", MRIO_MEMBER(doppler.ego.min_inliers), at_least(3),
              "fewer inliers: no estimate"));
   add(number("doppler", "sigma_floor_mps", "m/s", MRIO_MEMBER(doppler.ego.sigma_floor_mps), kPositive,
-             "floor of the per-point residual sigma (Doppler quantisation)"));
+             "floor of the per-point residual sigma while the Doppler bin is unknown (or floor_from_bin is off)"));
+  add(number("doppler", "bin_mps", "m/s", MRIO_MEMBER(doppler.ego.bin_mps), kNonNegative,
+             "the chip's Doppler bin (dataset.yaml's radial velocity resolution); 0: learnt from the scans (the "
+             "smallest non-zero |Doppler| while every one is a whole multiple of it)"));
+  add(flag("doppler", "floor_from_bin", MRIO_MEMBER(doppler.ego.floor_from_bin),
+           "where the bin is known, the per-point floor is its quantisation error, bin / sqrt(12)"));
   add(number("doppler", "covariance_scale", "", MRIO_MEMBER(doppler.covariance_scale), kPositive,
              "inflation of the least-squares covariance"));
   add(number("doppler", "vertical_scale", "", MRIO_MEMBER(doppler.vertical_scale), kNonNegative,

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "estimator/detail/yaml_reader.hpp"
+#include "estimator/doppler.hpp"
 #include "estimator/error.hpp"
 #include "estimator/text_io.hpp"
 
@@ -553,6 +555,16 @@ DatasetRepair repair_dataset_tail(const std::string& dir) {
   if (rep.frames_bytes_cut) write_text_file((d / "radar_frames.csv").string(), frames);
   if (rep.radar_bytes_cut || rep.orphan_detections) write_text_file((d / "radar.csv").string(), radar);
   return rep;
+}
+
+double doppler_bin_mps(const Dataset& ds, bool* inferred) {
+  if (inferred) *inferred = false;
+  if (ds.info.radar.radial_velocity_resolution_mps > 0) return ds.info.radar.radial_velocity_resolution_mps;
+  DopplerBinTracker tracker;
+  for (const auto& scan : ds.radar) tracker.add(scan);
+  const double bin = tracker.bin_mps();
+  if (inferred) *inferred = bin > 0;
+  return bin;
 }
 
 }  // namespace mrio

@@ -61,6 +61,11 @@ struct Dataset {
 /// (or Error listing every bad key of dataset.yaml).
 Dataset read_dataset(const std::string& dir);
 
+/// The radar's Doppler bin [m/s]: dataset.yaml's radial velocity resolution, else the data's own step (a ROS bag
+/// carries no .cfg, but the chip reports whole bins: the smallest non-zero |Doppler|, when every other is a
+/// whole multiple of it to 1%), else NaN. `inferred`, when given, says whether it came from the data.
+double doppler_bin_mps(const Dataset& dataset, bool* inferred = nullptr);
+
 /// What repair_dataset_tail() removed.
 struct DatasetRepair {
   std::size_t imu_bytes_cut = 0, frames_bytes_cut = 0, radar_bytes_cut = 0, baro_bytes_cut = 0;  ///< partial last lines

@@ -1,7 +1,9 @@
 #include "estimator/doppler.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace mrio {
@@ -75,6 +77,37 @@ EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConf
   out.covariance = s2 * AtA.inverse();
   out.inliers = static_cast<int>(best.size());
   return out;
+}
+
+void DopplerBinTracker::add(const RadarScan& scan) {
+  if (given_up_) return;
+  const auto whole_of = [](double v, double bin) { return std::abs(v / bin - std::round(v / bin)) < 0.01; };
+  for (const auto& d : scan.detections) {
+    const double a = std::abs(d.doppler_mps);
+    if (!(a > 1e-9) || !std::isfinite(a) || !values_.insert(a).second) continue;
+    if (values_.size() > kMaxValues) {  // a quantised stream has a few dozen values: this one is not
+      given_up_ = true;
+      values_.clear();
+      return;
+    }
+    if (a == *values_.begin()) {  // a new smallest: count again what is no whole multiple of it
+      off_ = static_cast<std::size_t>(
+          std::count_if(values_.begin(), values_.end(), [a, &whole_of](double v) { return !whole_of(v, a); }));
+    } else if (!whole_of(a, *values_.begin())) {
+      ++off_;
+    }
+  }
+}
+
+double DopplerBinTracker::bin_mps() const {
+  return !given_up_ && !values_.empty() && off_ == 0 ? *values_.begin() : std::numeric_limits<double>::quiet_NaN();
+}
+
+DopplerConfig with_quantisation_floor(const DopplerConfig& config, const DopplerBinTracker& tracker) {
+  DopplerConfig c = config;
+  const double bin = config.bin_mps > 0.0 ? config.bin_mps : tracker.bin_mps();
+  if (config.floor_from_bin && bin > 0.0) c.sigma_floor_mps = bin / std::sqrt(12.0);
+  return c;
 }
 
 }  // namespace mrio

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <set>
 
 #include "estimator/types.hpp"
 
@@ -15,8 +16,35 @@ struct DopplerConfig {
   double inlier_threshold_mps = 0.2;  ///< |residual| of an inlier [m/s] (about half the velocity resolution)
   int iterations = 60;                ///< RANSAC draws of 3 points
   int min_inliers = 6;                ///< fewer: no estimate
-  double sigma_floor_mps = 0.08;      ///< floor of the per-point residual std (Doppler quantisation) [m/s]
+  double sigma_floor_mps = 0.08;      ///< floor of the per-point residual std while the bin is unknown [m/s]
+  /// The chip's Doppler bin (0: learnt from the scans, DopplerBinTracker) [m/s]. Where it is known and
+  /// `floor_from_bin` holds, the per-point floor is its quantisation error, a uniform one over a bin: bin / sqrt(12)
+  /// (0.082 m/s for the shipped .cfg's 0.285 m/s bins, 0.036 for the real bag's 0.125).
+  double bin_mps = 0.0;
+  bool floor_from_bin = true;
 };
+
+/// The Doppler bin of a stream of scans, learnt as they come: the chip reports whole bins, so the smallest
+/// non-zero |Doppler| seen is one bin while every value seen is a whole multiple of it (to 1%). A stream with
+/// more than kMaxValues distinct values is not quantised. Feeding a scan twice changes nothing (a rewound
+/// filter runs scans again).
+class DopplerBinTracker {
+ public:
+  static constexpr std::size_t kMaxValues = 4096;
+  void add(const RadarScan& scan);
+  /// The bin [m/s]; NaN before a non-zero Doppler, while some value is no whole multiple of the smallest, or
+  /// when the stream is not quantised.
+  double bin_mps() const;
+
+ private:
+  std::set<double> values_;  // the distinct non-zero |Doppler| values seen
+  std::size_t off_ = 0;      // how many of them are no whole multiple of the smallest
+  bool given_up_ = false;
+};
+
+/// `config` with its floor for this scan: bin / sqrt(12) where floor_from_bin holds and the bin is known
+/// (config.bin_mps, else the tracker's), sigma_floor_mps otherwise.
+DopplerConfig with_quantisation_floor(const DopplerConfig& config, const DopplerBinTracker& tracker);
 
 struct EgoVelocityResult {
   bool valid = false;

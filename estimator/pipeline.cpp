@@ -271,7 +271,7 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
                                        : Stillness::kMoving;
   c.standstill = still == Stillness::kStandstill;
   c.turning_in_place = still == Stillness::kTurningInPlace;
-  if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
+  if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, doppler_config(), scan.frame);
   if (initialised_) c.baro = baro_.mean(c.t0, c.t1, baro_reference_height_);
   const double window = config_.gravity.acceleration_window_s;
   if (window > 0.0 && !body_velocity_.empty()) {
@@ -400,6 +400,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
     before.last_stamp = last_stamp_;
     before.initialised = initialised_;
   }
+  doppler_bin_.add(scan);
   ScanContext ctx = context(scan);
   before.t = ctx.t1;
   PoseEstimate est;
@@ -418,7 +419,7 @@ PoseEstimate OdometryPipeline::process(RadarScan scan) {
         return rewind_and_fall_back(std::move(scan), std::move(before), *why, true);
     }
     if (predicted) {
-      if (!ctx.ego) ctx.ego = estimate_ego_velocity(scan, config_.doppler.ego, scan.frame);
+      if (!ctx.ego) ctx.ego = estimate_ego_velocity(scan, doppler_config(), scan.frame);
       const MotionCheckResult m = motion_check_->check(predicted, *ctx.ego, ctx.T_body_radar,
                                                        ctx.imu_now.gyro - ukf_.state().b_g, ctx.standstill);
       record(est, m.result);

@@ -21,6 +21,10 @@ PipelineConfig dataset_config(const Dataset& ds, const PipelineConfig& defaults)
   if (n.gyroscope_random_walk > 0.0) c.noise.gyro_bias_random_walk = n.gyroscope_random_walk;
   if (n.accelerometer_random_walk > 0.0) c.state.accel_bias_random_walk = n.accelerometer_random_walk;
   if (ds.baro.empty()) c.baro.enabled = false;  // no barometer: no bias state for it
+  // The .cfg's Doppler bin where dataset.yaml has it; otherwise the pipeline learns it from the scans as they come
+  // (a ROS bag carries no .cfg), so that a stream and its recording run alike.
+  if (ds.info.radar.radial_velocity_resolution_mps > 0)
+    c.doppler.ego.bin_mps = ds.info.radar.radial_velocity_resolution_mps;
   return c;
 }
 

@@ -45,7 +45,8 @@ struct RunResult {
 RunResult run_dataset(const Dataset& dataset, const PipelineConfig& config, const EvalConfig& eval = {},
                       const ProgressFn& progress = {});
 
-/// The defaults a dataset implies: its rig and its IMU noise (dataset.yaml) on top of `defaults`. A user's
+/// The defaults a dataset implies: its rig, its IMU noise and its Doppler bin (dataset.yaml) on top of `defaults`.
+/// A user's
 /// --config goes on top of this, and the variant last: variant_config(v, read_pipeline_config(f, dataset_config(ds))).
 PipelineConfig dataset_config(const Dataset& dataset, const PipelineConfig& defaults = {});
 /// `mrio run`'s configuration before its variant: dataset_config(), then the calibration file (mrio calibrate's

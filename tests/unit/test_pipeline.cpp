@@ -377,6 +377,75 @@ TEST(Pipeline, DatasetNoiseIsADefaultThatTheUsersConfigOverrides) {
   EXPECT_DOUBLE_EQ(user.state.accel_bias_random_walk, 3e-3);
 }
 
+RadarScan doppler_scan(std::initializer_list<double> doppler_mps) {
+  RadarScan scan;
+  for (double v : doppler_mps) {
+    RadarDetection d;
+    d.p_radar = Eigen::Vector3d(2.0, 0.1 * static_cast<double>(scan.detections.size()), 0.0);
+    d.doppler_mps = v;
+    scan.detections.push_back(d);
+  }
+  return scan;
+}
+
+TEST(DopplerBin, IsLearntFromTheScansAsTheyComeWhateverTheOrder) {
+  // GIVEN scans whose Doppler comes in whole bins of 0.125 m/s (the real bag's), the first without a 1-bin value
+  DopplerBinTracker t;
+  EXPECT_TRUE(std::isnan(t.bin_mps()));
+  t.add(doppler_scan({0.0, 0.25, -0.75}));
+  EXPECT_DOUBLE_EQ(t.bin_mps(), 0.25);  // what it has seen so far
+  t.add(doppler_scan({0.125, -0.375, 1.0}));
+  // THEN the bin is the smallest non-zero |Doppler|, every earlier value a whole multiple of it
+  EXPECT_DOUBLE_EQ(t.bin_mps(), 0.125);
+  t.add(doppler_scan({0.125, -0.375, 1.0}));  // a rewound filter feeds a scan again: nothing changes
+  EXPECT_DOUBLE_EQ(t.bin_mps(), 0.125);
+  // AND a value that is no whole bin leaves it unknown (no smaller value can make -0.33 whole again)
+  t.add(doppler_scan({-0.33}));
+  EXPECT_TRUE(std::isnan(t.bin_mps()));
+  t.add(doppler_scan({0.125}));
+  EXPECT_TRUE(std::isnan(t.bin_mps()));
+  // AND two values that are not multiples of each other wait for the bin that divides both (3 and 4 bins)
+  DopplerBinTracker u;
+  u.add(doppler_scan({0.375, -0.5}));
+  EXPECT_TRUE(std::isnan(u.bin_mps()));
+  u.add(doppler_scan({0.125}));
+  EXPECT_DOUBLE_EQ(u.bin_mps(), 0.125);
+  // AND a stream of ever new values (no quantisation) is given up on
+  DopplerBinTracker w;
+  for (int k = 0; k < 5000; ++k) w.add(doppler_scan({0.1 + 1e-4 * k}));
+  EXPECT_TRUE(std::isnan(w.bin_mps()));
+  // AND a dataset's bin is its dataset.yaml's, else its scans' (what mrio stats reports)
+  Dataset ds;
+  ds.radar = {doppler_scan({0.25, 0.125}), doppler_scan({-0.5})};
+  bool inferred = false;
+  EXPECT_DOUBLE_EQ(doppler_bin_mps(ds, &inferred), 0.125);
+  EXPECT_TRUE(inferred);
+  ds.info.radar.radial_velocity_resolution_mps = 0.2853;
+  EXPECT_DOUBLE_EQ(doppler_bin_mps(ds, &inferred), 0.2853);
+  EXPECT_FALSE(inferred);
+}
+
+TEST(DopplerBin, TheFitsNoiseFloorIsTheBinsQuantisationBinOverRootTwelve) {
+  DopplerConfig c;
+  DopplerBinTracker t;
+  // Unknown bin: the configured floor.
+  EXPECT_DOUBLE_EQ(with_quantisation_floor(c, t).sigma_floor_mps, c.sigma_floor_mps);
+  t.add(doppler_scan({0.125, 0.25}));
+  EXPECT_DOUBLE_EQ(with_quantisation_floor(c, t).sigma_floor_mps, 0.125 / std::sqrt(12.0));  // 0.036 m/s
+  // The config's bin (dataset.yaml's, the .cfg's) comes before the learnt one: the shipped .cfg's 0.2853 m/s.
+  c.bin_mps = 0.2853;
+  EXPECT_NEAR(with_quantisation_floor(c, t).sigma_floor_mps, 0.0824, 1e-4);
+  c.floor_from_bin = false;
+  EXPECT_DOUBLE_EQ(with_quantisation_floor(c, t).sigma_floor_mps, c.sigma_floor_mps);
+  // dataset_config takes dataset.yaml's bin; a user's config still wins.
+  Dataset ds;
+  EXPECT_EQ(dataset_config(ds).doppler.ego.bin_mps, 0.0);  // learnt as the scans come
+  ds.info.radar.radial_velocity_resolution_mps = 0.2853;
+  EXPECT_DOUBLE_EQ(dataset_config(ds).doppler.ego.bin_mps, 0.2853);
+  EXPECT_DOUBLE_EQ(
+      read_pipeline_config_text("doppler: {bin_mps: 0.1}\n", "u.yaml", dataset_config(ds)).doppler.ego.bin_mps, 0.1);
+}
+
 TEST(Calibration, ReadsWhatMrioCalibrateWritesAndNamesBadKeys) {
   const std::string dir = std::string(MRIO_BINARY_DIR) + "/test_calibration_yaml";
   std::filesystem::create_directories(dir);
