@@ -53,4 +53,7 @@ radar:
   max_points: 100
   speckle: geometric
   false_alarm_model: cfar
-phenomena: {near_field: true, asymmetric_multipath: false}
+# The 3-leg multipath on; the near field off: of the bag's 423 Doppler outliers while moving, 3 lie under 1 m
+# (its points there are static objects, Doppler-consistent), so the chip shows no return fixed to the radar
+# while it moves (calibDcRangeSig takes out the TX-RX leakage).
+phenomena: {near_field: false, asymmetric_multipath: true}
