@@ -198,6 +198,12 @@ TEST(SweepSlurm, SubmissionRecordsItsJobsAndStatusNamesEachShardsState) {
             std::string::npos)
       << text;
   EXPECT_EQ(prepare(spec, dir + "/out", options()).tasks, (std::vector<int>{0, 2}));
+  // AND a task whose script outlived its mrio by a moment after scancel's SIGTERM (it wrote 143, 128 + 15) or
+  // was SIGKILLed (137) stopped, it did not fail
+  for (const char* code : {"143\n", "137\n"}) {
+    write_file(fs::path(dir) / "out/shard-1/exit_status", code);
+    EXPECT_EQ(status(dir + "/out").shard[0].state, "stopped") << code;
+  }
 }
 
 TEST(SweepSlurm, AResubmissionReadsTheFirstSubmissionsCacheUnlessToldOtherwise) {

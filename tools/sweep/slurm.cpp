@@ -434,7 +434,9 @@ Status status(const std::string& dir_in) {
       sh.state = "running";
     } else if (is_active(sh.queue_state)) {
       sh.state = "pending";
-    } else if (sh.exit_status && *sh.exit_status != 0) {
+    } else if (sh.exit_status && *sh.exit_status != 0 && *sh.exit_status != 128 + 15 && *sh.exit_status != 128 + 9) {
+      // A task's own failure. 143 and 137 are SIGTERM and SIGKILL from outside (scancel, a time limit, the OOM
+      // killer): the task script may outlive its mrio by a moment and write that status; such a shard stopped.
       sh.state = "failed";
       sh.last_log_line = last_line((fs::path(s.dir) / "slurm" / ("task-" + std::to_string(k - 1) + ".log")).string());
     } else if (sh.done == 0 && !fs::exists(shard_dir(s.dir, k))) {
