@@ -218,6 +218,9 @@ std::vector<ConfigKey> build_schema() {
            "where the bin is known, the per-point floor is its quantisation error, bin / sqrt(12)"));
   add(number("doppler", "covariance_scale", "", MRIO_MEMBER(doppler.covariance_scale), kPositive,
              "inflation of the least-squares covariance"));
+  add(flag("doppler", "shared_quantisation", MRIO_MEMBER(doppler.shared_quantisation),
+           "add bin^2 / 12 over the number of distinct bins the fit's inliers read to every axis of its covariance "
+           "(the rounding the points of a steady motion share)"));
   add(number("doppler", "vertical_scale", "", MRIO_MEMBER(doppler.vertical_scale), kNonNegative,
              "> 0: use the vertical component with its variance times this; 0: drop it"));
   add(number("doppler", "gate_chi2", "", MRIO_MEMBER(doppler.gate_chi2), kPositive,

@@ -76,6 +76,13 @@ EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConf
   out.v_radar = v;
   out.covariance = s2 * AtA.inverse();
   out.inliers = static_cast<int>(best.size());
+  out.bin_mps = c.bin_mps;
+  if (c.bin_mps > 0.0) {
+    std::vector<long> bins;
+    for (int i : best) bins.push_back(std::lround(vr[static_cast<std::size_t>(i)] / c.bin_mps));
+    std::sort(bins.begin(), bins.end());
+    out.distinct_bins = static_cast<int>(std::unique(bins.begin(), bins.end()) - bins.begin());
+  }
   return out;
 }
 
@@ -107,6 +114,7 @@ DopplerConfig with_quantisation_floor(const DopplerConfig& config, const Doppler
   DopplerConfig c = config;
   const double bin = config.bin_mps > 0.0 ? config.bin_mps : tracker.bin_mps();
   if (config.floor_from_bin && bin > 0.0) c.sigma_floor_mps = bin / std::sqrt(12.0);
+  c.bin_mps = bin > 0.0 ? bin : 0.0;
   return c;
 }
 

@@ -51,6 +51,8 @@ struct EgoVelocityResult {
   Eigen::Vector3d v_radar = Eigen::Vector3d::Zero();         ///< radar velocity in the radar frame [m/s]
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< [m^2/s^2]
   int inliers = 0;
+  double bin_mps = 0.0;   ///< the Doppler bin the fit knew (0: unknown) [m/s]
+  int distinct_bins = 0;  ///< how many different Doppler values its inliers read (with the bin known)
 };
 
 /// Estimates the radar's velocity from one scan; the RANSAC draws are seeded by `seed` (deterministic).

@@ -23,6 +23,8 @@ UpdaterResult DopplerVelocityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   const double s = std::sqrt(std::max(config_.vertical_scale, 1.0));
   R3.row(2) *= s;
   R3.col(2) *= s;
+  if (config_.shared_quantisation && ev.bin_mps > 0.0 && ev.distinct_bins > 0)
+    R3.diagonal().array() += ev.bin_mps * ev.bin_mps / 12.0 / ev.distinct_bins;
   const Eigen::MatrixXd R = vertical ? Eigen::MatrixXd(R3) : Eigen::MatrixXd(R3.topLeftCorner<2, 2>());
   const Eigen::VectorXd z = vertical ? Eigen::VectorXd(ev.v_radar) : Eigen::VectorXd(ev.v_radar.head<2>());
   const double gate = vertical ? config_.gate_chi2 + 2.45 : config_.gate_chi2;  // 3 vs 2 dof

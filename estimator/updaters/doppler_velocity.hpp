@@ -15,6 +15,11 @@ struct DopplerUpdateConfig {
   /// > 0: also use the vertical component, its variance times this (0: drop it). Elevation is coarse on
   /// this array, so its error far exceeds the least-squares covariance.
   double vertical_scale = 8.0;
+  /// Add the bin's quantisation variance over the number of distinct bins the fit's inliers read,
+  /// bin^2 / 12 / n_bins, to every axis of its covariance: in a steady motion a forward cone of points reads one
+  /// or two whole bins, so their rounding is one error they share, which no number of points averages away
+  /// (a steady 0.70 m/s reads 0.60 through 0.285 m/s bins). Points spread over many bins round apart.
+  bool shared_quantisation = true;
   double gate_chi2 = 13.82;  ///< chi^2, 2 dof, 99.9% (3 dof with the vertical: + 2.45)
   /// A velocity the Doppler can no longer correct: after this many gate refusals in a row (0: never) the filter
   /// forgets its velocity (Ukf::forget, sigma `reset_sigma_mps`) and takes the next strong fit ungated. A

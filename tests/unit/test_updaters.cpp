@@ -652,6 +652,72 @@ TEST(DopplerVelocityUpdater, MeasuresTheRadarVelocityThroughTheExtrinsicAndIsCon
   EXPECT_EQ(u.update(ukf, c).reason, "no estimate");
 }
 
+// A forward-looking radar's cone of points, their Doppler rounded to whole bins as the chip reports it: in a
+// steady motion they read only a few bins, so their rounding is one error shared by all.
+RadarScan quantised_cone_scan(const Eigen::Vector3d& v_radar, double bin, std::mt19937& rng) {
+  RadarScan s;
+  s.frame = 9;
+  std::uniform_real_distribution<double> az(-0.4, 0.4), el(-0.1, 0.1);
+  for (int i = 0; i < 60; ++i) {
+    const double a = az(rng), e = el(rng);
+    const Eigen::Vector3d u(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    RadarDetection d;
+    d.p_radar = 4.0 * u;
+    d.doppler_mps = bin * std::round(-u.dot(v_radar) / bin);
+    d.snr_db = 20.0;
+    s.detections.push_back(d);
+  }
+  return s;
+}
+
+TEST(DopplerVelocityUpdater, TheRoundingThePointsShareIsInItsNoise) {
+  // GIVEN the shipped .cfg's 0.285 m/s bins and a radar whose points all lie within 23 deg of boresight
+  const double bin = 0.2853;
+  auto mean_nis = [&](bool shared) {
+    std::mt19937 rng(29);
+    DopplerUpdateConfig cfg;
+    cfg.enabled = true;
+    cfg.shared_quantisation = shared;
+    cfg.covariance_scale = 1.0;  // no inflation for angle errors: the points' directions are exact here
+    cfg.vertical_scale = 1.0;
+    cfg.ego.bin_mps = bin;
+    cfg.ego.sigma_floor_mps = bin / std::sqrt(12.0);
+    DopplerVelocityUpdater u(cfg);
+    const NavState est = nominal();
+    const StateCov P = prior(kFull) * 1e-3;  // a filter that knows its velocity to a few cm/s, as in a steady run
+    const Eigen::Vector3d gyro(0.0, 0.0, 0.1);
+    double nis = 0.0;
+    int n = 0, few_bins = 0;
+    for (int i = 0; i < 200; ++i) {
+      const NavState truth = draw(est, P, kFull, rng);
+      ScanContext c = context();
+      c.imu_now.gyro = gyro;
+      const RadarScan scan = quantised_cone_scan(radar_velocity(at_scan_time(truth, c), gyro), bin, rng);
+      c.scan = &scan;
+      const EgoVelocityResult ev = estimate_ego_velocity(scan, cfg.ego, scan.frame);
+      few_bins += ev.valid && ev.distinct_bins <= 3 ? 1 : 0;
+      c.ego = ev;
+      Ukf ukf(UkfConfig{}, kFull);
+      ukf.reset(est, P);
+      const UpdaterResult r = u.update(ukf, c);
+      if (!r.attempted || !std::isfinite(r.nis)) continue;
+      nis += r.nis;
+      ++n;
+    }
+    EXPECT_GT(few_bins, 150);  // the cone reads at most 3 bins in most scans
+    return nis / std::max(n, 1);
+  };
+  // THEN without the shared term the filter trusts the fit far more than its rounding allows (mean NIS 21 for
+  // 3 dof), and with it, bin^2 / 12 over the bins read added to each axis, it does not. The term is the same on
+  // every axis while the cone's rounding lies mostly along boresight, so it errs on the safe side (0.8).
+  const double alone = mean_nis(false), shared = mean_nis(true);
+  RecordProperty("nis_alone", std::to_string(alone));
+  RecordProperty("nis_shared", std::to_string(shared));
+  EXPECT_GT(alone, 10.0);
+  EXPECT_LT(shared, 3.4);  // the upper end of 3 dof's 99% band for a mean over 200
+  EXPECT_GT(shared, 0.3);
+}
+
 // A filter sure of a velocity 2 m/s off (a motion model set its position without it): the gate refuses every
 // Doppler, and only the reset brings the velocity back.
 TEST(DopplerVelocityUpdater, AVelocityTheGateKeepsRefusingIsResetFromAStrongFit) {
