@@ -42,8 +42,8 @@ class DopplerBinTracker {
   bool given_up_ = false;
 };
 
-/// `config` with its floor for this scan: bin / sqrt(12) where floor_from_bin holds and the bin is known
-/// (config.bin_mps, else the tracker's), sigma_floor_mps otherwise.
+/// `config` for this scan: its bin_mps the bin known (config.bin_mps, else the tracker's; 0 while unknown), and its
+/// floor bin / sqrt(12) where floor_from_bin holds and the bin is known, sigma_floor_mps otherwise.
 DopplerConfig with_quantisation_floor(const DopplerConfig& config, const DopplerBinTracker& tracker);
 
 struct EgoVelocityResult {

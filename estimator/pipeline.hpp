@@ -160,7 +160,7 @@ class OdometryPipeline {
   std::deque<std::pair<TimeNs, Eigen::Vector3d>> body_velocity_;
   BaroBuffer baro_;
   DopplerBinTracker doppler_bin_;  // the chip's Doppler bin, learnt from the scans where the config has none
-  /// The ego-velocity fit's configuration for this scan: its floor the Doppler bin's quantisation where known.
+  /// The ego-velocity fit's configuration for this scan: the Doppler bin where known, and its quantisation floor.
   DopplerConfig doppler_config() const { return with_quantisation_floor(config_.doppler.ego, doppler_bin_); }
   double baro_reference_height_ = 0.0;  // the filter's height where the barometer's reference was taken
   HealthMonitor health_;
