@@ -25,6 +25,30 @@ double ratio(double num, double den) {
 
 enum class FrameKind { kOther, kStill, kMoving };
 
+double spread(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double mean = 0, sq = 0;
+  for (double a : v) mean += a;
+  mean /= static_cast<double>(v.size());
+  for (double a : v) sq += (a - mean) * (a - mean);
+  return std::sqrt(sq / static_cast<double>(v.size()));
+}
+
+/// How many of the scan's points have a partner of the same Doppler within cos_max of their direction whose range
+/// is one step off (to a quarter step).
+std::size_t range_pairs(const RadarScan& scan, double step, double cos_max) {
+  std::size_t n = 0;
+  for (const auto& a : scan.detections) {
+    const double ra = a.p_radar.norm();
+    n += std::any_of(scan.detections.begin(), scan.detections.end(), [&](const RadarDetection& b) {
+      const double rb = b.p_radar.norm();
+      return &a != &b && ra > 0 && rb > 0 && std::abs(a.doppler_mps - b.doppler_mps) < 1e-6 &&
+             std::abs(std::abs(ra - rb) - step) < 0.25 * step && a.p_radar.dot(b.p_radar) >= cos_max * ra * rb;
+    });
+  }
+  return n;
+}
+
 /// Share of a's points with a point of b within r (a and b in the radar frame).
 std::pair<std::size_t, std::size_t> persisting(const RadarScan& a, const RadarScan& b, double r) {
   std::size_t kept = 0;
@@ -53,12 +77,16 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
   const double bin = s.doppler_bin_mps;
 
   std::vector<FrameKind> kind(ds.radar.size(), FrameKind::kOther);
-  std::vector<double> ranges_moving, azimuth_moving, snr_moving;
+  s.range_step_m = range_step_m(ds, &s.range_step_inferred);
+  const double cos_pair = std::cos(c.pair_angle_deg * M_PI / 180.0);
+  std::size_t paired = 0;
+  std::vector<double> ranges_moving, azimuth_moving, elevation_moving, snr_moving;
   double inlier_sq = 0, near = 0, points_moving = 0, points_still = 0, off_zero = 0;
   std::size_t inliers = 0, outliers = 0, clustered = 0;
   for (std::size_t k = 0; k < ds.radar.size(); ++k) {
     const RadarScan& scan = ds.radar[k];
     for (const auto& d : scan.detections) near += d.p_radar.norm() < c.near_range_m;
+    if (s.range_step_m > 0) paired += range_pairs(scan, s.range_step_m, cos_pair);
     const auto n = static_cast<int>(scan.detections.size());
     const auto zero = std::count_if(scan.detections.begin(), scan.detections.end(),
                                     [&](const RadarDetection& d) { return std::abs(d.doppler_mps) <= c.still_doppler_mps; });
@@ -84,6 +112,7 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
       if (range <= 0) continue;
       ranges_moving.push_back(range);
       azimuth_moving.push_back(std::atan2(d.p_radar.y(), d.p_radar.x()) * 180.0 / M_PI);
+      elevation_moving.push_back(std::asin(std::clamp(d.p_radar.z() / range, -1.0, 1.0)) * 180.0 / M_PI);
       snr_moving.push_back(d.snr_db - s.snr_floor_db);
       const double residual = d.doppler_mps + (d.p_radar / range).dot(fit.v_radar);
       if (std::abs(residual) <= c.doppler.inlier_threshold_mps) inlier_sq += residual * residual, ++inliers;
@@ -99,15 +128,8 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
   s.points_per_frame_moving = ratio(points_moving, static_cast<double>(s.frames_moving));
   s.points_per_frame_still = ratio(points_still, static_cast<double>(s.frames_still));
   s.median_range_moving_m = quantile(ranges_moving, 0.5);
-  if (azimuth_moving.empty()) {
-    s.azimuth_sd_moving_deg = kNaN;
-  } else {
-    double mean = 0, sq = 0;
-    for (double a : azimuth_moving) mean += a;
-    mean /= static_cast<double>(azimuth_moving.size());
-    for (double a : azimuth_moving) sq += (a - mean) * (a - mean);
-    s.azimuth_sd_moving_deg = std::sqrt(sq / static_cast<double>(azimuth_moving.size()));
-  }
+  s.azimuth_sd_moving_deg = spread(azimuth_moving);
+  s.elevation_sd_moving_deg = spread(elevation_moving);
   s.doppler_residual_rms_mps = inliers ? std::sqrt(inlier_sq / static_cast<double>(inliers)) : kNaN;
   s.outlier_share_moving = ratio(static_cast<double>(outliers), points_moving);
   s.outliers_clustered = ratio(static_cast<double>(clustered), static_cast<double>(outliers));
@@ -117,6 +139,7 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
       ratio(static_cast<double>(std::count_if(snr_moving.begin(), snr_moving.end(), [](double x) { return x <= 3.0; })),
             static_cast<double>(snr_moving.size()));
   s.near_share = ratio(near, static_cast<double>(s.points));
+  s.range_pair_share = s.range_step_m > 0 ? ratio(static_cast<double>(paired), static_cast<double>(s.points)) : kNaN;
 
   std::size_t kept[2] = {0, 0}, total[2] = {0, 0};
   for (std::size_t k = 0; k + 1 < ds.radar.size(); ++k) {
@@ -130,6 +153,18 @@ CloudStats compute_cloud_stats(const Dataset& ds, const CloudStatsConfig& c) {
   s.persistence_moving = ratio(static_cast<double>(kept[1]), static_cast<double>(total[1]));
   return s;
 }
+
+namespace {
+
+/// A quantisation step's cell: its value, and whether the data gave it rather than dataset.yaml.
+std::string step_text(double step, bool inferred) {
+  if (std::isnan(step)) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f%s", step, inferred ? " (from the data)" : "");
+  return buf;
+}
+
+}  // namespace
 
 std::string format_cloud_stats(const std::vector<std::string>& names, const std::vector<CloudStats>& stats) {
   std::string out = "| statistic |";
@@ -175,22 +210,21 @@ std::string format_cloud_stats(const std::vector<std::string>& names, const std:
   row("points per frame, still", " %.1f |", [](const CloudStats& s) { return s.points_per_frame_still; });
   row("median range, moving [m]", " %.2f |", [](const CloudStats& s) { return s.median_range_moving_m; });
   row("azimuth spread, moving [deg sd]", " %.1f |", [](const CloudStats& s) { return s.azimuth_sd_moving_deg; });
+  row("elevation spread, moving [deg sd]", " %.1f |", [](const CloudStats& s) { return s.elevation_sd_moving_deg; });
   row("Doppler residual of consistent points [m/s rms]", " %.3f |", [](const CloudStats& s) { return s.doppler_residual_rms_mps; });
   row("Doppler outliers, moving [share of points]", " %.3f |", [](const CloudStats& s) { return s.outlier_share_moving; });
   row("outliers clustered [share]", " %.2f |", [](const CloudStats& s) { return s.outliers_clustered; });
   row("persistence, still", " %.2f |", [](const CloudStats& s) { return s.persistence_still; });
   row("persistence, moving", " %.2f |", [](const CloudStats& s) { return s.persistence_moving; });
   row("points off zero Doppler, still [share]", " %.4f |", [](const CloudStats& s) { return s.off_zero_share_still; });
-  text_row("Doppler bin [m/s]", [](const CloudStats& s) -> std::string {
-    if (std::isnan(s.doppler_bin_mps)) return "unknown";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.4f%s", s.doppler_bin_mps, s.doppler_bin_inferred ? " (from the data)" : "");
-    return buf;
-  });
+  text_row("Doppler bin [m/s]",
+           [](const CloudStats& s) { return step_text(s.doppler_bin_mps, s.doppler_bin_inferred); });
   row("detection floor [dB SNR]", " %.1f |", [](const CloudStats& s) { return s.snr_floor_db; });
   row("median SNR above the floor, moving [dB]", " %.1f |", [](const CloudStats& s) { return s.median_snr_above_floor_moving_db; });
   row("within 3 dB of the floor, moving [share]", " %.2f |", [](const CloudStats& s) { return s.share_within_3db_of_floor_moving; });
   row("points under the near range [share]", " %.4f |", [](const CloudStats& s) { return s.near_share; });
+  text_row("range step [m]", [](const CloudStats& s) { return step_text(s.range_step_m, s.range_step_inferred); });
+  row("points in a range pair [share]", " %.3f |", [](const CloudStats& s) { return s.range_pair_share; });
   return out;
 }
 

@@ -31,6 +31,9 @@ struct CloudStatsConfig {
   double outlier_mps = 0.2;            ///< moving frames: |Doppler - ego-velocity fit| above this is an outlier
   double cluster_radius_m = 0.5;       ///< an outlier is clustered with another outlier this close
   double near_range_m = 1.0;           ///< near-field points: range under this
+  /// Range pairs: a point whose frame holds another of the same Doppler within this angle, one range step off
+  /// (within a quarter step): one return the chip reports in two adjacent range bins (no range peak grouping).
+  double pair_angle_deg = 5.0;
   double floor_quantile = 0.005;       ///< the detection floor: this quantile of every point's SNR
   std::uint64_t seed = 1;              ///< the fit's RANSAC draws
 };
@@ -40,6 +43,7 @@ struct CloudStats {
   double points_per_frame_moving = 0, points_per_frame_still = 0;
   double median_range_moving_m = 0;
   double azimuth_sd_moving_deg = 0;  ///< spread of atan2(y, x) in the radar frame
+  double elevation_sd_moving_deg = 0;   ///< spread of asin(z / range) in the radar frame
   double doppler_residual_rms_mps = 0;  ///< moving frames: the fit's inliers about it
   double outlier_share_moving = 0;      ///< moving frames: points off the fit by more than outlier_mps
   double outliers_clustered = 0;        ///< of those outliers, the share with another within cluster_radius_m
@@ -50,6 +54,10 @@ struct CloudStats {
   bool doppler_bin_inferred = false;
   double snr_floor_db = 0, median_snr_above_floor_moving_db = 0, share_within_3db_of_floor_moving = 0;
   double near_share = 0;  ///< every frame's points under near_range_m
+  /// dataset.yaml's range resolution, else the data's step (NaN if not quantised)
+  double range_step_m = 0;
+  bool range_step_inferred = false;
+  double range_pair_share = 0;  ///< every frame's points in a range pair (see pair_angle_deg); NaN: no step
 };
 
 /// Measures `dataset`'s radar frames (see the fields; NaN where a statistic has no data, e.g. no still frame).

@@ -1,9 +1,12 @@
 #include "estimator/dataset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
+#include <vector>
 
 #include "estimator/detail/yaml_reader.hpp"
 #include "estimator/doppler.hpp"
@@ -565,6 +568,39 @@ double doppler_bin_mps(const Dataset& ds, bool* inferred) {
   const double bin = tracker.bin_mps();
   if (inferred) *inferred = bin > 0;
   return bin;
+}
+
+double range_step_m(const Dataset& ds, bool* inferred) {
+  if (inferred) *inferred = false;
+  if (ds.info.radar.range_resolution_m > 0) return ds.info.radar.range_resolution_m;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // Distinct ranges to 0.01 mm (a float's x, y, z read one bin's range to within microns).
+  constexpr std::size_t kMaxValues = 20000;  // a quantised stream has a few hundred: this one is not
+  std::set<long long> distinct;
+  for (const auto& scan : ds.radar)
+    for (const auto& d : scan.detections) {
+      const double r = d.p_radar.norm();
+      if (!std::isfinite(r)) continue;
+      distinct.insert(std::llround(r * 1e5));
+      if (distinct.size() > kMaxValues) return kNaN;
+    }
+  std::vector<double> gaps;
+  long long prev = 0;
+  bool first = true;
+  for (long long v : distinct) {
+    if (!first && v - prev > 100) gaps.push_back(static_cast<double>(v - prev) * 1e-5);  // over 1 mm
+    // within 1 mm: the same bin read twice (the float's rounding)
+    if (first || v - prev > 100) prev = v;
+    first = false;
+  }
+  if (gaps.size() < 10) return kNaN;
+  const double step = *std::min_element(gaps.begin(), gaps.end());
+  const auto whole = std::count_if(gaps.begin(), gaps.end(), [step](double g) {
+    return std::abs(g / step - std::round(g / step)) < 0.02 * std::max(1.0, std::round(g / step));
+  });
+  if (static_cast<double>(whole) < 0.95 * static_cast<double>(gaps.size())) return kNaN;
+  if (inferred) *inferred = true;
+  return step;
 }
 
 }  // namespace mrio

@@ -66,6 +66,11 @@ Dataset read_dataset(const std::string& dir);
 /// whole multiple of it to 1%), else NaN. `inferred`, when given, says whether it came from the data.
 double doppler_bin_mps(const Dataset& dataset, bool* inferred = nullptr);
 
+/// The radar's range step [m]: dataset.yaml's range resolution, else the data's own (the chip reports whole range
+/// bins, less a constant bias: the smallest gap between the distinct ranges its points read, when nearly every
+/// gap is a whole multiple of it to 2%), else NaN. `inferred`, when given, says whether it came from the data.
+double range_step_m(const Dataset& dataset, bool* inferred = nullptr);
+
 /// What repair_dataset_tail() removed.
 struct DatasetRepair {
   std::size_t imu_bytes_cut = 0, frames_bytes_cut = 0, radar_bytes_cut = 0, baro_bytes_cut = 0;  ///< partial last lines

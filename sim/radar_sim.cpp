@@ -159,6 +159,8 @@ RadarSimulator::RadarSimulator(const Scene& scene, const RayCaster& caster, cons
   cfar_.wd = cfg.cfar_doppler.present ? cfg.cfar_doppler.window : 4;
   cfar_.gd = cfg.cfar_doppler.present ? cfg.cfar_doppler.guard : 2;
   cfar_.mode_r = cfg.cfar_range.present ? cfg.cfar_range.mode : 2;
+  cfar_.group_r = !cfg.cfar_range.present || cfg.cfar_range.peak_grouping;
+  cfar_.group_d = !cfg.cfar_doppler.present || cfg.cfar_doppler.peak_grouping;
   if (config_.phenomena.false_alarms && config_.false_alarm_model == FalseAlarmModel::kCfar) {
     // A noise cell can pass only if it clears both thresholds over its window means, which sit at the
     // noise mean within +-0.6 dB (1 sd of a mean of 8; CASO's lesser window 0.3 dB lower on average):
@@ -718,10 +720,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     double dsum = 0.0;
     for (int k = gd + 1; k <= gd + wd; ++k) dsum += detection_db(rb, db - k) + detection_db(rb, db + k);
     if (cut <= dsum / (2 * wd) + thr_d) continue;
-    // Peak grouping: a local maximum in range and Doppler (ties go to the nearer/lower cell).
-    if (cut <= detection_db(rb - 1, db) || cut < detection_db(rb + 1, db) || cut <= detection_db(rb, db - 1) ||
-        cut < detection_db(rb, db + 1))
-      continue;
+    // Peak grouping, each pass along its own axis: a local maximum there (ties go to the nearer/lower cell).
+    // Without it in range, a return split between two range bins can be detected in both.
+    if (cfar_.group_r && (cut <= detection_db(rb - 1, db) || cut < detection_db(rb + 1, db))) continue;
+    if (cfar_.group_d && (cut <= detection_db(rb, db - 1) || cut < detection_db(rb, db + 1))) continue;
     // SNR and noise as the chip reports them: against the range-CFAR noise estimate, noise in the
     // floor's scale (0 dB estimate = the thermal floor).
     const double snr_db = cut - noise_db;

@@ -181,6 +181,9 @@ class RadarSimulator {
     double thr_r, thr_d;  // thresholds [dB]
     int wr, gr, wd, gd;   // windows and guards [cells]
     int mode_r;           // 0 CA, 1 CAGO, 2 CASO
+    // Peak grouping per pass, as the .cfg's peakGroupingEn of each cfarCfg line: the chip's CFAR engine keeps a
+    // detection only where it is a peak among its neighbours along that pass's own axis.
+    bool group_r, group_d;
   } cfar_;
   // Receiver-noise false alarms (FalseAlarmModel::kCfar): candidates are noise cells above fa_tail_'s
   // threshold, at fa_rate_ a frame, drawn uniformly over the range bins fa_rb_[0..1] and signed Doppler bins

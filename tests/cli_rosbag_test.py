@@ -127,6 +127,21 @@ real, sim = num("Doppler bin [m/s]")
 check(abs(sim - real) < 0.001, f"Doppler bin: simulated {sim}, the bag {real}")
 real, sim = num("detection floor [dB SNR]")
 check(abs(sim - real) < 1.0, f"detection floor: simulated {sim} dB, the bag {real}")
+# The bag reports one return in two adjacent range bins (its range pass groups no peaks), and so does r1's .cfg.
+real, sim = num("points in a range pair [share]")
+check(real > 0.5 and sim >= 0.5 * real, f"points in a range pair: simulated {sim}, the bag {real}")
+# With four people walking in the hall, most Doppler outliers come in clusters (issue 16: over half).
+r1_text = open(os.path.join(SRC, "scenarios", "realism", "r1_bag_handheld.yaml")).read()
+r1w_yaml = os.path.join(WORK, "r1_walkers.yaml")
+with open(r1w_yaml, "w") as f:
+    f.write(r1_text.replace("../../", SRC + "/") + "\nwalkers: {count: 4}\n")
+r1w = os.path.join(WORK, "r1_walkers")
+rc, so, se = run("simulate", r1w_yaml, "--out", r1w, "--no-figures", "--quiet")
+check(rc == 0, f"simulate r1 with walkers exit {rc}: {se}")
+rc, so, se = run("stats", out, r1w)
+check(rc == 0, f"stats bag r1 with walkers exit {rc}: {se}")
+clustered = [float(l.split("|")[3]) for l in so.splitlines() if l.startswith("| outliers clustered")]
+check(len(clustered) == 1 and clustered[0] > 0.5, f"outliers clustered with 4 walkers: {clustered} (want over 0.5)")
 
 # mrio run completes on the real data with finite poses for every scan.
 run_dir = os.path.join(WORK, "bag_run")

@@ -49,7 +49,7 @@ radar:
   beamwidth_el_deg: 110
   ray_step_az_deg: 1.0
   ray_step_el_deg: 2.0
-  snr_reference_db: 16
+  snr_reference_db: 12
   max_points: 100
   speckle: geometric
   false_alarm_model: cfar

@@ -75,6 +75,14 @@ TEST(CloudStats, EveryStatisticOfAConstructedDatasetIsTheOneBuiltIn) {
   for (double a : az) mean += a / static_cast<double>(az.size());
   for (double a : az) sq += (a - mean) * (a - mean) / static_cast<double>(az.size());
   EXPECT_NEAR(s.azimuth_sd_moving_deg, std::sqrt(sq), 1e-9);
+  std::vector<double> el;
+  for (int i = 0; i < 30; ++i)
+    el.push_back(std::asin(0.05 * (i % 3) / std::sqrt(1 + 0.0025 * (i % 3) * (i % 3))) * 180 / M_PI);
+  for (std::size_t i = 0; i < 3; ++i) el.push_back(0.0);
+  mean = sq = 0;
+  for (double e : el) mean += e / static_cast<double>(el.size());
+  for (double e : el) sq += (e - mean) * (e - mean) / static_cast<double>(el.size());
+  EXPECT_NEAR(s.elevation_sd_moving_deg, std::sqrt(sq), 1e-9);
   EXPECT_GT(s.median_range_moving_m, 3.0);
   EXPECT_LT(s.median_range_moving_m, 4.0);
   EXPECT_DOUBLE_EQ(s.persistence_moving, 1.0);  // the moving frames are built identical to each other
@@ -98,6 +106,51 @@ TEST(CloudStats, TheDopplerBinComesFromTheDataWhenTheDatasetDoesNotSayIt) {
   const std::string table = format_cloud_stats({"a"}, {s});
   EXPECT_NE(table.find("| Doppler bin [m/s] | unknown |"), std::string::npos) << table;
   EXPECT_NE(table.find("| points off zero Doppler, still [share] | - |"), std::string::npos) << table;
+}
+
+// 40 frames of 12 points on whole range bins of 0.08 m less a 0.03 m bias; in every frame points 0-3 are two pairs
+// (one bin apart, the same Doppler, 1 deg apart), point 4 is one bin from point 5 but 20 deg away, point 6 one bin from
+// point 7 at another Doppler, and the rest stand alone.
+Dataset range_binned() {
+  Dataset ds;
+  const double step = 0.08, bias = 0.03;
+  auto at = [&](int bin, double az_deg, double doppler) {
+    const double r = bin * step - bias, a = az_deg * M_PI / 180;
+    return det(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0), doppler, 12.0);
+  };
+  for (int k = 0; k < 40; ++k) {
+    RadarScan s;
+    s.t = 1'000'000'000 + k * 100'000'000LL;
+    s.frame = static_cast<std::uint64_t>(k);
+    const int b = 20 + k;  // every frame at other bins: the data reads many distinct ranges
+    s.detections = {at(b, 0, 0.5),       at(b + 1, 1, 0.5),   at(b + 40, -10, -0.3), at(b + 41, -11, -0.3),
+                    at(b + 70, 30, 0.2), at(b + 71, 50, 0.2), at(b + 90, -30, 0.1),  at(b + 91, -30, 0.2),
+                    at(b + 3, 60, 0.5),  at(b + 9, 0, 0.5),   at(b + 130, 5, 0.0),   at(b + 150, -5, 0.0)};
+    ds.radar.push_back(s);
+  }
+  return ds;
+}
+
+TEST(CloudStats, RangePairsAreOneReturnInTwoAdjacentRangeBins) {
+  Dataset ds = range_binned();
+  // GIVEN no range resolution in dataset.yaml: the step comes from the data, bias and all
+  CloudStats s = compute_cloud_stats(ds);
+  EXPECT_TRUE(s.range_step_inferred);
+  EXPECT_NEAR(s.range_step_m, 0.08, 1e-5);
+  EXPECT_DOUBLE_EQ(s.range_pair_share, 4.0 / 12);
+  // AND given it, the dataset's own
+  ds.info.radar.range_resolution_m = 0.08;
+  s = compute_cloud_stats(ds);
+  EXPECT_FALSE(s.range_step_inferred);
+  EXPECT_DOUBLE_EQ(s.range_pair_share, 4.0 / 12);
+  // AND ranges on no common step give neither
+  ds.info.radar.range_resolution_m = 0.0;
+  for (auto& f : ds.radar) f.detections[9].p_radar *= 1.0 + 0.013 * static_cast<double>(f.frame % 7);
+  s = compute_cloud_stats(ds);
+  EXPECT_TRUE(std::isnan(s.range_step_m));
+  EXPECT_TRUE(std::isnan(s.range_pair_share));
+  const std::string table = format_cloud_stats({"a"}, {s});
+  EXPECT_NE(table.find("| range step [m] | unknown |"), std::string::npos) << table;
 }
 
 TEST(CloudStats, AnEmptyDatasetHasNoStatisticsRatherThanZeros) {

@@ -78,6 +78,9 @@ TEST(RadarConfig, AopHandheldConfigQuantisesAsTheRealBag) {
   // RX2 and RX4 inverted, as TI's Visualizer writes the compensation for the AOP.
   for (std::size_t n = 0; n < 12; ++n)
     EXPECT_EQ(cfg.range_phase_comp.coefficients[n], std::complex<double>(n % 2 ? -1.0 : 1.0, 0.0)) << n;
+  // Peak grouping on the Doppler pass alone: the bag reports one return in two adjacent range bins.
+  EXPECT_FALSE(cfg.cfar_range.peak_grouping);
+  EXPECT_TRUE(cfg.cfar_doppler.peak_grouping);
 }
 
 TEST(RadarConfig, SummaryForDatasets) {

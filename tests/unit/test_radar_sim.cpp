@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "estimator/cloud_stats.hpp"
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
 #include "sim/scenario.hpp"
@@ -466,6 +467,68 @@ TEST(RadarPhenomena, ReceiverNoiseFalseAlarmsComeAtTheRateTheCfarThresholdAllows
   EXPECT_GT(six.result.noise_candidates_per_frame, 10.0 * shipped.result.noise_candidates_per_frame);
   // AND noise has no Doppler of its own: spread over the bins, most of it off zero though nothing moves
   EXPECT_GT(off_zero, n4 / 2);
+}
+
+TEST(RadarPhenomena, PeakGroupingIsPerPassAsEachCfarCfgLineSays) {
+  // GIVEN the default drive with the shipped .cfg (peakGroupingEn 1 on both passes), with the range pass's off, and
+  // with the Doppler pass's off
+  auto run = [](const std::string& cfg) {
+    SimRun r{load_scenario(kScenarios + "default_fast.yaml"), {}, {}};
+    r.scenario.duration_s = 4.0;
+    if (!cfg.empty()) r.scenario.radar_config_file = cfg;
+    r.scenario.radar.max_points = 500;
+    r.scenario.radar.phenomena.false_alarms = false;  // the uniform model's points pass no CFAR
+    r.result = simulate(r.scenario, 2);
+    r.radar = derive(read_radar_cfg(r.scenario.radar_config_file));
+    return r;
+  };
+  const SimRun both = run("");
+  const SimRun no_range = run(edited_cfg("no_range_grouping", {{"cfarCfg -1 0", "cfarCfg -1 0 2 8 4 3 0 15 0"}}));
+  const SimRun no_doppler = run(edited_cfg("no_doppler_grouping", {{"cfarCfg -1 1", "cfarCfg -1 1 0 4 2 3 1 15 0"}}));
+  // Points with a partner in the same frame one bin off along one axis and in the same bin along the other.
+  auto neighbours = [](const SimRun& r, bool along_range) {
+    const double dr = r.radar.range_resolution_m, dv = r.radar.radial_velocity_resolution_mps;
+    std::size_t n = 0, all = 0;
+    for (const auto& scan : r.result.dataset.radar)
+      for (const auto& a : scan.detections) {
+        ++all;
+        for (const auto& b : scan.detections) {
+          const double range_bins = std::abs(a.p_radar.norm() - b.p_radar.norm()) / dr;
+          const double doppler_bins = std::abs(a.doppler_mps - b.doppler_mps) / dv;
+          const double along = along_range ? range_bins : doppler_bins,
+                       across = along_range ? doppler_bins : range_bins;
+          if (std::abs(along - 1.0) < 0.25 && across < 0.25) {
+            ++n;
+            break;
+          }
+        }
+      }
+    return static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(all, 1));
+  };
+  const double both_r = neighbours(both, true), both_d = neighbours(both, false);
+  const double off_r = neighbours(no_range, true), off_d = neighbours(no_doppler, false);
+  std::printf(
+      "points with a neighbour one range bin off: %.3f grouped, %.3f without range grouping; one Doppler bin "
+      "off: %.3f grouped, %.3f without Doppler grouping\n",
+      both_r, off_r, both_d, off_d);
+  // THEN grouped on both passes, no two detections are neighbours along either axis
+  EXPECT_EQ(both_r, 0.0);
+  EXPECT_EQ(both_d, 0.0);
+  // AND without the range pass's grouping, a return split between two range bins is reported in both (the real
+  // handheld bag: 0.61 of its points); the Doppler pass still groups
+  EXPECT_GT(off_r, 0.2);
+  EXPECT_EQ(neighbours(no_range, false), 0.0);
+  // AND without the Doppler pass's, returns in neighbouring Doppler bins are reported side by side
+  EXPECT_GT(off_d, 0.03);
+  EXPECT_EQ(neighbours(no_doppler, true), 0.0);
+  // AND the cloud statistics read the range pairs off the data alone, the range step as the .cfg derives it
+  Dataset ds = no_range.result.dataset;
+  ds.info.radar.range_resolution_m = 0.0;
+  const CloudStats stats = compute_cloud_stats(ds);
+  EXPECT_TRUE(stats.range_step_inferred);
+  EXPECT_NEAR(stats.range_step_m, no_range.radar.range_resolution_m, 1e-4);
+  EXPECT_GT(stats.range_pair_share, 0.5 * off_r);
+  EXPECT_EQ(compute_cloud_stats(both.result.dataset).range_pair_share, 0.0);
 }
 
 TEST(RadarPhenomena, ClutterRemovalTakesOutWhatDoesNotMoveAsTheChipDoes) {
