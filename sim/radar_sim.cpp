@@ -47,6 +47,17 @@ struct HitLink {
   int next;
 };
 
+// A return as add() leaves it: what the cells' antenna sums need, in the order the returns came. Its carrier and
+// steering phasors are computed for a batch at a time (the same operations, so the same bytes as one by one).
+struct PendingReturn {
+  float amp = 0.0f, phase = 0.0f;     // sqrt SNR, carrier phase [rad]
+  bool steered = false;               // the steering below is a primary ray's, precomputed
+  float arg_x = 0.0f, arg_el = 0.0f;  // else the phase steps' arguments (pi * -u.y, pi * u.z) [rad]
+  cf step_x, el_phase;
+  float w[2] = {0.0f, 0.0f};  // amplitude shares of its two range bins
+  int cell[2] = {-1, -1};     // their cells (-1: none)
+};
+
 struct Workspace {
   std::vector<Hit> hits;
   std::vector<Cell> cells;
@@ -73,6 +84,7 @@ struct Workspace {
   std::vector<std::uint8_t> asym_blocked;  // 1: the target does not see the radar
   std::vector<Material> bodies;  // the walkers' skin and clothes, this frame
   std::vector<RayHit> bounce_hits;
+  std::vector<PendingReturn> pending;  // returns whose phasors are summed into their cells in batches
 };
 
 // Normalised |array factor| of an n-element uniform azimuth row (the BOOST's 8, the AOP's 4) at spatial-frequency
@@ -102,7 +114,87 @@ RadarSimulator::Steering RadarSimulator::steering(const Eigen::Vector3f& u) {
   return st;
 }
 
+// Every return's phasors on every virtual antenna, summed into its cells in the order the returns came. A batch of
+// kBatch returns at a time, lane by lane: the carrier's and the phase steps' sines and cosines, then the steering
+// vectors, each the same float operations as for one return alone (so the same sums), but independent across the
+// batch, so they vectorise and their multiply chains overlap.
 namespace {
+
+// `grid`: the AOP's antennas at `array`'s columns and rows, else the BOOST's rows. Built for AVX2 as well as the
+// baseline, chosen at run time: AVX2 without FMA computes each lane as SSE2 does, so the bytes do not change.
+__attribute__((target_clones("avx2", "default"))) void accumulate_pending(const std::vector<PendingReturn>& pending,
+                                                                          std::vector<Cell>& cells, bool grid,
+                                                                          const VirtualArray& array) {
+  constexpr int kBatch = 8;
+  for (std::size_t b0 = 0; b0 < pending.size(); b0 += kBatch) {
+    const int m = static_cast<int>(std::min<std::size_t>(kBatch, pending.size() - b0));
+    const PendingReturn* p = pending.data() + b0;
+    float ph[kBatch] = {}, ax[kBatch] = {}, ae[kBatch] = {}, amp[kBatch] = {};
+    for (int j = 0; j < m; ++j) ph[j] = p[j].phase, ax[j] = p[j].arg_x, ae[j] = p[j].arg_el, amp[j] = p[j].amp;
+    float sn[kBatch], cs[kBatch], sxr[kBatch], sxi[kBatch], ser[kBatch], sei[kBatch];
+    for (int j = 0; j < kBatch; ++j) {
+      fast::sincos(ph[j], sn[j], cs[j]);
+      fast::sincos(ax[j], sxi[j], sxr[j]);
+      fast::sincos(ae[j], sei[j], ser[j]);
+    }
+    for (int j = 0; j < m; ++j)
+      if (p[j].steered) {
+        sxr[j] = p[j].step_x.real(), sxi[j] = p[j].step_x.imag();
+        ser[j] = p[j].el_phase.real(), sei[j] = p[j].el_phase.imag();
+      }
+    // steer[n] per lane, real and imaginary parts apart; mul() written out lane by lane.
+    float re[kAnt][kBatch], im[kAnt][kBatch];
+    float br[kBatch], bi[kBatch];
+    for (int j = 0; j < kBatch; ++j) br[j] = amp[j] * cs[j], bi[j] = amp[j] * sn[j];
+    if (grid) {
+      // Each antenna at its column and row: the phase steps' powers (columns and rows 0..3).
+      float pxr[4][kBatch], pxi[4][kBatch], pzr[4][kBatch], pzi[4][kBatch];
+      for (int j = 0; j < kBatch; ++j) {
+        pxr[0][j] = 1.0f, pxi[0][j] = 0.0f, pzr[0][j] = 1.0f, pzi[0][j] = 0.0f;
+        pxr[1][j] = sxr[j], pxi[1][j] = sxi[j], pzr[1][j] = ser[j], pzi[1][j] = sei[j];
+      }
+      for (int k = 2; k < 4; ++k)
+        for (int j = 0; j < kBatch; ++j) {
+          // mul(step_x, step_x) for k = 2, then mul(px[2], step_x)
+          const float ar = k == 2 ? sxr[j] : pxr[2][j], ai = k == 2 ? sxi[j] : pxi[2][j];
+          pxr[k][j] = ar * sxr[j] - ai * sxi[j];
+          pxi[k][j] = ar * sxi[j] + ai * sxr[j];
+          const float er = k == 2 ? ser[j] : pzr[2][j], ei = k == 2 ? sei[j] : pzi[2][j];
+          pzr[k][j] = er * ser[j] - ei * sei[j];
+          pzi[k][j] = er * sei[j] + ei * ser[j];
+        }
+      for (int n = 0; n < kAnt; ++n) {
+        const VirtualAntenna& a = array.antennas[static_cast<std::size_t>(n)];
+        for (int j = 0; j < kBatch; ++j) {
+          // mul(base, mul(px[a.az], pz[a.el]))
+          const float qr = pxr[a.az][j] * pzr[a.el][j] - pxi[a.az][j] * pzi[a.el][j];
+          const float qi = pxr[a.az][j] * pzi[a.el][j] + pxi[a.az][j] * pzr[a.el][j];
+          re[n][j] = br[j] * qr - bi[j] * qi;
+          im[n][j] = br[j] * qi + bi[j] * qr;
+        }
+      }
+    } else {
+      for (int j = 0; j < kBatch; ++j) re[0][j] = br[j], im[0][j] = bi[j];
+      for (int n = 1; n < kAz; ++n)
+        for (int j = 0; j < kBatch; ++j) {
+          re[n][j] = re[n - 1][j] * sxr[j] - im[n - 1][j] * sxi[j];
+          im[n][j] = re[n - 1][j] * sxi[j] + im[n - 1][j] * sxr[j];
+        }
+      for (int n = 0; n < kEl; ++n)
+        for (int j = 0; j < kBatch; ++j) {
+          re[kAz + n][j] = re[2 + n][j] * ser[j] - im[2 + n][j] * sei[j];
+          im[kAz + n][j] = re[2 + n][j] * sei[j] + im[2 + n][j] * ser[j];
+        }
+    }
+    for (int j = 0; j < m; ++j)
+      for (int s = 0; s < 2; ++s) {
+        if (p[j].cell[s] < 0) continue;
+        Cell& c = cells[static_cast<std::size_t>(p[j].cell[s])];
+        const float w = p[j].w[s];
+        for (int n = 0; n < kAnt; ++n) c.x[n] += w * cf(re[n][j], im[n][j]);
+      }
+  }
+}
 
 // A ray's packet group (RayCaster::cast_many): the surface it leaves or heads for, and its direction's octant.
 inline int ray_group(int object, const Eigen::Vector3f& d) {
@@ -265,9 +357,10 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
   hits.clear();
   cells.clear();
   links.clear();
+  ws.pending.clear();
   cell_index.assign(static_cast<std::size_t>(n_range) * static_cast<std::size_t>(n_dop), -1);
   auto key = [n_dop](int rb, int db) { return rb * n_dop + db; };
-  auto cell_at = [&](int rb, int db) -> Cell& {
+  auto cell_index_at = [&](int rb, int db) {
     int& idx = cell_index[static_cast<std::size_t>(key(rb, db))];
     if (idx < 0) {
       idx = static_cast<int>(cells.size());
@@ -275,8 +368,9 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       cells.back().range_bin = rb;
       cells.back().doppler_bin = db;
     }
-    return cells[static_cast<std::size_t>(idx)];
+    return idx;
   };
+  auto cell_at = [&](int rb, int db) -> Cell& { return cells[static_cast<std::size_t>(cell_index_at(rb, db))]; };
 
   // Backscatter per unit solid angle of a surface seen at incidence theta (footprint R^2 dOmega / cos theta
   // folded in): Lambertian diffuse plus a Gaussian specular lobe that only returns near normal incidence.
@@ -351,43 +445,38 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       phase += 2.0 * kPi * rng.uniform();
     }
     // Quantised and wrapped at +-v_max.
-    int db = static_cast<int>(std::lround(v_rad / v_res));
-    db = ((db % n_dop) + n_dop + n_dop / 2) % n_dop;  // index 0..n-1 holds -n/2..n/2-1
+    int db = static_cast<int>(std::lround(v_rad / v_res)) + n_dop / 2;  // index 0..n-1 holds -n/2..n/2-1
+    if (db < 0 || db >= n_dop) db = ((db % n_dop) + n_dop) % n_dop;     // an alias (no integer division else)
     // Range: split between the two nearest bins (power preserving), as the windowed FFT spreads a tone.
     const double rb_f = range / res;
     const int rb0 = static_cast<int>(std::floor(rb_f));
     const double frac = rb_f - rb0;
-    // The steering vector; the device's mismatch and the .cfg's compensation multiply each cell's sums once,
-    // after every return is in (before the receiver noise, below).
-    float sn, cs;
-    fast::sincos(static_cast<float>(phase), sn, cs);
-    const cf base(h.amp * cs, h.amp * sn);
-    const Steering st = ray >= 0 ? ray_steering_[static_cast<std::size_t>(ray)] : steering(u_radar);
-    const cf step_x = st.step_x, el_phase = st.el_phase;
-    cf steer[kAnt];
-    if (grid_) {
-      // Each antenna at its column and row: the phase steps' powers (columns and rows 0..3).
-      cf px[4] = {1.0f, step_x, mul(step_x, step_x), {}}, pz[4] = {1.0f, el_phase, mul(el_phase, el_phase), {}};
-      px[3] = mul(px[2], step_x);
-      pz[3] = mul(pz[2], el_phase);
-      for (int n = 0; n < kAnt; ++n) {
-        const VirtualAntenna& a = array_.antennas[static_cast<std::size_t>(n)];
-        steer[n] = mul(base, mul(px[a.az], pz[a.el]));
-      }
+    // Its phasors go into the cells' sums after every return is in (accumulate_pending, below); the device's
+    // mismatch and the .cfg's compensation multiply each cell's sums once after that, before the receiver noise.
+    PendingReturn pr;
+    pr.amp = h.amp;
+    pr.phase = static_cast<float>(phase);
+    if (ray >= 0) {
+      const Steering& st = ray_steering_[static_cast<std::size_t>(ray)];
+      pr.steered = true;
+      pr.step_x = st.step_x;
+      pr.el_phase = st.el_phase;
     } else {
-      cf p = base;
-      for (int n = 0; n < kAz; ++n, p = mul(p, step_x)) steer[n] = p;
-      for (int n = 0; n < kEl; ++n) steer[kAz + n] = mul(steer[2 + n], el_phase);
+      pr.arg_x = static_cast<float>(kPi) * -u_radar.y();
+      pr.arg_el = static_cast<float>(kPi) * u_radar.z();
     }
     for (int s = 0; s < 2; ++s) {
       const int rb = rb0 + s;
       const float w = static_cast<float>(std::sqrt(s == 0 ? 1.0 - frac : frac));
       if (rb < 0 || rb >= n_range || w < 1e-3f) continue;
-      Cell& c = cell_at(rb, db);
-      for (int n = 0; n < kAnt; ++n) c.x[n] += w * steer[n];
+      const int ci = cell_index_at(rb, db);
+      Cell& c = cells[static_cast<std::size_t>(ci)];
+      pr.w[s] = w;
+      pr.cell[s] = ci;
       links.push_back({hi, c.first_hit});
       c.first_hit = static_cast<int>(links.size()) - 1;
     }
+    ws.pending.push_back(pr);
   };
 
   // Primary rays.
@@ -603,10 +692,13 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
     }
   }
 
+  mark(&RadarSimTimings::scatterers_s);
+  accumulate_pending(ws.pending, cells, grid_, array_);
+  mark(&RadarSimTimings::accumulate_s);
+
   // Receiver noise: unit power per antenna (complex Gaussian), so cell power reads directly as SNR.
   // The chip's detection matrix is the antenna average of log magnitudes; CFAR compares those dB values
   // (a geometric mean over the window, far less masked by one strong neighbour than a power average).
-  mark(&RadarSimTimings::scatterers_s);
   const float noise_sigma = static_cast<float>(std::sqrt(0.5));
   if (fa_rate_ > 0.0) {
     // Receiver-noise false alarms: the noise cells whose detection value reaches fa_tail_'s threshold this frame, each

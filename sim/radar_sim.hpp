@@ -121,13 +121,15 @@ struct RadarSimTimings {
   double bounce_s = 0.0;        ///< their returns, and the 3-leg paths' set-up
   double three_leg_s = 0.0;     ///< the 3-leg paths' occlusion rays and returns
   double scatterers_s = 0.0;    ///< point scatterers (one occlusion ray each) and the near field
+  double accumulate_s = 0.0;    ///< every return's phasors summed into its cells' antennas
   double noise_s = 0.0;         ///< receiver noise and detection values of every cell with energy
   double detection_s = 0.0;     ///< CFAR, peak grouping, angles, the point budget
   long returns = 0;             ///< returns accumulated (a return split over two range bins counts once)
   long cells = 0;               ///< range-Doppler cells with energy
   int frames = 0;
   double total_s() const {
-    return primary_cast_s + primary_s + bounce_cast_s + bounce_s + three_leg_s + scatterers_s + noise_s + detection_s;
+    return primary_cast_s + primary_s + bounce_cast_s + bounce_s + three_leg_s + scatterers_s + accumulate_s + noise_s +
+           detection_s;
   }
 };
 

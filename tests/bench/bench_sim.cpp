@@ -63,6 +63,7 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   state.counters["ms_bounce"] = t.bounce_s * per;
   state.counters["ms_three_leg"] = t.three_leg_s * per;
   state.counters["ms_scatterers"] = t.scatterers_s * per;
+  state.counters["ms_accumulate"] = t.accumulate_s * per;
   state.counters["ms_noise"] = t.noise_s * per;
   state.counters["ms_detection"] = t.detection_s * per;
   state.counters["ms_staged"] = t.total_s() * per;  // the stages' sum: near 1000 / frames_per_s

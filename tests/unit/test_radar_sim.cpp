@@ -401,7 +401,7 @@ TEST(RadarSimTimings, RecordsEveryStageAndChangesNoFrame) {
   // AND every stage that ran took time, and the record counts frames, returns and cells
   EXPECT_EQ(t.frames, 5);
   for (double stage : {t.primary_cast_s, t.primary_s, t.bounce_cast_s, t.bounce_s, t.three_leg_s, t.scatterers_s,
-                       t.noise_s, t.detection_s})
+                       t.accumulate_s, t.noise_s, t.detection_s})
     EXPECT_GT(stage, 0.0);
   EXPECT_GT(t.returns, 5 * 4000);  // ~5,000 primary rays a frame, most of them returns
   EXPECT_GT(t.cells, 5 * 100);
