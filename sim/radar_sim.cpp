@@ -95,6 +95,18 @@ float array_factor(float dw, int n = kAz) {
   return std::fabs(std::sin(static_cast<float>(kPi) * dw * static_cast<float>(n) * 0.5f) / (static_cast<float>(n) * s));
 }
 
+// std::lround without the library call (baseline x86-64 has no rounding instruction): truncate, then step away from
+// zero where the remainder, exact in double, is half or more. The same result for every |x| < 2^52.
+inline long round_half_away(double x) {
+  long r = static_cast<long>(x);
+  const double rest = x - static_cast<double>(r);
+  if (rest >= 0.5)
+    ++r;
+  else if (rest <= -0.5)
+    --r;
+  return r;
+}
+
 // Complex product without the C99 Annex G recovery of infinities (std::complex's operator* tests every
 // product for NaN and may call __mulsc3): nothing here is infinite.
 inline cf mul(cf a, cf b) {
@@ -186,13 +198,18 @@ __attribute__((target_clones("avx2", "default"))) void accumulate_pending(const 
           im[kAz + n][j] = re[2 + n][j] * sei[j] + im[2 + n][j] * ser[j];
         }
     }
-    for (int j = 0; j < m; ++j)
+    for (int j = 0; j < m; ++j) {
+      // The lane's steering vector as the cells hold theirs (real, imaginary, antenna by antenna), so the
+      // multiply-adds below run over plain floats: x += w * steer, part by part, as the complex sum does it.
+      float lane[2 * kAnt];
+      for (int n = 0; n < kAnt; ++n) lane[2 * n] = re[n][j], lane[2 * n + 1] = im[n][j];
       for (int s = 0; s < 2; ++s) {
         if (p[j].cell[s] < 0) continue;
-        Cell& c = cells[static_cast<std::size_t>(p[j].cell[s])];
+        float* x = reinterpret_cast<float*>(cells[static_cast<std::size_t>(p[j].cell[s])].x);
         const float w = p[j].w[s];
-        for (int n = 0; n < kAnt; ++n) c.x[n] += w * cf(re[n][j], im[n][j]);
+        for (int k = 0; k < 2 * kAnt; ++k) x[k] += lane[k] * w;
       }
+    }
   }
 }
 
@@ -445,7 +462,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       phase += 2.0 * kPi * rng.uniform();
     }
     // Quantised and wrapped at +-v_max.
-    int db = static_cast<int>(std::lround(v_rad / v_res)) + n_dop / 2;  // index 0..n-1 holds -n/2..n/2-1
+    int db = static_cast<int>(round_half_away(v_rad / v_res)) + n_dop / 2;  // index 0..n-1 holds -n/2..n/2-1
     if (db < 0 || db >= n_dop) db = ((db % n_dop) + n_dop) % n_dop;     // an alias (no integer division else)
     // Range: split between the two nearest bins (power preserving), as the windowed FFT spreads a tone.
     const double rb_f = range / res;
