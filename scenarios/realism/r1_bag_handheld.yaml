@@ -49,6 +49,7 @@ radar:
   beamwidth_el_deg: 110
   ray_step_az_deg: 1.0
   ray_step_el_deg: 2.0
+  # Chosen on the bag's SNR above the detection floor and its persistence standing still (docs/simulator.md).
   snr_reference_db: 12
   max_points: 100
   speckle: geometric
