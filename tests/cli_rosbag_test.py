@@ -138,10 +138,19 @@ with open(r1w_yaml, "w") as f:
 r1w = os.path.join(WORK, "r1_walkers")
 rc, so, se = run("simulate", r1w_yaml, "--out", r1w, "--no-figures", "--quiet")
 check(rc == 0, f"simulate r1 with walkers exit {rc}: {se}")
-rc, so, se = run("stats", out, r1w)
-check(rc == 0, f"stats bag r1 with walkers exit {rc}: {se}")
-clustered = [float(l.split("|")[3]) for l in so.splitlines() if l.startswith("| outliers clustered")]
-check(len(clustered) == 1 and clustered[0] > 0.5, f"outliers clustered with 4 walkers: {clustered} (want over 0.5)")
+rc, so, se = run("stats", "--json", out, r1w)
+check(rc == 0, f"stats --json bag r1 with walkers exit {rc}: {se}")
+js = json.loads(so)
+names = [j["dataset"] for j in js]
+check(names == ["bag_dataset", "r1_walkers"], f"stats --json datasets: {names}")
+clustered = js[1]["outliers_clustered"]
+check(clustered > 0.5, f"outliers clustered with 4 walkers: {clustered} (want over 0.5)")
+# the JSON holds what the table prints (the bag's column above, at the table's precision)
+for key, field, digits in (("points per frame, moving", "points_per_frame_moving", 1),
+                           ("persistence, still", "persistence_still", 2),
+                           ("points in a range pair [share]", "range_pair_share", 3)):
+    check(f"{js[0][field]:.{digits}f}" == pair[key][0],
+          f"stats --json {field} {js[0][field]} against the table's {pair[key][0]}")
 
 # mrio run completes on the real data with finite poses for every scan.
 run_dir = os.path.join(WORK, "bag_run")
