@@ -584,14 +584,14 @@ double range_step_m(const Dataset& ds, bool* inferred) {
       distinct.insert(std::llround(r * 1e5));
       if (distinct.size() > kMaxValues) return kNaN;
     }
+  // Gaps between neighbouring distinct ranges; values within 1 mm of the last kept one are the same bin read
+  // twice (the float's rounding).
   std::vector<double> gaps;
-  long long prev = 0;
-  bool first = true;
+  long long prev = distinct.empty() ? 0 : *distinct.begin();
   for (long long v : distinct) {
-    if (!first && v - prev > 100) gaps.push_back(static_cast<double>(v - prev) * 1e-5);  // over 1 mm
-    // within 1 mm: the same bin read twice (the float's rounding)
-    if (first || v - prev > 100) prev = v;
-    first = false;
+    if (v - prev <= 100) continue;
+    gaps.push_back(static_cast<double>(v - prev) * 1e-5);
+    prev = v;
   }
   if (gaps.size() < 10) return kNaN;
   const double step = *std::min_element(gaps.begin(), gaps.end());

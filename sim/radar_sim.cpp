@@ -113,15 +113,33 @@ inline cf mul(cf a, cf b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
 
+constexpr int kBatch = 8;  // returns whose phasors accumulate_pending() computes together
+
+// mul() lane by lane over a batch: out = a * b, the same two expressions per lane.
+inline void mul_lanes(const float* ar, const float* ai, const float* br, const float* bi, float* out_r, float* out_i) {
+  for (int j = 0; j < kBatch; ++j) {
+    const float r = ar[j] * br[j] - ai[j] * bi[j], i = ar[j] * bi[j] + ai[j] * br[j];
+    out_r[j] = r, out_i[j] = i;
+  }
+}
+
+// The phase steps' arguments [rad] of a return from u (radar frame): along the azimuth array (TI x is -y) and to
+// the elevated row; the steering phasors are their cosines and sines.
+inline float step_x_arg(const Eigen::Vector3f& u) {
+  return static_cast<float>(kPi) * -u.y();
+}
+inline float el_phase_arg(const Eigen::Vector3f& u) {
+  return static_cast<float>(kPi) * u.z();
+}
+
 }  // namespace
 
-// The phase steps of a return from u along the azimuth array (TI x is -y) and to the elevated row.
 RadarSimulator::Steering RadarSimulator::steering(const Eigen::Vector3f& u) {
   Steering st;
   float s, c;
-  fast::sincos(static_cast<float>(kPi) * -u.y(), s, c);
+  fast::sincos(step_x_arg(u), s, c);
   st.step_x = {c, s};
-  fast::sincos(static_cast<float>(kPi) * u.z(), s, c);
+  fast::sincos(el_phase_arg(u), s, c);
   st.el_phase = {c, s};
   return st;
 }
@@ -137,7 +155,6 @@ namespace {
 __attribute__((target_clones("avx2", "default"))) void accumulate_pending(const std::vector<PendingReturn>& pending,
                                                                           std::vector<Cell>& cells, bool grid,
                                                                           const VirtualArray& array) {
-  constexpr int kBatch = 8;
   for (std::size_t b0 = 0; b0 < pending.size(); b0 += kBatch) {
     const int m = static_cast<int>(std::min<std::size_t>(kBatch, pending.size() - b0));
     const PendingReturn* p = pending.data() + b0;
@@ -154,49 +171,32 @@ __attribute__((target_clones("avx2", "default"))) void accumulate_pending(const 
         sxr[j] = p[j].step_x.real(), sxi[j] = p[j].step_x.imag();
         ser[j] = p[j].el_phase.real(), sei[j] = p[j].el_phase.imag();
       }
-    // steer[n] per lane, real and imaginary parts apart; mul() written out lane by lane.
+    // steer[n] per lane, real and imaginary parts apart.
     float re[kAnt][kBatch], im[kAnt][kBatch];
-    float br[kBatch], bi[kBatch];
+    float br[kBatch], bi[kBatch];  // the carrier phasor times the amplitude
     for (int j = 0; j < kBatch; ++j) br[j] = amp[j] * cs[j], bi[j] = amp[j] * sn[j];
     if (grid) {
-      // Each antenna at its column and row: the phase steps' powers (columns and rows 0..3).
+      // Each antenna at its column and row: mul(base, mul(px[column], pz[row])), the phase steps' powers 0..3.
       float pxr[4][kBatch], pxi[4][kBatch], pzr[4][kBatch], pzi[4][kBatch];
       for (int j = 0; j < kBatch; ++j) {
         pxr[0][j] = 1.0f, pxi[0][j] = 0.0f, pzr[0][j] = 1.0f, pzi[0][j] = 0.0f;
         pxr[1][j] = sxr[j], pxi[1][j] = sxi[j], pzr[1][j] = ser[j], pzi[1][j] = sei[j];
       }
-      for (int k = 2; k < 4; ++k)
-        for (int j = 0; j < kBatch; ++j) {
-          // mul(step_x, step_x) for k = 2, then mul(px[2], step_x)
-          const float ar = k == 2 ? sxr[j] : pxr[2][j], ai = k == 2 ? sxi[j] : pxi[2][j];
-          pxr[k][j] = ar * sxr[j] - ai * sxi[j];
-          pxi[k][j] = ar * sxi[j] + ai * sxr[j];
-          const float er = k == 2 ? ser[j] : pzr[2][j], ei = k == 2 ? sei[j] : pzi[2][j];
-          pzr[k][j] = er * ser[j] - ei * sei[j];
-          pzi[k][j] = er * sei[j] + ei * ser[j];
-        }
+      mul_lanes(sxr, sxi, sxr, sxi, pxr[2], pxi[2]);
+      mul_lanes(ser, sei, ser, sei, pzr[2], pzi[2]);
+      mul_lanes(pxr[2], pxi[2], sxr, sxi, pxr[3], pxi[3]);
+      mul_lanes(pzr[2], pzi[2], ser, sei, pzr[3], pzi[3]);
       for (int n = 0; n < kAnt; ++n) {
         const VirtualAntenna& a = array.antennas[static_cast<std::size_t>(n)];
-        for (int j = 0; j < kBatch; ++j) {
-          // mul(base, mul(px[a.az], pz[a.el]))
-          const float qr = pxr[a.az][j] * pzr[a.el][j] - pxi[a.az][j] * pzi[a.el][j];
-          const float qi = pxr[a.az][j] * pzi[a.el][j] + pxi[a.az][j] * pzr[a.el][j];
-          re[n][j] = br[j] * qr - bi[j] * qi;
-          im[n][j] = br[j] * qi + bi[j] * qr;
-        }
+        float qr[kBatch], qi[kBatch];
+        mul_lanes(pxr[a.az], pxi[a.az], pzr[a.el], pzi[a.el], qr, qi);
+        mul_lanes(br, bi, qr, qi, re[n], im[n]);
       }
     } else {
+      // The azimuth row by repeated steps from the carrier, the elevated row one step up from antennas 2..5.
       for (int j = 0; j < kBatch; ++j) re[0][j] = br[j], im[0][j] = bi[j];
-      for (int n = 1; n < kAz; ++n)
-        for (int j = 0; j < kBatch; ++j) {
-          re[n][j] = re[n - 1][j] * sxr[j] - im[n - 1][j] * sxi[j];
-          im[n][j] = re[n - 1][j] * sxi[j] + im[n - 1][j] * sxr[j];
-        }
-      for (int n = 0; n < kEl; ++n)
-        for (int j = 0; j < kBatch; ++j) {
-          re[kAz + n][j] = re[2 + n][j] * ser[j] - im[2 + n][j] * sei[j];
-          im[kAz + n][j] = re[2 + n][j] * sei[j] + im[2 + n][j] * ser[j];
-        }
+      for (int n = 1; n < kAz; ++n) mul_lanes(re[n - 1], im[n - 1], sxr, sxi, re[n], im[n]);
+      for (int n = 0; n < kEl; ++n) mul_lanes(re[2 + n], im[2 + n], ser, sei, re[kAz + n], im[kAz + n]);
     }
     for (int j = 0; j < m; ++j) {
       // The lane's steering vector as the cells hold theirs (real, imaginary, antenna by antenna), so the
@@ -479,8 +479,8 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
       pr.step_x = st.step_x;
       pr.el_phase = st.el_phase;
     } else {
-      pr.arg_x = static_cast<float>(kPi) * -u_radar.y();
-      pr.arg_el = static_cast<float>(kPi) * u_radar.z();
+      pr.arg_x = step_x_arg(u_radar);
+      pr.arg_el = el_phase_arg(u_radar);
     }
     for (int s = 0; s < 2; ++s) {
       const int rb = rb0 + s;
