@@ -66,8 +66,11 @@ enum class FalseAlarmModel {
 /// Simulator parameters beyond the .cfg.
 struct RadarSimConfig {
   ArrayBoard array = ArrayBoard::kAwr1843Boost;  ///< the board's antennas (the .cfg cannot say which)
-  double ray_step_az_deg = 0.7;          ///< ray spacing in azimuth [deg] (statistics hold down to ~1 deg)
-  double ray_step_el_deg = 1.4;          ///< ray spacing in elevation [deg]
+  /// Ray spacing in azimuth [deg]. Each ray carries its solid angle, so the clouds' statistics do not depend on
+  /// it down to about 1 x 2 deg (docs/simulator.md): 1.0 x 2.0 is the coarsest grid whose points, ghosts and SNR
+  /// stay with the finer grids' (0.7 x 1.4 until session 19, at half the speed).
+  double ray_step_az_deg = 1.0;
+  double ray_step_el_deg = 2.0;          ///< ray spacing in elevation [deg]
   double fov_az_deg = 120.0;             ///< full azimuth span of the rays (cut further by aoaFovCfg) [deg]
   double fov_el_deg = 40.0;              ///< full elevation span of the rays [deg]
   double beamwidth_az_deg = 100.0;       ///< one-way -3 dB full beamwidth in azimuth [deg]
