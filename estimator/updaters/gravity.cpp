@@ -1,5 +1,7 @@
 #include "estimator/updaters/gravity.hpp"
 
+#include "estimator/geometry.hpp"
+
 namespace mrio {
 
 UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
@@ -17,10 +19,15 @@ UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
     const double widen = config_.acceleration_share * ctx.velocity_rate_body->norm();
     s2 += widen * widen;
   }
+  // The measurement is the interval's mean specific force, so gravity is seen at the interval's middle: half
+  // the interval's turn before t1, where the state is. Taken at t1, a body that rolls or pitches at omega reads
+  // a tilt of omega dt / 2 (1 deg at 20 Hz and 0.7 rad/s), and through the attitude's correlation with the
+  // extrinsic the Doppler then turns it into mount pitch (4 deg on the tilting figure-eight; docs/filter.md).
+  const Eigen::Quaterniond back(so3_exp(-0.5 * ctx.imu_mean.duration_s * w_true));
   const auto h = [&](const NavState& x) -> Eigen::VectorXd {
-    const Eigen::Vector3d v_body = x.q_world_body.conjugate() * x.v_world;
-    return Eigen::Vector3d(x.q_world_body.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + dv_body +
-                           w_true.cross(v_body) + x.b_a);
+    const Eigen::Quaterniond q_mid = x.q_world_body * back;
+    const Eigen::Vector3d v_body = q_mid.conjugate() * x.v_world;
+    return Eigen::Vector3d(q_mid.conjugate() * Eigen::Vector3d(0.0, 0.0, g) + dv_body + w_true.cross(v_body) + x.b_a);
   };
   return result_of(name(), ukf.update_vector(h, Eigen::VectorXd(ctx.imu_mean.accel),
                                              Eigen::MatrixXd(s2 * Eigen::Matrix3d::Identity()), config_.gate_chi2));

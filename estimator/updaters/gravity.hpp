@@ -1,11 +1,11 @@
 #pragma once
-/// Gravity: the interval's mean specific force, modelled as gravity seen in the body, plus the centripetal
-/// term omega x v, plus the accelerometer bias. Roll and pitch stay tied to gravity (radar alone observes
-/// them weakly, and every degree of tilt lifts points 9 cm at 5 m). The platform's own acceleration, which
-/// the interval's mean specific force holds too and which read as tilt would pitch the filter at every start
-/// and stop, is the filter's body-frame velocity change over the last window (ScanContext::velocity_rate_body):
-/// with pipeline.gravity_acceleration_window_s set it widens the noise by its size, or is subtracted and widens
-/// it by what the window's lag may leave of it.
+/// Gravity: the interval's mean specific force, modelled as gravity seen in the body at the interval's middle,
+/// plus the centripetal term omega x v, plus the accelerometer bias. Roll and pitch stay tied to gravity (radar alone
+/// observes them weakly, and every degree of tilt lifts points 9 cm at 5 m). The platform's own acceleration, which the
+/// interval's mean specific force holds too and which read as tilt would pitch the filter at every start and stop, is
+/// the filter's body-frame velocity change over the last window (ScanContext::velocity_rate_body): with
+/// pipeline.gravity_acceleration_window_s set it widens the noise by its size, or is subtracted and widens it by what
+/// the window's lag may leave of it.
 
 #include "estimator/updaters/updater.hpp"
 

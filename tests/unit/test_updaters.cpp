@@ -126,6 +126,39 @@ TEST(GravityUpdater, LevelsTheAttitudeAndRefusesAnOutlier) {
   EXPECT_EQ(o.reason, "gated");
 }
 
+TEST(GravityUpdater, GravityIsSeenAtTheIntervalsMiddle) {
+  // GIVEN a still body rolling at 0.7 rad/s (a hand's sway) over a 0.1 s interval (10 Hz, the real bag's rate),
+  // the filter exactly at the truth at t1, and the interval's mean specific force from ten samples of
+  // R(t)^T g, R(t) = R(t1) exp(omega (t - t1))
+  NavState truth = nominal();
+  truth.v_world.setZero();
+  const Eigen::Vector3d w(0.7, 0.0, 0.0);
+  const double dt = 0.1;
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 10; ++k) {
+    const double tau = -dt + (k + 0.5) * dt / 10;  // t - t1
+    const Eigen::Quaterniond q = truth.q_world_body * Eigen::Quaterniond(so3_exp(w * tau));
+    f += q.conjugate() * Eigen::Vector3d(0, 0, 9.81) / 10;
+  }
+  f += truth.b_a;
+  Ukf ukf(UkfConfig{}, kFull);
+  StateCov P = prior(kFull);
+  P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * 0.03 * 0.03;
+  ukf.reset(truth, P);
+  ScanContext c = context();
+  c.imu_mean.gyro = w + truth.b_g;
+  c.imu_mean.accel = f;
+  c.imu_mean.duration_s = dt;
+  GravityUpdateConfig cfg;
+  cfg.sigma_mps2 = 0.01;
+  // WHEN the gravity update takes it
+  ASSERT_TRUE(GravityUpdater(cfg).update(ukf, c).accepted);
+  // THEN the attitude stays at the truth: read at t1, the mean would tilt it by omega dt / 2 (2 deg)
+  const Eigen::Vector3d up_t = truth.q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_a = ukf.state().q_world_body.conjugate() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, up_a.dot(up_t))), 0.02 * 0.5 * w.norm() * dt);
+}
+
 TEST(GravityUpdater, AnAccelerationTheFilterMeasuredIsNotReadAsTilt) {
   // GIVEN a level platform, level in the filter too, pushed forward at 1 m/s^2 (straight, no turn): its mean
   // specific force is g plus the acceleration, which read as gravity means 5.8 deg of pitch
