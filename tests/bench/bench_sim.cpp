@@ -99,15 +99,28 @@ BENCHMARK(BM_RadarFrame_Lab_AsymmetricMultipath)->Unit(benchmark::kMillisecond)-
 
 // Every phenomenon on, in its most realistic model: geometric speckle, receiver-noise false alarms at the
 // .cfg's CFAR (15 dB: about no candidate cells), the near field, the 3-leg multipath paths.
-void BM_RadarFrame_Lab_AllRealistic(benchmark::State& state) {
+RadarSimConfig all_realistic() {
   RadarSimConfig rc = lab().scenario.radar;
   rc.speckle = Speckle::kGeometric;
   rc.false_alarm_model = FalseAlarmModel::kCfar;
   rc.phenomena.near_field = true;
   rc.phenomena.asymmetric_multipath = true;
-  run_frames(state, rc);
+  return rc;
+}
+void BM_RadarFrame_Lab_AllRealistic(benchmark::State& state) {
+  run_frames(state, all_realistic());
 }
 BENCHMARK(BM_RadarFrame_Lab_AllRealistic)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same on the 1.2 x 2.4 deg ray grid a sweep may choose (radar.ray_step_*): 2% fewer points and +0.6 dB of
+// SNR in the lab, no change in the offices (docs/simulator.md).
+void BM_RadarFrame_Lab_AllRealistic_Grid12x24(benchmark::State& state) {
+  RadarSimConfig rc = all_realistic();
+  rc.ray_step_az_deg = 1.2;
+  rc.ray_step_el_deg = 2.4;
+  run_frames(state, rc);
+}
+BENCHMARK(BM_RadarFrame_Lab_AllRealistic_Grid12x24)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // Raw Embree throughput on this machine: one fan of primary rays of the default radar setup.
 void BM_EmbreeFan_Lab(benchmark::State& state) {
