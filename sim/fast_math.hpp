@@ -5,6 +5,7 @@
 /// polynomials are Cephes' single-precision ones (S. L. Moshier, Cephes Math Library, sinf.c, asinf.c,
 /// logf.c); the same code gives the same bytes on every x86-64 compiler that does not contract to FMA.
 
+#include <Eigen/Core>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -13,7 +14,7 @@ namespace mrio::sim::fast {
 
 /// sin and cos of x for |x| <= 100 (absolute error under 1e-7; past that the reduction loses ulps of x).
 /// Cody-Waite reduction by pi/2 in three parts, then the quadrant's polynomial.
-inline void sincos(float x, float& s, float& c) {
+[[gnu::always_inline]] inline void sincos(float x, float& s, float& c) {
   constexpr float kTwoOverPi = 0.636619772367581343f;
   constexpr float kP1 = 1.5703125f, kP2 = 4.837512969970703125e-4f, kP3 = 7.549789948768648e-8f;
   const float jf = static_cast<float>(static_cast<int>(x * kTwoOverPi + (x >= 0.0f ? 0.5f : -0.5f)));
@@ -30,7 +31,7 @@ inline void sincos(float x, float& s, float& c) {
 }
 
 /// acos(x) for x in [-1, 1] (absolute error under 3e-7).
-inline float acos(float x) {
+[[gnu::always_inline]] inline float acos(float x) {
   constexpr float kHalfPi = 1.57079632679489662f;
   const float a = x < 0.0f ? -x : x;
   const bool big = a > 0.5f;
@@ -45,7 +46,7 @@ inline float acos(float x) {
 }
 
 /// ln(x) for a positive normal float x (relative error under 1e-7 where |ln x| > 0.001).
-inline float log(float x) {
+[[gnu::always_inline]] inline float log(float x) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
   const float m = std::bit_cast<float>((bits & 0x007FFFFFu) | 0x3F000000u);  // mantissa in [0.5, 1)
   const int low = m < 0.707106781186547524f;                                 // to [sqrt(1/2), sqrt(2))
@@ -67,7 +68,7 @@ inline float log(float x) {
 
 /// A pair of independent standard normals from 64 random bits (Box-Muller on two 24-bit uniforms: tails
 /// reach 5.8 sigma, the power of a complex pair 16.6 times its mean).
-inline void normal_pair(std::uint64_t bits, float& a, float& b) {
+[[gnu::always_inline]] inline void normal_pair(std::uint64_t bits, float& a, float& b) {
   // 24-bit integers as int32: the conversion SIMD has
   const float u1 = (static_cast<float>(static_cast<std::int32_t>(bits >> 40)) + 0.5f) * 5.9604644775390625e-8f;
   const float u2 = static_cast<float>(static_cast<std::int32_t>((bits >> 8) & 0xFFFFFFu)) * 5.9604644775390625e-8f;
@@ -80,8 +81,16 @@ inline void normal_pair(std::uint64_t bits, float& a, float& b) {
 
 /// n pairs of normals from n words of random bits, as normal_pair: a loop the compiler vectorises (where
 /// sqrt need not set errno: the simulator builds with -fno-math-errno).
-inline void normal_pairs(const std::uint64_t* bits, int n, float* a, float* b) {
+[[gnu::always_inline]] inline void normal_pairs(const std::uint64_t* bits, int n, float* a, float* b) {
   for (int i = 0; i < n; ++i) normal_pair(bits[i], a[i], b[i]);
+}
+
+/// R v rounded as Eigen's product of a Matrix3f and a Vector3f rounds it, r0 v0 + (r1 v1 + r2 v2) per row, but
+/// inline wherever it is called (Eigen's is a call, compiled for the baseline x86-64, from the AVX2 frame code).
+[[gnu::always_inline]] inline Eigen::Vector3f rotate(const Eigen::Matrix3f& R, const Eigen::Vector3f& v) {
+  return Eigen::Vector3f(R(0, 0) * v.x() + (R(0, 1) * v.y() + R(0, 2) * v.z()),
+                         R(1, 0) * v.x() + (R(1, 1) * v.y() + R(1, 2) * v.z()),
+                         R(2, 0) * v.x() + (R(2, 1) * v.y() + R(2, 2) * v.z()));
 }
 
 }  // namespace mrio::sim::fast

@@ -151,6 +151,11 @@ class RadarSimulator {
                       const Eigen::Vector3d& v_radar, std::uint64_t stream, ZeroDopplerProfile* zero_doppler = nullptr,
                       const std::vector<WalkerPose>* walkers = nullptr, RadarSimTimings* timings = nullptr) const;
 
+  /// The frame's code path: AVX2 where the CPU has it (the default), else the baseline x86-64. Both give the
+  /// same bytes; forcing the baseline is for tests and benchmarks that compare the two. Not while simulating.
+  void force_baseline_isa(bool force);
+  bool uses_avx2() const;
+
   /// The device's own phase mismatch per virtual antenna (unit phasors, radar-cube order; the AOP's inverted
   /// RX included), before compensation: the truth a phase calibration is scored against.
   const std::array<std::complex<float>, 12>& antenna_mismatch() const { return mismatch_; }
@@ -162,6 +167,14 @@ class RadarSimulator {
   const RadarDerived& derived() const { return derived_; }
 
  private:
+  // simulate()'s body (radar_frame.inc), compiled for each instruction set.
+  RadarFrame simulate_baseline(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
+                               const Eigen::Vector3d& v_radar, std::uint64_t stream, ZeroDopplerProfile* zero_doppler,
+                               const std::vector<WalkerPose>* walkers, RadarSimTimings* timings) const;
+  RadarFrame simulate_avx2(TimeNs t, std::uint64_t frame, const Eigen::Isometry3d& T_world_radar,
+                           const Eigen::Vector3d& v_radar, std::uint64_t stream, ZeroDopplerProfile* zero_doppler,
+                           const std::vector<WalkerPose>* walkers, RadarSimTimings* timings) const;
+  bool avx2_ = false;
   const Scene& scene_;
   const RayCaster& caster_;
   RadarConfig cfg_;
@@ -201,6 +214,19 @@ class RadarSimulator {
   bool grid_ = false;                             // the AOP: angles from the 2-D grid of array_
   VirtualArray array_;                            // its antennas (grid_ only)
   double max_backscatter_ = 0.0;                  // brightest backscatter of any scene material (bounds multipath)
+  std::vector<std::uint64_t> patch_seed_;  // each object's geometric-speckle seed (its patches' keys start there)
+  // A material's constants as the frame's shading takes them, each computed as the shading did per return.
+  struct Shading {
+    float lobe = 0.0f;          // 1 / (2 r^2) of the specular lobe, r its width [rad], at least 0.5 deg
+    float diffuse = 0.0f;       // (1 - specular) reflectivity (float: the monostatic backscatter)
+    float specular = 0.0f;      // specular (float)
+    double diffuse_d = 0.0;     // (1 - specular) reflectivity (double: the bistatic scatter)
+    double specular_d = 0.0;    // specular
+    double height_term = 0.0;   // 4 pi h [m] of the Rayleigh roughness loss
+    float bounce_rough = 0.0f;  // the bounce's lobe width [rad] (roughness_deg, no floor)
+  };
+  static Shading shading(const Material& m);
+  std::vector<Shading> object_shading_;  // each object's material's
 };
 
 }  // namespace mrio::sim

@@ -30,9 +30,12 @@ Lab& lab() {
   return l;
 }
 
-void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
+// `baseline`: the frame code for the baseline x86-64, where the CPU would take its AVX2 path (the same bytes).
+void run_frames(benchmark::State& state, const RadarSimConfig& rc, bool baseline = false) {
   Lab& l = lab();
-  const RadarSimulator radar(l.scene, l.caster, l.cfg, rc, 1);
+  RadarSimulator radar(l.scene, l.caster, l.cfg, rc, 1);
+  radar.force_baseline_isa(baseline);
+  state.counters["avx2"] = radar.uses_avx2() ? 1 : 0;
   const double period = 0.05;
   const int n = static_cast<int>(l.motion.duration_s() / period);
   std::int64_t k = 0, points = 0, secondary = 0;
@@ -68,6 +71,7 @@ void run_frames(benchmark::State& state, const RadarSimConfig& rc) {
   state.counters["ms_detection"] = t.detection_s * per;
   state.counters["ms_staged"] = t.total_s() * per;  // the stages' sum: near 1000 / frames_per_s
   state.counters["returns_per_frame"] = static_cast<double>(t.returns) / std::max(t.frames, 1);
+  state.counters["cells_per_frame"] = static_cast<double>(t.cells) / std::max(t.frames, 1);
   state.counters["fan_Mrays_per_s"] = radar.rays_per_frame() * t.frames * 1e-6 / std::max(t.primary_cast_s, 1e-12);
 }
 
@@ -111,6 +115,12 @@ void BM_RadarFrame_Lab_AllRealistic(benchmark::State& state) {
   run_frames(state, all_realistic());
 }
 BENCHMARK(BM_RadarFrame_Lab_AllRealistic)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same on the baseline x86-64's code path: what the AVX2 path gains, measured in one run.
+void BM_RadarFrame_Lab_AllRealistic_Baseline(benchmark::State& state) {
+  run_frames(state, all_realistic(), true);
+}
+BENCHMARK(BM_RadarFrame_Lab_AllRealistic_Baseline)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The same on the 1.2 x 2.4 deg ray grid a sweep may choose (radar.ray_step_*): 2% fewer points and +0.6 dB of
 // SNR in the lab, no change in the offices (docs/simulator.md).

@@ -11,6 +11,26 @@ namespace {
 
 // Each is held to the double-precision function at every float of a dense grid over the range it is used on.
 
+TEST(FastMath, RotateRoundsAsEigensProduct) {
+  // GIVEN random rotations' worth of matrices and vectors (the sums' order shows in about a third of the rows)
+  Rng rng(31);
+  int differ_from_left_to_right = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Matrix3f R;
+    for (int i = 0; i < 9; ++i) R(i) = static_cast<float>(rng.uniform(-1.0, 1.0));
+    const Eigen::Vector3f v(static_cast<float>(rng.uniform(-5.0, 5.0)), static_cast<float>(rng.uniform(-5.0, 5.0)),
+                            static_cast<float>(rng.uniform(-5.0, 5.0)));
+    // THEN fast::rotate is Eigen's R * v to the bit
+    const Eigen::Vector3f eigen = R * v, ours = fast::rotate(R, v);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(ours[i], eigen[i]) << "case " << k << " row " << i;
+      differ_from_left_to_right += (R(i, 0) * v.x() + R(i, 1) * v.y()) + R(i, 2) * v.z() != eigen[i];
+    }
+  }
+  // AND the order matters: summed left to right, many rows would round otherwise
+  EXPECT_GT(differ_from_left_to_right, 1000);
+}
+
 TEST(FastMath, SinCosWithinTwoTenMillionthsOverThePhasesTheSimulatorTakes) {
   double worst = 0.0, worst_far = 0.0;
   for (int i = -4000000; i <= 4000000; ++i) {

@@ -409,6 +409,65 @@ TEST(RadarSimTimings, RecordsEveryStageAndChangesNoFrame) {
   EXPECT_GT(hits, 5 * 10);
 }
 
+TEST(RadarSimIsa, TheAvx2PathGivesTheBaselinesBytes) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2: only the baseline path runs here";
+  // GIVEN three set-ups that take every branch of the frame code: the lab's BOOST with every phenomenon on
+  // (geometric speckle, CFAR false alarms, near field, 3-leg multipath), the same with speckle drawn per frame,
+  // and the office with walkers, each along its own trajectory; and the AOP of the bag's realism set-up
+  struct Case {
+    const char* scenario;
+    bool geometric;
+  };
+  for (const Case& c : {Case{"default_fast", true}, Case{"default_fast", false}, Case{"w1_office_walkers", true},
+                        Case{"realism/r1_bag_handheld", true}}) {
+    const Scenario s = load_scenario(kScenarios + c.scenario + ".yaml");
+    const Scene scene = load_scene(s.scene_file);
+    const RayCaster caster(scene);
+    const RadarConfig cfg = read_radar_cfg(s.radar_config_file);
+    RadarSimConfig rc = s.radar;
+    rc.speckle = c.geometric ? Speckle::kGeometric : Speckle::kPerFrame;
+    rc.false_alarm_model = FalseAlarmModel::kCfar;
+    rc.phenomena.near_field = true;
+    rc.phenomena.asymmetric_multipath = true;
+    const RadarSimulator avx2(scene, caster, cfg, rc, 11);
+    RadarSimulator baseline(scene, caster, cfg, rc, 11);
+    baseline.force_baseline_isa(true);
+    ASSERT_TRUE(avx2.uses_avx2());
+    ASSERT_FALSE(baseline.uses_avx2());
+    const MotionTrajectory motion(s.motion);
+    const WalkerPaths paths(scene, caster, s.walkers, motion.duration_s(), s.walkers.seed);
+    std::size_t points = 0;
+    for (std::uint64_t k = 0; k < 12; ++k) {
+      const double t = motion.duration_s() * static_cast<double>(k) / 12.0;
+      const MotionState st = motion.state(t);
+      const Eigen::Isometry3d T = st.T_world_body * s.rig.T_body_radar;
+      const Eigen::Vector3d v = T.linear().transpose() * st.v_world;
+      const std::vector<WalkerPose> people = paths.at(t);
+      ZeroDopplerProfile za, zb;
+      const RadarFrame a = avx2.simulate(0, k, T, v, k, &za, &people);
+      const RadarFrame b = baseline.simulate(0, k, T, v, k, &zb, &people);
+      // WHEN both paths simulate the frame THEN every detection, its truth and the cube's zero-Doppler column
+      // are the same to the bit
+      ASSERT_EQ(a.scan.detections.size(), b.scan.detections.size()) << c.scenario << " frame " << k;
+      for (std::size_t i = 0; i < a.scan.detections.size(); ++i) {
+        const RadarDetection &da = a.scan.detections[i], &db = b.scan.detections[i];
+        EXPECT_EQ(da.p_radar, db.p_radar) << c.scenario << " frame " << k << " point " << i;
+        EXPECT_EQ(da.doppler_mps, db.doppler_mps);
+        EXPECT_EQ(da.snr_db, db.snr_db);
+        EXPECT_EQ(da.noise_db, db.noise_db);
+        EXPECT_EQ(da.truth->source, db.truth->source);
+        EXPECT_EQ(da.truth->surface_id, db.truth->surface_id);
+        EXPECT_EQ(a.p_true_radar[i], b.p_true_radar[i]);
+      }
+      EXPECT_EQ(a.secondary_rays, b.secondary_rays);
+      EXPECT_EQ(za.range_bin, zb.range_bin);
+      EXPECT_EQ(za.antennas, zb.antennas);
+      points += a.scan.detections.size();
+    }
+    EXPECT_GT(points, 12u * 5u) << c.scenario;  // frames with points, not empty ones compared
+  }
+}
+
 // A copy of the shipped 20 fps .cfg with edited lines (matched by their first words), in the build tree.
 std::string edited_cfg(const std::string& name, const std::vector<std::pair<std::string, std::string>>& lines) {
   std::ifstream in(std::string(MRIO_SOURCE_DIR) + "/hardware/configs/awr1843_milli_rio_20fps.cfg");
