@@ -11,11 +11,12 @@ namespace mrio {
 namespace {
 
 // Least squares v = argmin sum (v_r + u . v)^2 over the given points.
-bool solve(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr, const std::vector<int>& idx,
+bool solve(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr, const int* idx, std::size_t m,
            Eigen::Vector3d& v, Eigen::Matrix3d& AtA) {
   AtA.setZero();
   Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-  for (int i : idx) {
+  for (const int* p = idx; p != idx + m; ++p) {
+    const int i = *p;
     const Eigen::Vector3d a = -u[static_cast<std::size_t>(i)];
     AtA += a * a.transpose();
     Atb += a * vr[static_cast<std::size_t>(i)];
@@ -47,24 +48,29 @@ EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConf
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(m));
   };
+  // Each draw's inliers are counted; only a draw with more than the best so far lists them (no allocation a draw).
   std::vector<int> best;
+  auto inlier = [&](int i, const Eigen::Vector3d& v) {
+    return std::fabs(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v)) < c.inlier_threshold_mps;
+  };
   for (int it = 0; it < c.iterations; ++it) {
     const int a = next(n), b = next(n), d = next(n);
     if (a == b || b == d || a == d) continue;
     Eigen::Vector3d v;
     Eigen::Matrix3d AtA;
-    if (!solve(u, vr, {a, b, d}, v, AtA)) continue;
-    std::vector<int> inl;
-    for (int i = 0; i < n; ++i) {
-      if (std::fabs(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v)) < c.inlier_threshold_mps)
-        inl.push_back(i);
-    }
-    if (inl.size() > best.size()) best = std::move(inl);
+    const int draw[3] = {a, b, d};
+    if (!solve(u, vr, draw, 3, v, AtA)) continue;
+    std::size_t count = 0;
+    for (int i = 0; i < n; ++i) count += inlier(i, v) ? 1 : 0;
+    if (count <= best.size()) continue;
+    best.clear();
+    for (int i = 0; i < n; ++i)
+      if (inlier(i, v)) best.push_back(i);
   }
   if (static_cast<int>(best.size()) < c.min_inliers) return out;
   Eigen::Vector3d v;
   Eigen::Matrix3d AtA;
-  if (!solve(u, vr, best, v, AtA)) return out;
+  if (!solve(u, vr, best.data(), best.size(), v, AtA)) return out;
   double ss = 0.0;
   for (int i : best) {
     const double e = vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace mrio {
 
@@ -44,7 +45,9 @@ double chi2_cdf(double x, double dof) {
   return gamma_p(0.5 * dof, 0.5 * x);
 }
 
-double chi2_quantile(double p, double dof) {
+namespace {
+
+double chi2_quantile_uncached(double p, double dof) {
   // Bisection on the CDF (monotone); the bracket grows until it holds p.
   double lo = 0.0, hi = std::max(1.0, dof);
   while (chi2_cdf(hi, dof) < p) hi *= 2.0;
@@ -53,6 +56,22 @@ double chi2_quantile(double p, double dof) {
     (chi2_cdf(mid, dof) < p ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double chi2_quantile(double p, double dof) {
+  // A run asks for the same few (p, dof) at every scan (each updater's gate and its 95% interval): each is
+  // computed once per thread, a bisection of some fifty incomplete gamma functions.
+  struct Entry {
+    double p, dof, value;
+  };
+  thread_local std::vector<Entry> known;
+  for (const Entry& e : known)
+    if (e.p == p && e.dof == dof) return e.value;
+  const double value = chi2_quantile_uncached(p, dof);
+  if (known.size() < 64) known.push_back({p, dof, value});
+  return value;
 }
 
 double UpdaterHealth::nis_mean_low_99() const {

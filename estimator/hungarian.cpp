@@ -15,7 +15,9 @@ std::vector<int> solve_assignment(const Eigen::MatrixXd& cost_in) {
   // The shortest-augmenting-path form of the Hungarian method (Kuhn-Munkres with row and column
   // potentials) needs n <= m: transpose when there are more rows than columns.
   const bool transposed = rows > cols;
-  const Eigen::MatrixXd cost = transposed ? Eigen::MatrixXd(cost_in.transpose()) : cost_in;
+  // Row-major: the inner loop below runs along a row.
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor cost = transposed ? RowMajor(cost_in.transpose()) : RowMajor(cost_in);
   const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
   const double inf = std::numeric_limits<double>::infinity();
   // 1-based arrays; column 0 is the virtual start of each augmenting path.
@@ -31,9 +33,10 @@ std::vector<int> solve_assignment(const Eigen::MatrixXd& cost_in) {
       const int i0 = p[static_cast<std::size_t>(j0)];
       double delta = inf;
       int j1 = 0;
+      const double* row = cost.data() + static_cast<std::ptrdiff_t>(i0 - 1) * m;
       for (int j = 1; j <= m; ++j) {
         if (used[static_cast<std::size_t>(j)]) continue;
-        const double cur = cost(i0 - 1, j - 1) - u[static_cast<std::size_t>(i0)] - v[static_cast<std::size_t>(j)];
+        const double cur = row[j - 1] - u[static_cast<std::size_t>(i0)] - v[static_cast<std::size_t>(j)];
         if (cur < minv[static_cast<std::size_t>(j)]) {
           minv[static_cast<std::size_t>(j)] = cur;
           way[static_cast<std::size_t>(j)] = j0;

@@ -1,6 +1,8 @@
 #include "estimator/motion_model.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 
 #include "estimator/geometry.hpp"
 
@@ -24,13 +26,44 @@ void for_each_piece(const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1, F&& f
   }
 }
 
+// The pieces' rotation increments exp((omega_k - b_g) dt_k) over [t0, t1], in for_each_piece's order. Every
+// sigma point of a prediction integrates the same samples, and those that leave the mean's gyro bias alone (the
+// square root's columns past the bias block) share its b_g, and each sigma point's rotation is integrated twice
+// (the motion model's, the propagator's velocity): each distinct input is computed once and kept (a few per
+// thread). The key is the input itself (b_g and
+// every piece's gyro and dt, compared exactly), so a kept entry is the same bytes as computing it again.
+const std::vector<Eigen::Quaterniond>& gyro_increments(const Eigen::Vector3d& b_g, const std::vector<BodyImu>& imu,
+                                                       TimeNs t0, TimeNs t1) {
+  struct Entry {
+    Eigen::Vector3d b_g = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::vector<Eigen::Vector4d> pieces;  // gyro, dt
+    std::vector<Eigen::Quaterniond> increments;
+  };
+  constexpr std::size_t kKept = 4;
+  thread_local std::array<Entry, kKept> kept;
+  thread_local std::size_t next = 0;
+  thread_local std::vector<Eigen::Vector4d> pieces;
+  pieces.clear();
+  for_each_piece(imu, t0, t1,
+                 [&](const BodyImu& s, double dt) { pieces.emplace_back(s.gyro.x(), s.gyro.y(), s.gyro.z(), dt); });
+  for (const Entry& e : kept)
+    if (e.b_g == b_g && e.pieces == pieces) return e.increments;
+  Entry& e = kept[next];
+  next = (next + 1) % kKept;
+  e.b_g = b_g;
+  e.pieces = pieces;
+  e.increments.clear();
+  for (const Eigen::Vector4d& piece : pieces)
+    e.increments.emplace_back(so3_exp((Eigen::Vector3d(piece.head<3>()) - b_g) * piece.w()));
+  return e.increments;
+}
+
 }  // namespace
 
 Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vector3d& b_g,
                                   const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) {
   Eigen::Quaterniond out = q;
-  for_each_piece(imu, t0, t1,
-                 [&](const BodyImu& s, double dt) { out = out * Eigen::Quaterniond(so3_exp((s.gyro - b_g) * dt)); });
+  for (const Eigen::Quaterniond& d : gyro_increments(b_g, imu, t0, t1)) out = out * d;
   return out.normalized();
 }
 
@@ -39,9 +72,11 @@ Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>
   Eigen::Vector3d v = x.v_world;
   Eigen::Quaterniond q = x.q_world_body;
   const Eigen::Vector3d g(0.0, 0.0, -gravity_mps2);
+  const std::vector<Eigen::Quaterniond>& d = gyro_increments(x.b_g, imu, t0, t1);
+  std::size_t k = 0;
   for_each_piece(imu, t0, t1, [&](const BodyImu& s, double dt) {
     v += (q * (s.accel - x.b_a) + g) * dt;
-    q = (q * Eigen::Quaterniond(so3_exp((s.gyro - x.b_g) * dt))).normalized();
+    q = (q * d[k++]).normalized();
   });
   return v;
 }
@@ -58,11 +93,13 @@ NavState ImuIntegrationModel::propagate(const NavState& x, const std::vector<Bod
                                         TimeNs t1) const {
   NavState y = x;
   const Eigen::Vector3d g(0.0, 0.0, -g_);
+  const std::vector<Eigen::Quaterniond>& d = gyro_increments(x.b_g, imu, t0, t1);
+  std::size_t k = 0;
   for_each_piece(imu, t0, t1, [&](const BodyImu& s, double dt) {
     const Eigen::Vector3d a = y.q_world_body * (s.accel - x.b_a) + g;
     y.p_world += y.v_world * dt + 0.5 * a * dt * dt;
     y.v_world += a * dt;
-    y.q_world_body = (y.q_world_body * Eigen::Quaterniond(so3_exp((s.gyro - x.b_g) * dt))).normalized();
+    y.q_world_body = (y.q_world_body * d[k++]).normalized();
   });
   return y;
 }

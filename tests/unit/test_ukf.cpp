@@ -133,6 +133,41 @@ TEST(MotionModel, VelocityFromTheAccelerometerFollowsTheWorldAcceleration) {
   EXPECT_GT((integrate_velocity(unbiased, imu, 0, 1'000'000'000, 9.81) - v).norm(), 0.02);
 }
 
+TEST(MotionModel, TheKeptGyroIncrementsFollowTheirInputs) {
+  // GIVEN 20 ms of 200 Hz gyro samples and a second stream that differs from it in one sample
+  std::vector<BodyImu> imu;
+  for (int k = 0; k < 6; ++k) {
+    BodyImu s;
+    s.t = k * 5'000'000;
+    s.gyro = Eigen::Vector3d(0.1 * k, -0.3, 0.7 + 0.05 * k);
+    imu.push_back(s);
+  }
+  std::vector<BodyImu> other = imu;
+  other[2].gyro.y() += 1e-9;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()));
+  const Eigen::Vector3d b(0.01, 0.0, -0.02);
+  // The integral by its own definition: q prod exp((omega_k - b) dt_k) over the samples held forward.
+  auto by_definition = [&](const std::vector<BodyImu>& s, const Eigen::Vector3d& bg, TimeNs t0, TimeNs t1) {
+    Eigen::Quaterniond out = q;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const TimeNs a = std::max(t0, s[k].t), e = std::min(t1, k + 1 < s.size() ? s[k + 1].t : t1);
+      if (e > a) out = out * Eigen::Quaterniond(so3_exp((s[k].gyro - bg) * ns_to_seconds(e - a)));
+    }
+    return out.normalized();
+  };
+  // WHEN the same interval is integrated again and again, alternating streams and biases (the sigma points' way)
+  for (int round = 0; round < 3; ++round)
+    for (const auto* s : {&imu, &other})
+      for (const Eigen::Vector3d& bg : {b, Eigen::Vector3d(b + Eigen::Vector3d(1e-6, 0.0, 0.0)), b})
+        for (const auto& [t0, t1] : {std::pair<TimeNs, TimeNs>{2'000'000, 23'000'000}, {0, 20'000'000}}) {
+          // THEN each is its inputs' own integral, to the bit, whatever was integrated before it
+          const Eigen::Quaterniond got = integrate_gyro(q, bg, *s, t0, t1), want = by_definition(*s, bg, t0, t1);
+          ASSERT_EQ(got.coeffs(), want.coeffs()) << "round " << round << " from " << t0;
+        }
+  // AND the one changed sample shows
+  EXPECT_NE(integrate_gyro(q, b, imu, 0, 20'000'000).coeffs(), integrate_gyro(q, b, other, 0, 20'000'000).coeffs());
+}
+
 TEST(Ukf, RecoversVelocityAndGyroBiasOfAClosedFormMotion) {
   // GIVEN constant velocity and turn rate, a biased gyro and noisy pose fixes
   Truth T;
