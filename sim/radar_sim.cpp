@@ -357,6 +357,7 @@ RadarFrame RadarSimulator::simulate(TimeNs t, std::uint64_t frame, const Eigen::
 }
 
 void RadarSimulator::force_baseline_isa(bool force) {
+  __builtin_cpu_init();  // a simulator built during static initialisation may run before libgcc's own call
   avx2_ = !force && __builtin_cpu_supports("avx2");
 }
 
