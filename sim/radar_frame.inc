@@ -280,6 +280,16 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
   for (std::vector<float>& v : ws.bounce_normal) v.resize(static_cast<std::size_t>(n_cand));
   fast::normal_pairs(ws.bounce_bits[0].data(), n_cand, ws.bounce_normal[0].data(), ws.bounce_normal[1].data());
   fast::normal_pairs(ws.bounce_bits[1].data(), n_cand, ws.bounce_normal[2].data(), ws.bounce_normal[3].data());
+  const std::size_t slots = static_cast<std::size_t>(n_cand);
+  ws.bounce_origin.resize(slots);
+  ws.bounce_dir.resize(slots);
+  ws.bounce_max.resize(slots);
+  ws.bounce_ray.resize(slots);
+  ws.bounce_group.resize(slots);
+  ws.bounce_reflect.resize(slots);
+  ws.bounce_place.resize(slots);
+  ws.bounce_centre.resize(slots);
+  std::size_t n_bounces = 0;
   for (int c = 0; c < n_cand; ++c) {
     const Workspace::BounceCandidate& bc = ws.bounce_cand[static_cast<std::size_t>(c)];
     const std::size_t i = static_cast<std::size_t>(bc.ray);
@@ -292,15 +302,26 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
     const Eigen::Vector3f p1 = origin + r.distance * dirs_world[i] + 1e-3f * r.normal;
     const float remaining = static_cast<float>(max_range) - r.distance;
     if (remaining <= 0.1f) continue;
-    ws.bounce_origin.push_back(p1);
-    ws.bounce_dir.push_back(d2);
-    ws.bounce_max.push_back(remaining);
-    ws.bounce_ray.push_back(bc.ray);
-    ws.bounce_group.push_back(ray_group(r.object, d2));
-    ws.bounce_reflect.push_back(bc.reflect);
-    ws.bounce_place.push_back(bc.place);
-    ws.bounce_centre.push_back(bc.centre);
+    // Written in place (the arrays hold a slot for every candidate, cut to the bounces after the loop): a
+    // vector of Eigen vectors' push_back is a call, to baseline code.
+    const std::size_t nb = n_bounces++;
+    ws.bounce_origin[nb] = p1;
+    ws.bounce_dir[nb] = d2;
+    ws.bounce_max[nb] = remaining;
+    ws.bounce_ray[nb] = bc.ray;
+    ws.bounce_group[nb] = ray_group(r.object, d2);
+    ws.bounce_reflect[nb] = bc.reflect;
+    ws.bounce_place[nb] = bc.place;
+    ws.bounce_centre[nb] = bc.centre;
   }
+  ws.bounce_origin.resize(n_bounces);
+  ws.bounce_dir.resize(n_bounces);
+  ws.bounce_max.resize(n_bounces);
+  ws.bounce_ray.resize(n_bounces);
+  ws.bounce_group.resize(n_bounces);
+  ws.bounce_reflect.resize(n_bounces);
+  ws.bounce_place.resize(n_bounces);
+  ws.bounce_centre.resize(n_bounces);
   mark(&RadarSimTimings::primary_s);
   // The bounces, cast in packets of alike rays.
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
@@ -310,6 +331,16 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
   caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce,
                     ws.bounce_hits.data(), ws.bounce_group.data(), n_groups);
   mark(&RadarSimTimings::bounce_cast_s);
+  // The 3-leg paths' arrays in place as the bounces' (a slot for every bounce, cut to the paths after the loop).
+  if (ph.asymmetric_multipath) {
+    const std::size_t slots_3 = static_cast<std::size_t>(n_bounce);
+    ws.asym.resize(slots_3);
+    ws.asym_origin.resize(slots_3);
+    ws.asym_dir.resize(slots_3);
+    ws.asym_max.resize(slots_3);
+    ws.asym_group.resize(slots_3);
+  }
+  std::size_t n_paths = 0;
   for (int b = 0; b < n_bounce; ++b) {
     const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
     if (!r2.hit) continue;
@@ -357,12 +388,20 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
       const double path_gain =
           ray_gain_[i] * std::sqrt(two_way(u3) / ray_two_way_[i]) * bistatic * reflect / (static_cast<double>(r3) * r3);
       if (k_snr * path_gain < 1e-3 || range > max_range) continue;  // far below the noise: no occlusion ray
-      ws.asym.push_back({b, path_gain * range * range, range, pb.key});
-      ws.asym_origin.push_back(origin);
-      ws.asym_dir.push_back(u3_world);
-      ws.asym_max.push_back(r3 - 0.02f);
-      ws.asym_group.push_back(ray_group(r2.object, u3_world));
+      const std::size_t np = n_paths++;
+      ws.asym[np] = {b, path_gain * range * range, range, pb.key};
+      ws.asym_origin[np] = origin;
+      ws.asym_dir[np] = u3_world;
+      ws.asym_max[np] = r3 - 0.02f;
+      ws.asym_group[np] = ray_group(r2.object, u3_world);
     }
+  }
+  if (ph.asymmetric_multipath) {
+    ws.asym.resize(n_paths);
+    ws.asym_origin.resize(n_paths);
+    ws.asym_dir.resize(n_paths);
+    ws.asym_max.resize(n_paths);
+    ws.asym_group.resize(n_paths);
   }
   mark(&RadarSimTimings::bounce_s);
   if (ph.asymmetric_multipath) {
