@@ -30,8 +30,8 @@ void for_each_piece(const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1, F&& f
 // sigma point of a prediction integrates the same samples, and those that leave the mean's gyro bias alone (the
 // square root's columns past the bias block) share its b_g, and each sigma point's rotation is integrated twice
 // (the motion model's, the propagator's velocity): each distinct input is computed once and kept (a few per
-// thread). The key is the input itself (b_g and
-// every piece's gyro and dt, compared exactly), so a kept entry is the same bytes as computing it again.
+// thread). The key is the input itself (b_g and every piece's gyro and dt, compared exactly), so a kept entry is
+// the same bytes as computing it again.
 const std::vector<Eigen::Quaterniond>& gyro_increments(const Eigen::Vector3d& b_g, const std::vector<BodyImu>& imu,
                                                        TimeNs t0, TimeNs t1) {
   struct Entry {

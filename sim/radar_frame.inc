@@ -191,22 +191,11 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
   for (std::size_t i = 0; i < directions_.size(); ++i) dirs_world[i] = rotate(R_wr, directions_[i]);
   std::vector<RayHit>& rays = ws.rays;
   rays.resize(directions_.size());
-  ws.bounce_origin.clear();
-  ws.bounce_dir.clear();
-  ws.bounce_max.clear();
-  ws.bounce_reflect.clear();
-  ws.bounce_ray.clear();
-  ws.bounce_place.clear();
-  ws.bounce_centre.clear();
+  ws.resize_bounces(0);
+  ws.resize_paths(0);
   ws.bounce_cand.clear();
   ws.bounce_bits[0].clear();
   ws.bounce_bits[1].clear();
-  ws.bounce_group.clear();
-  ws.asym_group.clear();
-  ws.asym.clear();
-  ws.asym_origin.clear();
-  ws.asym_dir.clear();
-  ws.asym_max.clear();
   thread_local std::vector<Shading> bodies;  // the walkers' skin and clothes, this frame
   bodies.clear();
   if (walkers)
@@ -280,15 +269,7 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
   for (std::vector<float>& v : ws.bounce_normal) v.resize(static_cast<std::size_t>(n_cand));
   fast::normal_pairs(ws.bounce_bits[0].data(), n_cand, ws.bounce_normal[0].data(), ws.bounce_normal[1].data());
   fast::normal_pairs(ws.bounce_bits[1].data(), n_cand, ws.bounce_normal[2].data(), ws.bounce_normal[3].data());
-  const std::size_t slots = static_cast<std::size_t>(n_cand);
-  ws.bounce_origin.resize(slots);
-  ws.bounce_dir.resize(slots);
-  ws.bounce_max.resize(slots);
-  ws.bounce_ray.resize(slots);
-  ws.bounce_group.resize(slots);
-  ws.bounce_reflect.resize(slots);
-  ws.bounce_place.resize(slots);
-  ws.bounce_centre.resize(slots);
+  ws.resize_bounces(static_cast<std::size_t>(n_cand));  // a slot for each, cut to the bounces kept below
   std::size_t n_bounces = 0;
   for (int c = 0; c < n_cand; ++c) {
     const Workspace::BounceCandidate& bc = ws.bounce_cand[static_cast<std::size_t>(c)];
@@ -302,8 +283,6 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
     const Eigen::Vector3f p1 = origin + r.distance * dirs_world[i] + 1e-3f * r.normal;
     const float remaining = static_cast<float>(max_range) - r.distance;
     if (remaining <= 0.1f) continue;
-    // Written in place (the arrays hold a slot for every candidate, cut to the bounces after the loop): a
-    // vector of Eigen vectors' push_back is a call, to baseline code.
     const std::size_t nb = n_bounces++;
     ws.bounce_origin[nb] = p1;
     ws.bounce_dir[nb] = d2;
@@ -314,14 +293,7 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
     ws.bounce_place[nb] = bc.place;
     ws.bounce_centre[nb] = bc.centre;
   }
-  ws.bounce_origin.resize(n_bounces);
-  ws.bounce_dir.resize(n_bounces);
-  ws.bounce_max.resize(n_bounces);
-  ws.bounce_ray.resize(n_bounces);
-  ws.bounce_group.resize(n_bounces);
-  ws.bounce_reflect.resize(n_bounces);
-  ws.bounce_place.resize(n_bounces);
-  ws.bounce_centre.resize(n_bounces);
+  ws.resize_bounces(n_bounces);
   mark(&RadarSimTimings::primary_s);
   // The bounces, cast in packets of alike rays.
   const int n_bounce = static_cast<int>(ws.bounce_ray.size());
@@ -331,15 +303,7 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
   caster_.cast_many(ws.bounce_origin.data(), ws.bounce_dir.data(), ws.bounce_max.data(), n_bounce,
                     ws.bounce_hits.data(), ws.bounce_group.data(), n_groups);
   mark(&RadarSimTimings::bounce_cast_s);
-  // The 3-leg paths' arrays in place as the bounces' (a slot for every bounce, cut to the paths after the loop).
-  if (ph.asymmetric_multipath) {
-    const std::size_t slots_3 = static_cast<std::size_t>(n_bounce);
-    ws.asym.resize(slots_3);
-    ws.asym_origin.resize(slots_3);
-    ws.asym_dir.resize(slots_3);
-    ws.asym_max.resize(slots_3);
-    ws.asym_group.resize(slots_3);
-  }
+  if (ph.asymmetric_multipath) ws.resize_paths(static_cast<std::size_t>(n_bounce));  // cut to the paths below
   std::size_t n_paths = 0;
   for (int b = 0; b < n_bounce; ++b) {
     const RayHit& r2 = ws.bounce_hits[static_cast<std::size_t>(b)];
@@ -397,11 +361,7 @@ RadarFrame RadarSimulator::MRIO_FRAME_FN(TimeNs t, std::uint64_t frame, const Ei
     }
   }
   if (ph.asymmetric_multipath) {
-    ws.asym.resize(n_paths);
-    ws.asym_origin.resize(n_paths);
-    ws.asym_dir.resize(n_paths);
-    ws.asym_max.resize(n_paths);
-    ws.asym_group.resize(n_paths);
+    ws.resize_paths(n_paths);
   }
   mark(&RadarSimTimings::bounce_s);
   if (ph.asymmetric_multipath) {

@@ -84,6 +84,18 @@ struct Workspace {
   std::vector<std::uint64_t> bounce_bits[2];
   std::vector<float> bounce_normal[4];  // lx, ly, lz and the unused fourth
   std::vector<int> bounce_group;  // mirror and octant: bounces alike share a packet
+  // The bounce arrays (and the 3-leg paths' below) at n slots: a frame sizes them for its candidates, writes
+  // them in place and cuts them to what it kept (a vector of Eigen vectors' push_back is a call, to baseline code).
+  void resize_bounces(std::size_t n) {
+    bounce_origin.resize(n);
+    bounce_dir.resize(n);
+    bounce_max.resize(n);
+    bounce_reflect.resize(n);
+    bounce_ray.resize(n);
+    bounce_place.resize(n);
+    bounce_centre.resize(n);
+    bounce_group.resize(n);
+  }
   // 3-leg paths: each path, and the occlusion ray from the radar to its target (arrays, as Embree takes them).
   struct AsymPath {
     int bounce;             // index into the bounce arrays
@@ -95,6 +107,13 @@ struct Workspace {
   std::vector<float> asym_max;
   std::vector<int> asym_group;
   std::vector<std::uint8_t> asym_blocked;  // 1: the target does not see the radar
+  void resize_paths(std::size_t n) {
+    asym.resize(n);
+    asym_origin.resize(n);
+    asym_dir.resize(n);
+    asym_max.resize(n);
+    asym_group.resize(n);
+  }
   std::vector<RayHit> bounce_hits;
   std::vector<PendingReturn> pending;  // returns whose phasors are summed into their cells in batches
   std::vector<std::uint64_t> noise_bits;  // every cell's receiver-noise draws, in the cells' order
