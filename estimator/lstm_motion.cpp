@@ -333,6 +333,13 @@ void LstmMotionModel::begin_step(const NavState& mean, const std::vector<BodyImu
   // The network predicts over its training interval; scale to this one (frames can be missing).
   dt_ = ns_to_seconds(t1 - t0);
   dp_body_ = y.head<3>() * (dt_ / net().interval_s);
+  // Past the clamp the network's output no longer follows the velocity, but each sigma point still moves by its
+  // velocity's difference from the mean (propagate): the mean would then ignore the velocity state, and the
+  // registration, which sees the mean's position, could no longer correct it. On the axes the network reads from
+  // its velocity input the part beyond the clamp moves at constant velocity (a 1.2 m/s corridor run's forward
+  // velocity reached 2.5 m/s without it, and the position ran 0.7 m past a stop).
+  for (int i = 0; i < 3; ++i)
+    if (!independent_[static_cast<std::size_t>(i)]) dp_body_[i] += (v_mean_body_[i] - v_in[i]) * dt_;
   ready_ = dp_body_.allFinite();
 }
 

@@ -229,8 +229,18 @@ TEST(LstmMotion, FloatInferenceAgreesWithTheDoubleReferenceOnTheShippedModel) {
   }
 }
 
-TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedNotExtrapolated) {
-  LstmMotionModel m(random_net(8, 6));
+// Past 4 sigma of the training velocities the network sees the bound, not the velocity (it extrapolates badly),
+// and on the axes it carries from that input the rest of the velocity moves the mean at constant velocity. So
+// the mean's step keeps following the velocity state, as every sigma point's does: otherwise the registration,
+// which corrects the mean's position, could not correct a velocity beyond the bound (a 1.2 m/s corridor run's
+// forward velocity ran to 2.5 m/s and its position 0.7 m past a stop).
+TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedThenCarriedAtConstantVelocity) {
+  LstmMotionNet net = random_net(8, 6);
+  // y is predicted from the IMU alone (no velocity input), x and z carry the velocity input (unit sensitivity,
+  // as the shipped model does forward).
+  net.head_w.block(0, 2 * net.hidden, 3, 3).setZero();
+  for (int i : {0, 2}) net.head_w(i, 2 * net.hidden + i) = net.interval_s * net.extra_std[i] / net.out_std[i];
+  LstmMotionModel m(net);
   std::vector<BodyImu> imu(30);
   for (int k = 0; k < 30; ++k) imu[static_cast<std::size_t>(k)].t = 1'000'000'000 + k * 5'000'000;
   const TimeNs t0 = imu[19].t, t1 = imu[29].t;
@@ -240,11 +250,31 @@ TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedNotExtrapolated) {
   b.v_world = n.extra_mean + 400.0 * n.extra_std;  // a diverged filter
   m.begin_step(a, imu, t0, t1);
   const NavState pa = m.propagate(a, imu, t0, t1);
+  const auto axes = m.velocity_observation()->axes;
+  ASSERT_FALSE(axes[0]);
+  ASSERT_TRUE(axes[1]);
+  ASSERT_FALSE(axes[2]);
   m.begin_step(b, imu, t0, t1);
-  const NavState pb = m.propagate(a, imu, t0, t1);  // same sigma point: only the network's input differs
-  // b's step differs from a's by the first-order velocity term alone, not by an extrapolated network
+  const NavState pb = m.propagate(b, imu, t0, t1);   // b's mean
+  const NavState pab = m.propagate(a, imu, t0, t1);  // a as a sigma point about b's mean
   const double dt = ns_to_seconds(t1 - t0);
-  EXPECT_LT((pb.p_world - pa.p_world - (a.v_world - b.v_world) * dt).norm(), 1e-9);
+  const Eigen::Vector3d dv = b.v_world - a.v_world;
+  // The network ran at the bound both times: b's mean moved by a's step plus dv dt on the carried axes, and
+  // on the IMU-only axis by a's step alone.
+  EXPECT_NEAR(pb.p_world.x() - pa.p_world.x(), dv.x() * dt, 1e-9);
+  EXPECT_NEAR(pb.p_world.z() - pa.p_world.z(), dv.z() * dt, 1e-9);
+  EXPECT_NEAR(pb.p_world.y() - pa.p_world.y(), 0.0, 1e-9);
+  // A sigma point moves by its velocity's difference from the mean: on the carried axes a lands where it
+  // did as the mean, so the mean and its sigma points follow the same law beyond the bound.
+  EXPECT_NEAR(pab.p_world.x(), pa.p_world.x(), 1e-9);
+  EXPECT_NEAR(pab.p_world.z(), pa.p_world.z(), 1e-9);
+  EXPECT_NEAR(pab.p_world.y() - pa.p_world.y(), -dv.y() * dt, 1e-9);
+  // Inside the bound nothing is added: the step is the network's own.
+  NavState c;
+  c.v_world = n.extra_mean + 2.0 * n.extra_std;
+  m.begin_step(c, imu, t0, t1);
+  const Eigen::VectorXd y = LstmInference(n).predict(imu_window(imu, t1, n.window), c.v_world);
+  EXPECT_LT((m.propagate(c, imu, t0, t1).p_world - y.head<3>() * (dt / n.interval_s)).norm(), 1e-9);
 }
 
 }  // namespace
