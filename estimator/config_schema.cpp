@@ -158,6 +158,9 @@ std::vector<ConfigKey> build_schema() {
              MRIO_MEMBER(state.extrinsic_rotation_random_walk), kNonNegative, "its rotation's random walk"));
   add(number("state", "extrinsic_translation_random_walk", "m/sqrt(s)",
              MRIO_MEMBER(state.extrinsic_translation_random_walk), kNonNegative, "its translation's random walk"));
+  add(flag("state", "registration_corrects_calibration", MRIO_MEMBER(registration.corrects_calibration),
+           "the registration corrects the time offset and extrinsic too (false: it only considers them, a Schmidt "
+           "update; its map, built with their own values, reads them back)"));
   add(number("state", "initial_baro_bias_sigma_m", "m", MRIO_MEMBER(state.initial_baro_bias_sigma_m), kPositive,
              "the barometer bias' initial sigma (it starts at 0: the reference pressure is the start's height)"));
   add(number("state", "baro_bias_random_walk", "m/sqrt(s)", MRIO_MEMBER(state.baro_bias_random_walk), kNonNegative,

@@ -106,7 +106,7 @@ UpdateResult Ukf::update_pose(const Eigen::Isometry3d& z, const Matrix6d& R) {
 }
 
 UpdateResult Ukf::update_pose(const std::function<Eigen::Isometry3d(const NavState&)>& h, const Eigen::Isometry3d& z,
-                              const Matrix6d& R, double gate) {
+                              const Matrix6d& R, double gate, std::span<const StateBlock> consider) {
   UpdateResult r;
   r.dof = 6;
   r.mahalanobis2 = std::numeric_limits<double>::quiet_NaN();
@@ -133,11 +133,11 @@ UpdateResult Ukf::update_pose(const std::function<Eigen::Isometry3d(const NavSta
     Pxz += w * dx * dz.transpose();
   }
   S += R;
-  return apply_gain(Pxz, S, pose_minus(z, z_mean), gate);
+  return apply_gain(Pxz, S, pose_minus(z, z_mean), gate, consider);
 }
 
 UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
-                                const Eigen::MatrixXd& R, double gate) {
+                                const Eigen::MatrixXd& R, double gate, std::span<const StateBlock> consider) {
   UpdateResult r;
   r.dof = static_cast<int>(z.size());
   r.mahalanobis2 = std::numeric_limits<double>::quiet_NaN();
@@ -160,11 +160,11 @@ UpdateResult Ukf::update_vector(const std::function<Eigen::VectorXd(const NavSta
     S += w * dz * dz.transpose();
     Pxz += w * dx * dz.transpose();
   }
-  return apply_gain(Pxz, S, z - z_mean, gate);
+  return apply_gain(Pxz, S, z - z_mean, gate, consider);
 }
 
 UpdateResult Ukf::apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y,
-                             double gate) {
+                             double gate, std::span<const StateBlock> consider) {
   // Shared tail of every update: gate on the innovation's Mahalanobis distance, then the Kalman gain
   // applied on the manifold (boxplus) and the covariance downdate, kept only if everything is finite.
   UpdateResult r;
@@ -178,9 +178,18 @@ UpdateResult Ukf::apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& 
     r.status = UpdateStatus::kGated;
     return r;
   }
-  const Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
+  Eigen::MatrixXd K = Pxz * ldlt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
+  bool schmidt = false;
+  for (StateBlock b : consider) {
+    if (!layout_.has(b)) continue;
+    K.middleRows(layout_.offset(b), block_size(b)).setZero();
+    schmidt = true;
+  }
   const NavState updated = boxplus(x_, StateVec(K * y), layout_);
-  StateCov P = P_ - K * S * K.transpose();
+  // With the optimal gain K Pxz^T = K S K^T; a gain with rows zeroed needs the general form (the consider
+  // blocks' own covariance then stays exactly).
+  StateCov P = schmidt ? StateCov(P_ - K * Pxz.transpose() - Pxz * K.transpose() + K * S * K.transpose())
+                       : StateCov(P_ - K * S * K.transpose());
   P = 0.5 * (P + P.transpose());
   if (!P.allFinite() || !updated.p_world.allFinite()) return r;
   x_ = updated;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <span>
 
 #include "estimator/state.hpp"
 
@@ -55,20 +56,23 @@ class Ukf {
   void predict(const std::function<NavState(const NavState&)>& f, const StateCov& Q);
 
   /// Updates with a measured pose z = h(x) (6-D tangent: position, then rotation as R_h^T R_z), covariance R.
+  /// `consider` names blocks the update takes into account but never corrects (a Schmidt-Kalman update):
+  /// their mean and covariance stay, their cross-covariance with the corrected blocks is updated.
   UpdateResult update_pose(const std::function<Eigen::Isometry3d(const NavState&)>& h, const Eigen::Isometry3d& z,
-                           const Matrix6d& R, double gate);
+                           const Matrix6d& R, double gate, std::span<const StateBlock> consider = {});
   /// The body pose T_world_body as the measurement, gated at the config's gate_chi2.
   UpdateResult update_pose(const Eigen::Isometry3d& z_T_world_body, const Matrix6d& R);
 
   /// Updates with a vector measurement z = h(x) + noise (covariance R), gated at chi^2 `gate`.
   UpdateResult update_vector(const std::function<Eigen::VectorXd(const NavState&)>& h, const Eigen::VectorXd& z,
-                             const Eigen::MatrixXd& R, double gate);
+                             const Eigen::MatrixXd& R, double gate, std::span<const StateBlock> consider = {});
 
  private:
   /// The tangent offset of an active block; throws Error naming `caller` if the layout does not have it.
   int active_offset(StateBlock block, const char* caller) const;
   std::vector<NavState> sigma_points() const;
-  UpdateResult apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y, double gate);
+  UpdateResult apply_gain(const Eigen::MatrixXd& Pxz, const Eigen::MatrixXd& S, const Eigen::VectorXd& y, double gate,
+                          std::span<const StateBlock> consider);
   UkfConfig config_;
   StateLayout layout_;
   NavState x_;

@@ -1,6 +1,7 @@
 #include "estimator/updaters/registration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mrio {
@@ -87,7 +88,11 @@ UpdaterResult RegistrationUpdater::match(Ukf& ukf, const ScanContext& ctx) {
   const auto h = [&](const NavState& s) -> Eigen::Isometry3d {
     return at_scan_time(s, ctx).T_map_body() * s.T_body_radar() * T_rb_used;
   };
-  return result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2));
+  static constexpr std::array<StateBlock, 3> kCalibration = {StateBlock::kTimeOffset, StateBlock::kExtrinsicRotation,
+                                                             StateBlock::kExtrinsicTranslation};
+  const std::span<const StateBlock> consider =
+      config_.corrects_calibration ? std::span<const StateBlock>{} : std::span<const StateBlock>{kCalibration};
+  return result_of(name(), ukf.update_pose(h, r.T_world_body, R, config_.gate_chi2, consider));
 }
 
 void RegistrationUpdater::finish_scan(const RadarScan& scan, const Eigen::Isometry3d& T_world_body,

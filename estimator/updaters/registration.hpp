@@ -41,6 +41,12 @@ struct RegistrationConfig {
   /// margin) this many times wider, kept if that set passes both tests ("wider gate"); 1 or less: straight to all
   /// points (the default: 3 was as good on the shipped runs, worse on the bag).
   double fallback_gate_scale = 1.0;
+  /// With the time-offset or extrinsic block on: whether the registration corrects them (true) or only considers
+  /// them (false, the default: a Schmidt update that corrects the pose and leaves the two blocks to the Doppler,
+  /// gravity and floor updates). The map is built from the filter's own poses and extrinsic, so against it the
+  /// registration mostly reads back the values the map was built with; correcting with that, the extrinsic's yaw
+  /// ran 1-2.4 deg off on the calibration dance where the Schmidt update keeps it within 0.4 deg (docs/filter.md).
+  bool corrects_calibration = false;
 };
 
 /// Whether a set of points is strong enough to register alone.

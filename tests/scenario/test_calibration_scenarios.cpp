@@ -1,10 +1,12 @@
 // Extrinsic calibration on the shipped calibration scenarios (label: scenario): the Doppler method on the
-// tilting figure-eight with the phase-calibrated radar meets 1 deg / 2 cm, and the shipped compensated .cfg is
-// what `mrio phase-calibrate` measures for that radar.
+// tilting figure-eight with the phase-calibrated radar meets 1 deg / 2 cm, the shipped compensated .cfgs are
+// what `mrio phase-calibrate` measures for that radar, and the filter's online time offset and extrinsic
+// converge on the calibration dance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "estimator/runner.hpp"
 #include "sim/phase_calibration.hpp"
 #include "sim/scenario.hpp"
 #include "tools/calibrate/calibrate.hpp"
@@ -55,6 +57,50 @@ TEST(CalibrationScenario, ShippedCompensationIsWhatPhaseCalibrateMeasures) {
     EXPECT_NEAR(std::abs(shipped.range_phase_comp.coefficients[k] - r.comp.coefficients[k]), 0.0, 1e-9) << k;
   EXPECT_GT(r.mismatch_rms_deg, 4.0);
   EXPECT_LT(r.residual_rms_deg, 2.5);  // what is left: the reflector placed 1 cm off
+}
+
+TEST(CalibrationScenario, OnlineTimeOffsetAndExtrinsicConvergeOnTheDance) {
+  // The filter starts from 0 ms (the truth is 15 ms) and a mount yawed 2 deg off, with the settings of
+  // pipeline/online_calibration.yaml, and must end within 2 ms and 0.5 deg (issue 14) in every variant that
+  // reads the radar.
+  const sim::Scenario s = sim::load_scenario(kDir + "cal_lab_dance.yaml");
+  const Dataset ds = sim::simulate(s, 2).dataset;
+  Calibration start;
+  start.T_body_radar = s.rig.T_body_radar;
+  start.T_body_radar.linear() =
+      Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.rig.T_body_radar.linear();
+  start.radar_time_offset_s = 0.0;
+  const PipelineConfig base =
+      apply_calibration(start, run_base_config(ds, "", kDir + "pipeline/online_calibration.yaml"));
+  ASSERT_TRUE(base.state.time_offset && base.state.extrinsic && base.state.accel_bias);
+  for (const std::string v : {"milli-rio", "milli-rio-doppler", "icp", "doppler-imu"}) {
+    const RunResult r = run_dataset(ds, variant_config(v, base));
+    ASSERT_TRUE(r.layout.has(StateBlock::kTimeOffset) && r.layout.has(StateBlock::kExtrinsicRotation)) << v;
+    const double rot_deg =
+        Eigen::AngleAxisd(s.rig.T_body_radar.linear().transpose() * r.final_state.q_body_radar.toRotationMatrix())
+            .angle() *
+        180.0 / M_PI;
+    const double offset_error_s = r.final_state.time_offset_s - s.radar.time_offset_s;
+    std::printf("%s: time offset %.2f ms (truth %.1f), extrinsic rotation %.2f deg off\n", v.c_str(),
+                1e3 * r.final_state.time_offset_s, 1e3 * s.radar.time_offset_s, rot_deg);
+    EXPECT_LT(std::fabs(offset_error_s), 0.002) << v;
+    EXPECT_LT(rot_deg, 0.5) << v;
+  }
+}
+
+TEST(CalibrationScenario, TheDancesCompensationIsWhatPhaseCalibrateMeasuresAt3m) {
+  const sim::Scenario raw = sim::load_scenario(kDir + "cal_lab_figure_eight_tilt.yaml");
+  const sim::Scenario dance = sim::load_scenario(kDir + "cal_lab_dance.yaml");
+  ASSERT_EQ(raw.radar.device_seed, dance.radar.device_seed);
+  sim::PhaseCalibrationSetup setup;
+  setup.target_distance_m = 3.0;
+  setup.placement_sigma_m = 0.003;
+  const sim::PhaseCalibrationResult r =
+      sim::measure_range_bias_and_phase(read_radar_cfg(raw.radar_config_file), raw.radar, raw.seed, setup);
+  const RadarConfig shipped = read_radar_cfg(dance.radar_config_file);
+  for (std::size_t k = 0; k < r.comp.coefficients.size(); ++k)
+    EXPECT_NEAR(std::abs(shipped.range_phase_comp.coefficients[k] - r.comp.coefficients[k]), 0.0, 1e-9) << k;
+  EXPECT_LT(r.residual_rms_deg, 0.5);  // 0.25 deg rms; the 1.5 m reflector placed to 1 cm leaves 1.7
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -320,6 +321,50 @@ TEST(Ukf, ForgetDropsOneBlocksKnowledgeAndNothingElse) {
   EXPECT_EQ(ukf.state().v_world, x.v_world);
   EXPECT_THROW(ukf.forget(StateBlock::kTimeOffset, 1.0), Error);  // not in this layout
   EXPECT_THROW(ukf.forget(StateBlock::kVelocity, 0.0), Error);
+}
+
+TEST(Ukf, AConsideredBlockIsNeverCorrectedAndItsCrossCovarianceFollowsTheJosephForm) {
+  // A linear measurement z = p_x + 2 offset of a state whose position and time offset are correlated. Taking
+  // the offset into account without correcting it (Schmidt-Kalman) is the Joseph-form update with the offset's
+  // rows of the gain zeroed: P+ = (I - K H) P (I - K H)^T + K R K^T. The UKF is exact on a linear model.
+  const StateLayout L(false, true, false);
+  const int n = L.dim(), ip = L.offset(StateBlock::kPosition), it = L.offset(StateBlock::kTimeOffset);
+  StateCov P = StateCov::Identity(n, n) * 0.04;
+  P(it, it) = 1e-4;
+  P(ip, it) = P(it, ip) = 0.5 * std::sqrt(P(ip, ip) * P(it, it));
+  NavState x;
+  x.p_world = {1.0, 2.0, 0.5};
+  x.time_offset_s = 0.01;
+  const auto h = [](const NavState& s) { return Eigen::VectorXd::Constant(1, s.p_world.x() + 2.0 * s.time_offset_s); };
+  const Eigen::VectorXd z = Eigen::VectorXd::Constant(1, 1.3);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 0.01);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, n);
+  H(0, ip) = 1.0;
+  H(0, it) = 2.0;
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  K(it, 0) = 0.0;
+  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n, n) - K * H;
+  const Eigen::MatrixXd want = IKH * P * IKH.transpose() + K * R * K.transpose();
+  const double y = z(0) - h(x)(0);
+
+  Ukf ukf(UkfConfig{}, L);
+  ukf.reset(x, P);
+  const std::array<StateBlock, 1> consider = {StateBlock::kTimeOffset};
+  ASSERT_TRUE(ukf.update_vector(h, z, R, 100.0, consider).accepted);
+  EXPECT_EQ(ukf.state().time_offset_s, x.time_offset_s);
+  EXPECT_NEAR(ukf.covariance()(it, it), P(it, it), 1e-15);
+  EXPECT_NEAR(ukf.state().p_world.x(), x.p_world.x() + K(ip, 0) * y, 1e-9);
+  EXPECT_NEAR((ukf.covariance() - want).cwiseAbs().maxCoeff(), 0.0, 1e-9);
+  EXPECT_LT(ukf.covariance()(ip, it), P(ip, it));  // the correlation the measurement explained is gone
+
+  // A block the layout lacks is ignored; without the consider list the same update corrects the offset.
+  Ukf plain(UkfConfig{}, L);
+  plain.reset(x, P);
+  const std::array<StateBlock, 2> absent = {StateBlock::kBaroBias, StateBlock::kExtrinsicRotation};
+  ASSERT_TRUE(plain.update_vector(h, z, R, 100.0, absent).accepted);
+  EXPECT_GT(std::fabs(plain.state().time_offset_s - x.time_offset_s), 1e-4);
+  EXPECT_LT(plain.covariance()(it, it), P(it, it));
 }
 
 // A constant-velocity propagator fed a level, still IMU (200 Hz) up to `until`.
