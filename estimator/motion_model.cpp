@@ -67,9 +67,17 @@ Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vect
   return out.normalized();
 }
 
+Eigen::Vector3d lever_arm_velocity(const std::vector<BodyImu>& imu, TimeNs t, const Eigen::Vector3d& b_g,
+                                   const Eigen::Vector3d& r_body) {
+  if (imu.empty() || r_body.isZero()) return Eigen::Vector3d::Zero();
+  auto it = std::upper_bound(imu.begin(), imu.end(), t, [](TimeNs x, const BodyImu& s) { return x < s.t; });
+  const BodyImu& s = it == imu.begin() ? imu.front() : *(it - 1);
+  return (s.gyro - b_g).cross(r_body);
+}
+
 Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1,
-                                   double gravity_mps2) {
-  Eigen::Vector3d v = x.v_world;
+                                   double gravity_mps2, const Eigen::Vector3d& imu_lever_body) {
+  Eigen::Vector3d v = x.v_world + x.q_world_body * lever_arm_velocity(imu, t0, x.b_g, imu_lever_body);
   Eigen::Quaterniond q = x.q_world_body;
   const Eigen::Vector3d g(0.0, 0.0, -gravity_mps2);
   const std::vector<Eigen::Quaterniond>& d = gyro_increments(x.b_g, imu, t0, t1);
@@ -78,7 +86,7 @@ Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>
     v += (q * (s.accel - x.b_a) + g) * dt;
     q = (q * d[k++]).normalized();
   });
-  return v;
+  return v - q * lever_arm_velocity(imu, t1, x.b_g, imu_lever_body);
 }
 
 NavState ConstantVelocityModel::propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0,
@@ -91,7 +99,10 @@ NavState ConstantVelocityModel::propagate(const NavState& x, const std::vector<B
 
 NavState ImuIntegrationModel::propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0,
                                         TimeNs t1) const {
+  // The IMU's point integrates (see integrate_velocity); the body origin is taken back out at t1.
   NavState y = x;
+  y.p_world += x.q_world_body * lever_;
+  y.v_world += x.q_world_body * lever_arm_velocity(imu, t0, x.b_g, lever_);
   const Eigen::Vector3d g(0.0, 0.0, -g_);
   const std::vector<Eigen::Quaterniond>& d = gyro_increments(x.b_g, imu, t0, t1);
   std::size_t k = 0;
@@ -101,6 +112,8 @@ NavState ImuIntegrationModel::propagate(const NavState& x, const std::vector<Bod
     y.v_world += a * dt;
     y.q_world_body = (y.q_world_body * d[k++]).normalized();
   });
+  y.p_world -= y.q_world_body * lever_;
+  y.v_world -= y.q_world_body * lever_arm_velocity(imu, t1, x.b_g, lever_);
   return y;
 }
 

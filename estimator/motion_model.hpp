@@ -50,9 +50,18 @@ Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vect
                                   const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1);
 
 /// v <- v + sum (R(t) (f - b_a) + g) dt over [t0, t1], R from the bias-compensated gyro: the accelerometer's
-/// velocity, for the motion models that leave v to the filter.
+/// velocity, for the motion models that leave v to the filter. An IMU at `imu_lever_body` (its position in the
+/// body frame) senses the acceleration of that point: its velocity v + R (omega x r) is what integrates, so
+/// the body origin's comes back as v(t1) = v(t0) + R0 (omega0 x r) + sum (...) dt - R1 (omega1 x r), with the
+/// gyro in force at t0 and at t1 (no differentiated gyro, no angular acceleration needed).
 Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1,
-                                   double gravity_mps2);
+                                   double gravity_mps2,
+                                   const Eigen::Vector3d& imu_lever_body = Eigen::Vector3d::Zero());
+
+/// (omega(t) - b_g) x r: the velocity in the body frame of a point at r relative to the body origin, with the
+/// gyro sample in force at t (the last at or before it, or the first).
+Eigen::Vector3d lever_arm_velocity(const std::vector<BodyImu>& imu, TimeNs t, const Eigen::Vector3d& b_g,
+                                   const Eigen::Vector3d& r_body);
 
 /// The paper's baseline: p <- p + v dt (v, b_g constant).
 class ConstantVelocityModel : public MotionModel {
@@ -64,13 +73,17 @@ class ConstantVelocityModel : public MotionModel {
 /// Strapdown: velocity and position from the accelerometer (v += (R f + g) dt); the paper's IMU-only ablation.
 class ImuIntegrationModel : public MotionModel {
  public:
-  explicit ImuIntegrationModel(double gravity_mps2 = 9.81) : g_(gravity_mps2) {}
+  /// `imu_lever_body`: where the IMU sits in the body frame (T_body_imu's translation); the point it senses.
+  explicit ImuIntegrationModel(double gravity_mps2 = 9.81,
+                               const Eigen::Vector3d& imu_lever_body = Eigen::Vector3d::Zero())
+      : g_(gravity_mps2), lever_(imu_lever_body) {}
   std::string name() const override { return "imu-integration"; }
   NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
   bool integrates_accelerometer() const override { return true; }
 
  private:
   double g_;
+  Eigen::Vector3d lever_;
 };
 
 }  // namespace mrio

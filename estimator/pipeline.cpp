@@ -61,7 +61,8 @@ namespace {
 
 std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
   if (c.motion_model == "constant-velocity") return std::make_unique<ConstantVelocityModel>();
-  if (c.motion_model == "imu-integration") return std::make_unique<ImuIntegrationModel>(c.gravity_mps2);
+  if (c.motion_model == "imu-integration")
+    return std::make_unique<ImuIntegrationModel>(c.gravity_mps2, c.rig.T_body_imu.translation());
   if (c.motion_model == "lstm")
     return std::make_unique<LstmMotionModel>(
         read_lstm_model(c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file));
@@ -84,8 +85,8 @@ PipelineConfig with_derived_state(PipelineConfig c) {
 OdometryPipeline::OdometryPipeline(const PipelineConfig& config)
     : config_(with_derived_state(config)),
       ukf_(config_.ukf, config_.state.layout()),
-      propagator_(make_motion_model(config_), config_.noise, config_.state, config_.imu_velocity,
-                  config_.gravity_mps2),
+      propagator_(make_motion_model(config_), config_.noise, config_.state, config_.imu_velocity, config_.gravity_mps2,
+                  config_.rig.T_body_imu.translation()),
       standstill_(std::make_unique<StandstillUpdater>(config_.standstill, config_.noise.gyro_noise_density)),
       baro_(config_.baro.reference_samples),
       health_(config_.health) {
@@ -290,7 +291,8 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
 }
 
 void OdometryPipeline::fall_back() {
-  retired_model_ = propagator_.replace_model(std::make_unique<ImuIntegrationModel>(config_.gravity_mps2));
+  retired_model_ = propagator_.replace_model(
+      std::make_unique<ImuIntegrationModel>(config_.gravity_mps2, config_.rig.T_body_imu.translation()));
   motion_check_.reset();
   // The learned-velocity updater reads the retired model: it leaves the sequence (retired_model_ keeps what it
   // refers to alive). The Doppler becomes the velocity measurement, before the registration as in its variant.

@@ -5,8 +5,13 @@
 namespace mrio {
 
 Propagator::Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
-                       bool imu_velocity, double gravity_mps2)
-    : model_(std::move(model)), noise_(noise), state_(state), imu_velocity_asked_(imu_velocity), g_(gravity_mps2) {
+                       bool imu_velocity, double gravity_mps2, const Eigen::Vector3d& imu_lever_body)
+    : model_(std::move(model)),
+      noise_(noise),
+      state_(state),
+      imu_velocity_asked_(imu_velocity),
+      g_(gravity_mps2),
+      lever_(imu_lever_body) {
   model_integrates_imu_ = model_->integrates_accelerometer();
   imu_velocity_ = imu_velocity_asked_ && !model_integrates_imu_;
 }
@@ -34,15 +39,23 @@ void Propagator::trim_before(TimeNs t) {
 ImuMean Propagator::mean(TimeNs t0, TimeNs t1) const {
   ImuMean m;
   m.duration_s = ns_to_seconds(t1 - t0);
-  for (auto it = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu& s, TimeNs t) { return s.t < t; });
-       it != imu_.end() && it->t <= t1; ++it) {
+  const auto first = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu& s, TimeNs t) { return s.t < t; });
+  auto last = first;
+  Eigen::Vector3d centripetal = Eigen::Vector3d::Zero();
+  for (auto it = first; it != imu_.end() && it->t <= t1; ++it) {
     m.accel += it->accel;
     m.gyro += it->gyro;
+    if (!lever_.isZero()) centripetal += it->gyro.cross(it->gyro.cross(lever_));
+    last = it;
     ++m.n;
   }
   if (m.n > 0) {
     m.accel /= m.n;
     m.gyro /= m.n;
+  }
+  if (m.n > 0 && !lever_.isZero()) {
+    m.accel -= centripetal / m.n;
+    if (last->t > first->t) m.accel -= ((last->gyro - first->gyro) / ns_to_seconds(last->t - first->t)).cross(lever_);
   }
   return m;
 }
@@ -72,7 +85,7 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
       [&](const NavState& x) {
         NavState y = model_->propagate(x, imu_, t0, t1);
         if (hold_position) y.p_world = x.p_world;
-        if (imu_velocity_) y.v_world = integrate_velocity(x, imu_, t0, t1, g_);
+        if (imu_velocity_) y.v_world = integrate_velocity(x, imu_, t0, t1, g_, lever_);
         if (climb) {
           // The distance moved along the radar's horizontal boresight, signed by where its up axis points.
           const Eigen::Matrix3d R_wr = (x.q_world_body * x.q_body_radar).toRotationMatrix();

@@ -84,9 +84,10 @@ enum class ImuInsert { kAppended, kLate, kDuplicate };
 class Propagator {
  public:
   /// `imu_velocity`: velocity from the accelerometer between scans (for models that do not integrate it
-  /// themselves); otherwise held constant with `acceleration_density` as its noise.
+  /// themselves); otherwise held constant with `acceleration_density` as its noise. `imu_lever_body`: where the
+  /// IMU sits in the body frame (T_body_imu's translation): its accelerometer senses that point's motion.
   Propagator(std::unique_ptr<MotionModel> model, const FilterNoiseConfig& noise, const StateConfig& state,
-             bool imu_velocity, double gravity_mps2);
+             bool imu_velocity, double gravity_mps2, const Eigen::Vector3d& imu_lever_body = Eigen::Vector3d::Zero());
 
   /// Inserts a body-frame sample in time order (a late one inside the caller's window is still used).
   ImuInsert insert(const BodyImu& sample);
@@ -96,7 +97,9 @@ class Propagator {
   /// Drops samples older than t, keeping the one in force at t.
   void trim_before(TimeNs t);
 
-  /// Mean of the samples stamped in [t0, t1].
+  /// Mean of the samples stamped in [t0, t1], the specific force taken to the body origin: less the lever
+  /// arm's tangential part (the mean angular acceleration, from the first and last gyro samples, x r) and its
+  /// centripetal part (the mean of omega x (omega x r)).
   ImuMean mean(TimeNs t0, TimeNs t1) const;
   /// The sample in force at t (the last one at or before it, or the first); empty buffer: zeros.
   BodyImu at(TimeNs t) const;
@@ -121,7 +124,8 @@ class Propagator {
   bool imu_velocity_ = false;          // the propagator integrates v for a model that does not
   bool imu_velocity_asked_ = false;    // what the configuration asked for (imu_velocity_ follows the model)
   double g_ = 9.81;
-  std::vector<BodyImu> imu_;  // sorted by time
+  Eigen::Vector3d lever_ = Eigen::Vector3d::Zero();  // the IMU's position in the body frame
+  std::vector<BodyImu> imu_;                         // sorted by time
 };
 
 }  // namespace mrio

@@ -134,6 +134,55 @@ TEST(MotionModel, VelocityFromTheAccelerometerFollowsTheWorldAcceleration) {
   EXPECT_GT((integrate_velocity(unbiased, imu, 0, 1'000'000'000, 9.81) - v).norm(), 0.02);
 }
 
+TEST(MotionModel, AnImuOffTheBodyOriginSensesItsOwnPointAndTheOriginComesBack) {
+  // GIVEN a body whose origin stands still while it spins up about the world's z (yaw 0.5 t + t^2) and rocks
+  // about its own x (roll 0.27 sin 3t), with the IMU 10 cm ahead and 5 cm up: the accelerometer reads the
+  // specific force of its own point, alpha x r + omega x (omega x r) - R^T g (body frame)
+  const Eigen::Vector3d r(0.1, 0.0, 0.05), g(0.0, 0.0, -9.81);
+  const auto attitude = [](double t) -> Eigen::Quaterniond {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * t + t * t, Eigen::Vector3d::UnitZ())) *
+           Eigen::Quaterniond(Eigen::AngleAxisd(0.8 / 3.0 * std::sin(3.0 * t), Eigen::Vector3d::UnitX()));
+  };
+  const auto rate =
+      [](double t) -> Eigen::Vector3d {  // R^T dR/dt: the roll rate, plus the yaw rate seen through the roll
+    return Eigen::Vector3d(0.8 * std::cos(3.0 * t), 0.0, 0.0) +
+           Eigen::AngleAxisd(-0.8 / 3.0 * std::sin(3.0 * t), Eigen::Vector3d::UnitX()) *
+               Eigen::Vector3d(0.0, 0.0, 0.5 + 2.0 * t);
+  };
+  std::vector<BodyImu> imu;
+  const TimeNs dt = 1'000'000;  // 1 kHz: the held samples' own integration error stays under a mm/s
+  for (TimeNs t = 0; t <= 1'000'000'000; t += dt) {
+    const double tm = (static_cast<double>(t) + 0.5 * static_cast<double>(dt)) * 1e-9;  // each sample holds 1 ms
+    const Eigen::Vector3d w = rate(tm), wdot = (rate(tm + 1e-6) - rate(tm - 1e-6)) / 2e-6;
+    BodyImu s;
+    s.t = t;
+    s.gyro = w;
+    s.accel = wdot.cross(r) + w.cross(w.cross(r)) - attitude(tm).conjugate() * g;
+    imu.push_back(s);
+  }
+  NavState x;
+  x.q_world_body = attitude(0.0);
+  // WHEN the accelerometer is integrated knowing where the IMU sits
+  // THEN the origin's velocity stays zero, and so do the strapdown model's velocity and position
+  EXPECT_LT(integrate_velocity(x, imu, 0, 1'000'000'000, 9.81, r).norm(), 2e-3);
+  const NavState y = ImuIntegrationModel(9.81, r).propagate(x, imu, 0, 1'000'000'000);
+  EXPECT_LT(y.v_world.norm(), 2e-3) << y.v_world.transpose();
+  EXPECT_LT(y.p_world.norm(), 2e-3) << y.p_world.transpose();
+  // AND an interval's mean specific force is gravity's alone
+  const auto mean_force = [&](const Eigen::Vector3d& lever) {
+    Propagator prop(std::make_unique<ConstantVelocityModel>(), FilterNoiseConfig{}, StateConfig{}, true, 9.81, lever);
+    for (const BodyImu& s : imu) prop.insert(s);
+    return prop.mean(400'000'000, 450'000'000).accel;
+  };
+  Eigen::Vector3d gravity_only = Eigen::Vector3d::Zero();
+  for (TimeNs t = 400'000'000; t <= 450'000'000; t += dt)
+    gravity_only -= attitude((static_cast<double>(t) + 0.5 * static_cast<double>(dt)) * 1e-9).conjugate() * g / 51.0;
+  EXPECT_LT((mean_force(r) - gravity_only).norm(), 0.01) << mean_force(r).transpose();
+  // AND ignoring the lever arm, the IMU's point's motion shows up as the origin's
+  EXPECT_GT(integrate_velocity(x, imu, 0, 1'000'000'000, 9.81).norm(), 0.1);
+  EXPECT_GT((mean_force(Eigen::Vector3d::Zero()) - gravity_only).norm(), 0.1);
+}
+
 TEST(MotionModel, TheKeptGyroIncrementsFollowTheirInputs) {
   // GIVEN 20 ms of 200 Hz gyro samples and a second stream that differs from it in one sample
   std::vector<BodyImu> imu;
