@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "estimator/config_schema.hpp"
 #include "estimator/detail/yaml_reader.hpp"
@@ -241,6 +243,26 @@ Calibration read_calibration(const std::string& path) {
   if (std::abs(c.radar_time_offset_s) > 1.0)
     y.error(y.root()["radar_time_offset_s"], "radar_time_offset_s", "must be within -1..1 s");
   y.finish();
+  return c;
+}
+
+void write_calibration(const std::string& path, const Calibration& c, const std::vector<std::string>& comments) {
+  std::ostringstream out;
+  out.precision(17);
+  for (const std::string& line : comments) out << "# " << line << "\n";
+  const Eigen::Vector3d& t = c.T_body_radar.translation();
+  const Eigen::Quaterniond q(c.T_body_radar.linear());
+  out << "T_body_radar: {translation: [" << t.x() << ", " << t.y() << ", " << t.z() << "], rotation_xyzw: [" << q.x()
+      << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]}\n"
+      << "radar_time_offset_s: " << c.radar_time_offset_s << "  # radar stamp minus IMU time\n";
+  std::ofstream f(path);
+  if (!(f << out.str()) || !f.flush()) throw Error(path + ": cannot write");
+}
+
+Calibration calibration_of(const NavState& x) {
+  Calibration c;
+  c.T_body_radar = x.T_body_radar();
+  c.radar_time_offset_s = x.time_offset_s;
   return c;
 }
 

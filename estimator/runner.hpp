@@ -64,6 +64,13 @@ struct Calibration {
 };
 /// Reads calibration.yaml (keys T_body_radar and radar_time_offset_s, both required); errors name file:line.
 Calibration read_calibration(const std::string& path);
+/// Writes calibration.yaml (what read_calibration reads; 17 significant digits), each of
+/// `comments` as a `# ` line before the keys; throws Error naming the file if it cannot be written.
+void write_calibration(const std::string& path, const Calibration& calibration,
+                       const std::vector<std::string>& comments = {});
+/// The filter's final time offset and T_body_radar as a calibration (what `mrio run` writes where they were
+/// estimated).
+Calibration calibration_of(const NavState& final_state);
 /// The rig's T_body_radar and the initial time offset replaced by the calibration's.
 PipelineConfig apply_calibration(const Calibration& calibration, const PipelineConfig& base);
 

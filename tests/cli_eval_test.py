@@ -5,6 +5,7 @@ usage: cli_eval_test.py MRIO SOURCE_DIR WORK_DIR
 """
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -211,6 +212,33 @@ ht = mt["variants"].get("milli-rio", {}).get("health", {})
 check(rc == 0 and ht.get("nis_flag") and ht["updaters"]["gravity"]["nis"]["inconsistent"],
       "an inconsistent gravity noise raises the NIS flag (%s)" % ht.get("warnings"))
 check("warning: milli-rio: gravity: NIS mean" in err, "and a warning on stderr (%s)" % err.strip()[:300])
+# An online calibration (the time offset and extrinsic estimated) writes its result as mrio calibrate does, and
+# --calibration reads it back; a run that estimates neither writes none.
+online = write("online.yaml", "state: {time_offset: true, extrinsic: true}\n")
+rc, out, err = run("run", out_dir, "--out", os.path.join(WORK, "online"), "--variant", "milli-rio", "--config", online,
+                   "--no-figures", "--quiet")
+cal = os.path.join(WORK, "online", "milli-rio", "calibration.yaml")
+check(rc == 0 and os.path.exists(cal), "an online calibration writes calibration.yaml (%s)" % err.strip()[:300])
+text = open(cal).read() if os.path.exists(cal) else ""
+fs = (json.load(open(os.path.join(WORK, "online", "metrics.json")))["variants"]["milli-rio"]["final_state"]
+      if rc == 0 else {})
+number = r"[-+]?[0-9.]+(?:e[-+]?[0-9]+)?"
+pose = re.search(r"T_body_radar: \{translation: \[(.*)\], rotation_xyzw: \[(.*)\]\}", text)
+offset = re.search(r"radar_time_offset_s: (%s)" % number, text)
+written = [float(x) for x in re.findall(number, pose.group(1) + " " + pose.group(2))] if pose else []
+want = fs.get("T_body_radar", {}).get("translation", []) + fs.get("T_body_radar", {}).get("rotation_xyzw", [])
+check(len(written) == 7 and max(abs(x - y) for x, y in zip(written, want)) < 1e-12,
+      "its extrinsic is the final state's (%s vs %s)" % (written, want))
+check(offset and abs(float(offset.group(1)) - fs.get("radar_time_offset_s", 1e9)) < 1e-15,
+      "its time offset is the final state's (%s)" % text)
+rc, out, err = run("run", out_dir, "--out", os.path.join(WORK, "reseeded"), "--variant", "milli-rio", "--calibration",
+                   cal, "--no-figures", "--quiet")
+fs2 = (json.load(open(os.path.join(WORK, "reseeded", "metrics.json")))["variants"]["milli-rio"]["final_state"]
+       if rc == 0 else {})
+check(rc == 0 and abs(fs2.get("radar_time_offset_s", 1e9) - fs.get("radar_time_offset_s", 0.0)) < 1e-15,
+      "--calibration reads it back: the offset, held fixed (%s)" % err.strip()[:300])
+check(not os.path.exists(os.path.join(WORK, "reseeded", "milli-rio", "calibration.yaml")),
+      "a run that estimates neither block writes no calibration.yaml")
 rc, out, err = run("run", out_dir, "--out", os.path.join(WORK, "bogus"), "--variant", "cv", "--variant", "lstm-magic")
 check(rc == 1 and "unknown variant 'lstm-magic'" in err and not os.path.exists(os.path.join(WORK, "bogus", "cv")),
       "an unknown variant is a clear error, before any variant runs")

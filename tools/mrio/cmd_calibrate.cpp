@@ -13,6 +13,7 @@
 
 #include "estimator/dataset.hpp"
 #include "estimator/error.hpp"
+#include "estimator/runner.hpp"
 #include "sim/phase_calibration.hpp"
 #include "sim/scenario.hpp"
 #include "tools/calibrate/calibrate.hpp"
@@ -100,13 +101,8 @@ Runner register_calibrate(CLI::App& app) {
                     to.correlation);
       how = buf;
     }
-    const Eigen::Quaterniond q(X.linear());
     const Eigen::Vector3d rpy = rpy_deg(X.linear());
-    std::ofstream f(fs::path(opt->out) / "calibration.yaml");
-    f << "# mrio calibrate " << opt->input << ": " << how << "\n"
-      << "T_body_radar: {translation: [" << X.translation().x() << ", " << X.translation().y() << ", "
-      << X.translation().z() << "], rotation_xyzw: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w()
-      << "]}\nradar_time_offset_s: " << offset << "  # radar stamp minus IMU time\n";
+    std::vector<std::string> comments = {"mrio calibrate " + opt->input + ": " + how};
     std::printf(
         "%s\nT_body_radar: translation [%.4f %.4f %.4f] m, roll pitch yaw [%.3f %.3f %.3f] deg\n"
         "radar-IMU time offset: %.2f ms\n",
@@ -124,8 +120,9 @@ Runner register_calibrate(CLI::App& app) {
                     "%.2f cm ([%.1f %.1f %.1f])",
                     rot, e.x(), e.y(), e.z(), 100 * dt.norm(), 100 * dt.x(), 100 * dt.y(), 100 * dt.z());
       std::printf("%s\n", buf);
-      f << "# " << buf << "\n";
+      comments.push_back(buf);
     }
+    write_calibration((fs::path(opt->out) / "calibration.yaml").string(), Calibration{X, offset}, comments);
     std::printf("wrote %s/calibration.yaml\n", opt->out.c_str());
     return 0;
   };

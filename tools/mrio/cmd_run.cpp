@@ -223,6 +223,7 @@ void write_run_report(const std::string& out, const std::string& input, const st
     r << "\n\n";
   }
   r << "Files: `metrics.json`, `<variant>/estimate.tum`, `<variant>/config.yaml` (rerun with `--config`), "
+       "`<variant>/calibration.yaml` where the time offset or extrinsic was estimated (rerun with `--calibration`), "
        "`<variant>/registered_points.csv` (also as `map.pcd` and `map.ply`), `<variant>/association_frame.csv`.\n";
   std::ofstream(fs::path(out) / "report.md") << r.str();
 }
@@ -298,6 +299,16 @@ Runner register_run(CLI::App& app) {
         std::ofstream f(dir / "config.yaml");
         f << "# Resolved pipeline configuration of variant " << v << " (readable by --config)\n"
           << pipeline_config_yaml(c);
+      }
+      if (r.layout.has(StateBlock::kTimeOffset) || r.layout.has(StateBlock::kExtrinsicRotation)) {
+        // An online calibration: its result in mrio calibrate's format, for --calibration.
+        std::string estimated;
+        for (StateBlock b :
+             {StateBlock::kTimeOffset, StateBlock::kExtrinsicRotation, StateBlock::kExtrinsicTranslation})
+          if (r.layout.has(b)) estimated += (estimated.empty() ? "" : ", ") + std::string(block_name(b));
+        write_calibration((dir / "calibration.yaml").string(), calibration_of(r.final_state),
+                          {"mrio run " + opt->input + ", variant " + v + ": the filter's state after the last scan (" +
+                           estimated + " estimated online; the rest as it started)"});
       }
       plot::write_run_extras(dir.string(), ds, r);
       variants[v] = run_json(r);
