@@ -67,12 +67,15 @@ Eigen::Quaterniond integrate_gyro(const Eigen::Quaterniond& q, const Eigen::Vect
   return out.normalized();
 }
 
+const BodyImu& sample_in_force(const std::vector<BodyImu>& imu, TimeNs t) {
+  auto it = std::upper_bound(imu.begin(), imu.end(), t, [](TimeNs x, const BodyImu& s) { return x < s.t; });
+  return it == imu.begin() ? imu.front() : *(it - 1);
+}
+
 Eigen::Vector3d lever_arm_velocity(const std::vector<BodyImu>& imu, TimeNs t, const Eigen::Vector3d& b_g,
                                    const Eigen::Vector3d& r_body) {
   if (imu.empty() || r_body.isZero()) return Eigen::Vector3d::Zero();
-  auto it = std::upper_bound(imu.begin(), imu.end(), t, [](TimeNs x, const BodyImu& s) { return x < s.t; });
-  const BodyImu& s = it == imu.begin() ? imu.front() : *(it - 1);
-  return (s.gyro - b_g).cross(r_body);
+  return (sample_in_force(imu, t).gyro - b_g).cross(r_body);
 }
 
 Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1,

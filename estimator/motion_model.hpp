@@ -58,6 +58,9 @@ Eigen::Vector3d integrate_velocity(const NavState& x, const std::vector<BodyImu>
                                    double gravity_mps2,
                                    const Eigen::Vector3d& imu_lever_body = Eigen::Vector3d::Zero());
 
+/// The sample in force at t: the last one at or before it, or the first (imu must not be empty).
+const BodyImu& sample_in_force(const std::vector<BodyImu>& imu, TimeNs t);
+
 /// (omega(t) - b_g) x r: the velocity in the body frame of a point at r relative to the body origin, with the
 /// gyro sample in force at t (the last at or before it, or the first).
 Eigen::Vector3d lever_arm_velocity(const std::vector<BodyImu>& imu, TimeNs t, const Eigen::Vector3d& b_g,

@@ -41,11 +41,12 @@ ImuMean Propagator::mean(TimeNs t0, TimeNs t1) const {
   m.duration_s = ns_to_seconds(t1 - t0);
   const auto first = std::lower_bound(imu_.begin(), imu_.end(), t0, [](const BodyImu& s, TimeNs t) { return s.t < t; });
   auto last = first;
+  const bool lever = !lever_.isZero();
   Eigen::Vector3d centripetal = Eigen::Vector3d::Zero();
   for (auto it = first; it != imu_.end() && it->t <= t1; ++it) {
     m.accel += it->accel;
     m.gyro += it->gyro;
-    if (!lever_.isZero()) centripetal += it->gyro.cross(it->gyro.cross(lever_));
+    if (lever) centripetal += it->gyro.cross(it->gyro.cross(lever_));
     last = it;
     ++m.n;
   }
@@ -53,7 +54,7 @@ ImuMean Propagator::mean(TimeNs t0, TimeNs t1) const {
     m.accel /= m.n;
     m.gyro /= m.n;
   }
-  if (m.n > 0 && !lever_.isZero()) {
+  if (m.n > 0 && lever) {
     m.accel -= centripetal / m.n;
     if (last->t > first->t) m.accel -= ((last->gyro - first->gyro) / ns_to_seconds(last->t - first->t)).cross(lever_);
   }
@@ -61,9 +62,7 @@ ImuMean Propagator::mean(TimeNs t0, TimeNs t1) const {
 }
 
 BodyImu Propagator::at(TimeNs t) const {
-  if (imu_.empty()) return BodyImu{};
-  auto it = std::upper_bound(imu_.begin(), imu_.end(), t, [](TimeNs x, const BodyImu& s) { return x < s.t; });
-  return it == imu_.begin() ? imu_.front() : *(it - 1);
+  return imu_.empty() ? BodyImu{} : sample_in_force(imu_, t);
 }
 
 StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
