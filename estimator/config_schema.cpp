@@ -135,6 +135,10 @@ std::vector<ConfigKey> build_schema() {
     };
     add(k);
   }
+  add(number("pipeline", "motion_model_velocity_clamp_sigma", "", MRIO_MEMBER(motion_model_velocity_clamp_sigma),
+             kPositive,
+             "the learned model reads the body velocity within this many sigma of its training runs' and moves at "
+             "constant velocity beyond"));
   // state: the optional blocks
   add(flag("state", "accel_bias", MRIO_MEMBER(state.accel_bias), "estimate the accelerometer bias"));
   add(number("state", "initial_accel_bias_sigma_mps2", "m/s^2", MRIO_MEMBER(state.initial_accel_bias_sigma_mps2),
@@ -232,6 +236,9 @@ std::vector<ConfigKey> build_schema() {
              "this many gate refusals in a row: forget the velocity and take the next strong fit (0: never)"));
   add(number("doppler", "reset_sigma_mps", "m/s", MRIO_MEMBER(doppler.reset_sigma_mps), kPositive,
              "the forgotten velocity's sigma"));
+  add(number("doppler", "model_velocity_clamp_sigma", "", MRIO_MEMBER(doppler.model_velocity_clamp_sigma), kPositive,
+             "with the Doppler update, the learned model reads the body velocity within this many sigma of its "
+             "training runs' (pipeline.motion_model_velocity_clamp_sigma otherwise)"));
   add(number("doppler", "reset_min_inliers", "", MRIO_MEMBER(doppler.reset_min_inliers), at_least(3),
              "a reset takes only a fit of at least this many inliers"));
   // motion_check

@@ -301,7 +301,8 @@ LstmMotionNet validated(LstmMotionNet net) {
 }
 }  // namespace
 
-LstmMotionModel::LstmMotionModel(LstmMotionNet net) : inference_(validated(std::move(net))) {
+LstmMotionModel::LstmMotionModel(LstmMotionNet net, double velocity_clamp_sigma)
+    : inference_(validated(std::move(net))), clamp_sigma_(velocity_clamp_sigma) {
   const LstmMotionNet& n = inference_.net();
   if (n.input_dim != 6 || n.extra_dim != 3)
     throw Error("motion model: expects 6 IMU inputs and 3 velocity inputs, the file has " +
@@ -325,9 +326,12 @@ void LstmMotionModel::begin_step(const NavState& mean, const std::vector<BodyImu
   ready_ = false;
   if (imu.empty()) return;
   v_mean_body_ = mean.q_world_body.conjugate() * mean.v_world;
-  // A velocity outside what the network was trained on (a diverging filter) is clamped to 4 sigma of the
-  // training distribution: the network extrapolates badly, and feeding it back makes the divergence worse.
-  const Eigen::VectorXd lo = net().extra_mean - 4.0 * net().extra_std, hi = net().extra_mean + 4.0 * net().extra_std;
+  // A velocity outside what the network was trained on (a diverging filter, a faster platform) is clamped to
+  // clamp_sigma_ of the training distribution (4 by default; 1 where the Doppler measures the velocity): the
+  // network extrapolates badly (its forward step was 8% short at 1.2 m/s, 3.7 sigma), and feeding it back makes
+  // a divergence worse.
+  const Eigen::VectorXd lo = net().extra_mean - clamp_sigma_ * net().extra_std,
+                        hi = net().extra_mean + clamp_sigma_ * net().extra_std;
   const Eigen::VectorXd v_in = v_mean_body_.cwiseMax(lo).cwiseMin(hi);
   const Eigen::VectorXd y = inference_.predict(imu_window(imu, t1, net().window), v_in);
   // The network predicts over its training interval; scale to this one (frames can be missing).

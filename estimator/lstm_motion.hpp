@@ -76,7 +76,8 @@ void write_lstm_model(const std::string& path, const LstmMotionNet& net);
 /// moved to each sigma point by its velocity difference times dt (first order in the velocity input).
 class LstmMotionModel : public MotionModel {
  public:
-  explicit LstmMotionModel(LstmMotionNet net);
+  /// velocity_clamp_sigma: the velocity input is clamped to this many sigma of the training runs' (begin_step)
+  explicit LstmMotionModel(LstmMotionNet net, double velocity_clamp_sigma = 4.0);
   std::string name() const override { return "lstm"; }
   void begin_step(const NavState& mean, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) override;
   NavState propagate(const NavState& x, const std::vector<BodyImu>& imu, TimeNs t0, TimeNs t1) const override;
@@ -97,6 +98,7 @@ class LstmMotionModel : public MotionModel {
   bool ready_ = false;  // a prediction for the current step exists
   Eigen::Vector3d dp_body_ = Eigen::Vector3d::Zero(), v_mean_body_ = Eigen::Vector3d::Zero();
   double dt_ = 0.0;  // this step's interval [s]
+  double clamp_sigma_ = 4.0;
   Eigen::Matrix3d sensitivity_ = Eigen::Matrix3d::Zero();
   std::array<bool, 3> independent_{{false, false, false}};  // axes predicted from the IMU alone
 };

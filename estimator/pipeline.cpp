@@ -65,7 +65,8 @@ std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
     return std::make_unique<ImuIntegrationModel>(c.gravity_mps2, c.rig.T_body_imu.translation());
   if (c.motion_model == "lstm")
     return std::make_unique<LstmMotionModel>(
-        read_lstm_model(c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file));
+        read_lstm_model(c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file),
+        c.doppler.enabled ? c.doppler.model_velocity_clamp_sigma : c.motion_model_velocity_clamp_sigma);
   throw Error("unknown motion model '" + c.motion_model + "' (constant-velocity, imu-integration, lstm)");
 }
 

@@ -36,6 +36,9 @@ struct PipelineConfig {
   std::string variant = "milli-rio";  ///< name, for reports
   std::string motion_model = "lstm";  ///< the learned model (the paper's), or "constant-velocity", "imu-integration"
   std::string motion_model_file;      ///< the learned model ("lstm"); empty: the shipped models/motion_lstm.mrio
+  /// The learned model reads the body velocity within this many sigma of its training runs' and moves at
+  /// constant velocity beyond (LstmMotionModel; with the Doppler update, doppler.model_velocity_clamp_sigma)
+  double motion_model_velocity_clamp_sigma = 4.0;
   /// Velocity from the accelerometer (v += (R (f - b_a) + g) dt) instead of held constant between scans,
   /// whatever model predicts the position: a tilt error then shows as a velocity error that radar corrects.
   bool imu_velocity = true;

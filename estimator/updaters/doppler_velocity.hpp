@@ -29,6 +29,11 @@ struct DopplerUpdateConfig {
   double reset_sigma_mps = 2.0;  ///< [m/s] the forgotten velocity's sigma (more than a walk or a cart's speed)
   /// A reset takes only a fit of at least this many inliers (a fit of a few points can lock onto ghosts).
   int reset_min_inliers = 15;
+  /// With this update in the sequence, the learned model reads the body velocity within this many sigma of its
+  /// training runs' (PipelineConfig::motion_model_velocity_clamp_sigma otherwise). The Doppler measures the
+  /// forward velocity, which the network, trained at up to 0.8 m/s (2 sigma), underestimates beyond: its step
+  /// was 8% short at 1.2 m/s. Chosen on the tuning set (docs/filter.md).
+  double model_velocity_clamp_sigma = 1.0;
 };
 
 class DopplerVelocityUpdater : public Updater {

@@ -2,6 +2,8 @@
 // files, and the transition it gives the UKF.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 
@@ -275,6 +277,61 @@ TEST(LstmMotion, VelocityFarOutsideTrainingIsClampedThenCarriedAtConstantVelocit
   m.begin_step(c, imu, t0, t1);
   const Eigen::VectorXd y = LstmInference(n).predict(imu_window(imu, t1, n.window), c.v_world);
   EXPECT_LT((m.propagate(c, imu, t0, t1).p_world - y.head<3>() * (dt / n.interval_s)).norm(), 1e-9);
+}
+
+// The clamp is a setting: a model built with 1 sigma runs the network at 1 sigma for a velocity at 2 sigma and
+// carries the rest at constant velocity, where the default 4 sigma runs it at the velocity itself.
+TEST(LstmMotion, TheVelocityClampIsASettingInSigmaOfTheTrainingVelocities) {
+  LstmMotionNet net = random_net(8, 6);
+  // x and z carry the velocity input at half its size (the network's own step then differs from constant velocity)
+  net.head_w.block(0, 2 * net.hidden, 3, 3).setZero();
+  for (int i : {0, 2}) net.head_w(i, 2 * net.hidden + i) = 0.5 * net.interval_s * net.extra_std[i] / net.out_std[i];
+  LstmMotionModel wide(net), tight(net, 1.0);
+  std::vector<BodyImu> imu(30);
+  for (int k = 0; k < 30; ++k) imu[static_cast<std::size_t>(k)].t = 1'000'000'000 + k * 5'000'000;
+  const TimeNs t0 = imu[19].t, t1 = imu[29].t;
+  const double dt = ns_to_seconds(t1 - t0);
+  const LstmMotionNet& n = wide.net();
+  NavState x;
+  x.v_world = n.extra_mean + 2.0 * n.extra_std;
+  const Eigen::VectorXd at_1 = n.extra_mean + 1.0 * n.extra_std;
+  const auto step = [&](const Eigen::VectorXd& v) {
+    return Eigen::Vector3d(LstmInference(n).predict(imu_window(imu, t1, n.window), v).head<3>() * (dt / n.interval_s));
+  };
+  wide.begin_step(x, imu, t0, t1);
+  EXPECT_LT((wide.propagate(x, imu, t0, t1).p_world - step(x.v_world)).norm(), 1e-9);
+  tight.begin_step(x, imu, t0, t1);
+  Eigen::Vector3d expected = step(at_1);
+  for (int i : {0, 2}) expected[i] += (x.v_world[i] - at_1[i]) * dt;  // the carried axes
+  EXPECT_LT((tight.propagate(x, imu, t0, t1).p_world - expected).norm(), 1e-9);
+  EXPECT_GT((expected - step(x.v_world)).norm(), 1e-3);  // and the two differ
+}
+
+// Why the Doppler variant clamps at 1 sigma: the shipped model was trained at up to 0.8 m/s (about 2 sigma
+// of its forward velocity input), and beyond that its forward step falls short of the velocity it is given.
+// Steady forward motion, level and without rotation: at 1.2 m/s the network's own step is 9% short (0.912 of
+// v dt), clamped at 1 sigma 2% (0.977: the network at 1 sigma is short by as many centimetres a second).
+TEST(LstmMotion, TheShippedModelFallsShortAtSpeedsItWasNotTrainedOnUnlessClamped) {
+  const LstmMotionNet net = read_lstm_model(default_motion_model_file());
+  ASSERT_LT(net.extra_mean[0] + 2.0 * net.extra_std[0], 1.0);  // 1.2 m/s is outside its training speeds
+  std::vector<BodyImu> imu(400);
+  for (int k = 0; k < 400; ++k) {
+    imu[static_cast<std::size_t>(k)].t = 1'000'000'000 + k * 5'000'000;
+    imu[static_cast<std::size_t>(k)].accel = Eigen::Vector3d(0.0, 0.0, 9.81);
+  }
+  const TimeNs t1 = imu.back().t, t0 = t1 - 50'000'000;
+  const double dt = ns_to_seconds(t1 - t0);
+  NavState x;
+  x.v_world = Eigen::Vector3d(1.2, 0.0, 0.0);
+  LstmMotionModel own(net, 4.0), clamped(net, 1.0);
+  own.begin_step(x, imu, t0, t1);
+  clamped.begin_step(x, imu, t0, t1);
+  const double own_ratio = own.propagate(x, imu, t0, t1).p_world.x() / (1.2 * dt);
+  const double clamped_ratio = clamped.propagate(x, imu, t0, t1).p_world.x() / (1.2 * dt);
+  std::printf("forward step / (v dt) at 1.2 m/s: the network's own %.4f, clamped at 1 sigma %.4f\n", own_ratio,
+              clamped_ratio);
+  EXPECT_LT(own_ratio, 0.95) << "the network's own forward step at 1.2 m/s";
+  EXPECT_LT(std::abs(1.0 - clamped_ratio), 0.5 * std::abs(1.0 - own_ratio)) << "clamped at 1 sigma";
 }
 
 }  // namespace
