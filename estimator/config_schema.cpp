@@ -223,6 +223,9 @@ std::vector<ConfigKey> build_schema() {
              "smallest non-zero |Doppler| while every one is a whole multiple of it)"));
   add(flag("doppler", "floor_from_bin", MRIO_MEMBER(doppler.ego.floor_from_bin),
            "where the bin is known, the per-point floor is its quantisation error, bin / sqrt(12)"));
+  add(number("doppler", "quantised_sigma_mps", "m/s", MRIO_MEMBER(doppler.ego.quantised_sigma_mps), kNonNegative,
+             "> 0 with the bin known: the fit reads each Doppler as its whole bin blurred by this noise (maximum "
+             "likelihood; 0: least squares)"));
   add(number("doppler", "covariance_scale", "", MRIO_MEMBER(doppler.covariance_scale), kPositive,
              "inflation of the least-squares covariance"));
   add(flag("doppler", "shared_quantisation", MRIO_MEMBER(doppler.shared_quantisation),

@@ -27,7 +27,61 @@ bool solve(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
   return v.allFinite();
 }
 
+// One point's rounding likelihood L = P(a < z < c) for z ~ N(0, 1), a = (e - bin/2) / sigma, c = (e + bin/2) /
+// sigma, from the nearer tail (no cancellation), and the first two derivatives of -log L in e.
+struct IntervalTerm {
+  double nll, d1, d2;
+};
+IntervalTerm interval_term(double e, double half_bin, double sigma) {
+  const double a = (e - half_bin) / sigma, c = (e + half_bin) / sigma;
+  const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI); };
+  const auto upper = [](double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); };  // P(Z > z)
+  const double L = std::max(e >= 0.0 ? upper(a) - upper(c) : upper(-c) - upper(-a), 1e-300);
+  const double g = (phi(c) - phi(a)) / (sigma * L);                          // d log L / de
+  const double h = (a * phi(a) - c * phi(c)) / (sigma * sigma * L) - g * g;  // d2 log L / de2 (<= 0)
+  return {-std::log(L), -g, -h};
+}
+
 }  // namespace
+
+Eigen::Vector3d refine_quantised(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
+                                 const std::vector<int>& idx, double bin, double sigma, const Eigen::Vector3d& v0) {
+  const double half = 0.5 * bin;
+  const auto nll = [&](const Eigen::Vector3d& v) {
+    double f = 0.0;
+    for (int i : idx)
+      f += interval_term(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v), half, sigma).nll;
+    return f;
+  };
+  Eigen::Vector3d v = v0;
+  double f = nll(v), lambda = 1e-3;
+  for (int it = 0; it < 30; ++it) {
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int i : idx) {
+      const Eigen::Vector3d& ui = u[static_cast<std::size_t>(i)];
+      const IntervalTerm t = interval_term(vr[static_cast<std::size_t>(i)] + ui.dot(v), half, sigma);
+      g += t.d1 * ui;
+      H += t.d2 * ui * ui.transpose();
+    }
+    bool stepped = false;
+    Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+    while (lambda < 1e8) {
+      dv = -(H + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(g);
+      const double fn = nll(v + dv);
+      if (dv.allFinite() && fn <= f) {
+        v += dv;
+        f = fn;
+        lambda = std::max(lambda * 0.1, 1e-9);
+        stepped = true;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!stepped || dv.norm() < 1e-7) break;
+  }
+  return v;
+}
 
 EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConfig& c, std::uint64_t seed) {
   EgoVelocityResult out;
@@ -71,6 +125,8 @@ EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConf
   Eigen::Vector3d v;
   Eigen::Matrix3d AtA;
   if (!solve(u, vr, best.data(), best.size(), v, AtA)) return out;
+  if (c.bin_mps > 0.0 && c.quantised_sigma_mps > 0.0)
+    v = refine_quantised(u, vr, best, c.bin_mps, c.quantised_sigma_mps, v);
   double ss = 0.0;
   for (int i : best) {
     const double e = vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v);

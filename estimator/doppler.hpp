@@ -22,6 +22,12 @@ struct DopplerConfig {
   /// (0.082 m/s for the shipped .cfg's 0.285 m/s bins, 0.036 for the real bag's 0.125).
   double bin_mps = 0.0;
   bool floor_from_bin = true;
+  /// > 0, with the bin known: the fit reads each inlier's Doppler as the bin it names (the chip rounds the
+  /// radial velocity to a whole bin), blurred by this much noise, and takes the maximum-likelihood velocity
+  /// (refine_quantised) instead of the least squares, which the rounding biases in a steady motion (a
+  /// simulated 0.8 m/s run's forward speed read 7% high through 0.285 m/s bins). 0.03 chosen on the tuning
+  /// set over 0.01 and 0.05 (docs/filter.md) [m/s]
+  double quantised_sigma_mps = 0.03;
 };
 
 /// The Doppler bin of a stream of scans, learnt as they come: the chip reports whole bins, so the smallest
@@ -54,6 +60,13 @@ struct EgoVelocityResult {
   double bin_mps = 0.0;   ///< the Doppler bin the fit knew (0: unknown) [m/s]
   int distinct_bins = 0;  ///< how many different Doppler values its inliers read (with the bin known)
 };
+
+/// The maximum-likelihood velocity of points whose radial velocities vr_i = -u_i . v were rounded to whole bins
+/// of `bin` and blurred by `sigma`: each point's likelihood is P(vr_i - bin/2 < -u_i . v + noise < vr_i + bin/2),
+/// a difference of normal CDFs, log-concave in v. Damped Newton from `v0` (the least squares); returns v0 where
+/// no step lowers the negative log-likelihood.
+Eigen::Vector3d refine_quantised(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
+                                 const std::vector<int>& idx, double bin, double sigma, const Eigen::Vector3d& v0);
 
 /// Estimates the radar's velocity from one scan; the RANSAC draws are seeded by `seed` (deterministic).
 EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConfig& config, std::uint64_t seed);

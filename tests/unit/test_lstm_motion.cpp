@@ -316,7 +316,7 @@ TEST(LstmMotion, TheShippedModelFallsShortAtSpeedsItWasNotTrainedOnUnlessClamped
   ASSERT_LT(net.extra_mean[0] + 2.0 * net.extra_std[0], 1.0);  // 1.2 m/s is outside its training speeds
   std::vector<BodyImu> imu(400);
   for (int k = 0; k < 400; ++k) {
-    imu[static_cast<std::size_t>(k)].t = 1'000'000'000 + k * 5'000'000;
+    imu[static_cast<std::size_t>(k)].t = TimeNs{1'000'000'000} + TimeNs{k} * 5'000'000;
     imu[static_cast<std::size_t>(k)].accel = Eigen::Vector3d(0.0, 0.0, 9.81);
   }
   const TimeNs t1 = imu.back().t, t0 = t1 - 50'000'000;

@@ -4,6 +4,8 @@
 // chi-square interval.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "estimator/geometry.hpp"
@@ -687,11 +689,12 @@ TEST(DopplerVelocityUpdater, MeasuresTheRadarVelocityThroughTheExtrinsicAndIsCon
 
 // A forward-looking radar's cone of points, their Doppler rounded to whole bins as the chip reports it: in a
 // steady motion they read only a few bins, so their rounding is one error shared by all.
-RadarScan quantised_cone_scan(const Eigen::Vector3d& v_radar, double bin, std::mt19937& rng) {
+RadarScan quantised_cone_scan(const Eigen::Vector3d& v_radar, double bin, std::mt19937& rng, double az_half = 0.4,
+                              double el_half = 0.1, int points = 60) {
   RadarScan s;
   s.frame = 9;
-  std::uniform_real_distribution<double> az(-0.4, 0.4), el(-0.1, 0.1);
-  for (int i = 0; i < 60; ++i) {
+  std::uniform_real_distribution<double> az(-az_half, az_half), el(-el_half, el_half);
+  for (int i = 0; i < points; ++i) {
     const double a = az(rng), e = el(rng);
     const Eigen::Vector3d u(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
     RadarDetection d;
@@ -740,7 +743,7 @@ TEST(DopplerVelocityUpdater, TheRoundingThePointsShareIsInItsNoise) {
     EXPECT_GT(few_bins, 150);  // the cone reads at most 3 bins in most scans
     return nis / std::max(n, 1);
   };
-  // THEN without the shared term the filter trusts the fit far more than its rounding allows (mean NIS 21 for
+  // THEN without the shared term the filter trusts the fit far more than its rounding allows (mean NIS 23 for
   // 3 dof), and with it, bin^2 / 12 over the bins read added to each axis, it does not. The term is the same on
   // every axis while the cone's rounding lies mostly along boresight, so it errs on the safe side (0.8).
   const double alone = mean_nis(false), shared = mean_nis(true);
@@ -749,6 +752,55 @@ TEST(DopplerVelocityUpdater, TheRoundingThePointsShareIsInItsNoise) {
   EXPECT_GT(alone, 10.0);
   EXPECT_LT(shared, 3.4);  // the upper end of 3 dof's 99% band for a mean over 200
   EXPECT_GT(shared, 0.3);
+}
+
+// The rounding biases the least squares in a steady motion: at 0.8 m/s through 0.285 m/s bins a forward cone
+// reads mostly 0.856, so the least-squares forward speed comes out high. Read as intervals (each Doppler names
+// the bin its radial velocity fell in), the points whose radial velocity crossed a bin edge pin the speed.
+TEST(DopplerFit, ReadingEachDopplerAsItsBinRemovesMostOfTheRoundingsBias) {
+  const double bin = 0.2853;
+  std::mt19937 rng(41);
+  DopplerConfig ls, ml;
+  ls.bin_mps = ml.bin_mps = bin;
+  ls.quantised_sigma_mps = 0.0;
+  ml.quantised_sigma_mps = 0.03;
+  Eigen::Vector3d bias_ls = Eigen::Vector3d::Zero(), bias_ml = Eigen::Vector3d::Zero();
+  double rms_ls = 0.0, rms_ml = 0.0;
+  const int scans = 200;
+  for (int k = 0; k < scans; ++k) {
+    // A platform at 0.78-0.82 m/s, a little sideways: the bins' edges fall differently in every scan
+    const Eigen::Vector3d v(0.78 + 0.04 * (k % 5) / 4.0, 0.05, 0.0);
+    RadarScan scan = quantised_cone_scan(v, bin, rng, 1.0, 0.25, 50);  // +-57 deg, +-14 deg
+    scan.frame = static_cast<std::uint64_t>(k);
+    const EgoVelocityResult a = estimate_ego_velocity(scan, ls, scan.frame);
+    const EgoVelocityResult b = estimate_ego_velocity(scan, ml, scan.frame);
+    ASSERT_TRUE(a.valid && b.valid);
+    bias_ls += (a.v_radar - v) / scans;
+    bias_ml += (b.v_radar - v) / scans;
+    rms_ls += (a.v_radar - v).squaredNorm() / scans;
+    rms_ml += (b.v_radar - v).squaredNorm() / scans;
+  }
+  RecordProperty("forward_bias_ls", std::to_string(bias_ls.x()));
+  RecordProperty("forward_bias_ml", std::to_string(bias_ml.x()));
+  std::printf("forward bias: least squares %+.4f m/s, bins read as intervals %+.4f m/s; rms error %.4f / %.4f m/s\n",
+              bias_ls.x(), bias_ml.x(), std::sqrt(rms_ls), std::sqrt(rms_ml));
+  EXPECT_GT(std::abs(bias_ls.x()), 0.02);                         // the rounding's bias: centimetres a second
+  EXPECT_LT(std::abs(bias_ml.x()), 0.4 * std::abs(bias_ls.x()));  // most of it gone
+  EXPECT_LT(rms_ml, rms_ls);
+}
+
+TEST(DopplerFit, TheIntervalFitIsTheLeastSquaresWherePointsAreExactAndStaysPutWhereNoStepHelps) {
+  // Exact radial velocities on bin centres (e = 0 for every point): the likelihood is flat at its top there,
+  // so the fit returns its start.
+  std::vector<Eigen::Vector3d> u = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.6, 0.8, 0}};
+  const Eigen::Vector3d v(0.5, -0.3, 0.1);
+  std::vector<double> vr;
+  for (const auto& x : u) vr.push_back(-x.dot(v));
+  const std::vector<int> idx = {0, 1, 2, 3};
+  EXPECT_LT((refine_quantised(u, vr, idx, 0.2, 0.03, v) - v).norm(), 1e-9);
+  // Started 0.3 m/s off along x, it comes back inside every point's bin.
+  const Eigen::Vector3d w = refine_quantised(u, vr, idx, 0.2, 0.03, v + Eigen::Vector3d(0.3, 0.0, 0.0));
+  for (std::size_t i = 0; i < u.size(); ++i) EXPECT_LT(std::abs(vr[i] + u[i].dot(w)), 0.1 + 1e-6) << i;
 }
 
 // A filter sure of a velocity 2 m/s off (a motion model set its position without it): the gate refuses every
