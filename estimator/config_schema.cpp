@@ -226,6 +226,8 @@ std::vector<ConfigKey> build_schema() {
   add(number("doppler", "quantised_sigma_mps", "m/s", MRIO_MEMBER(doppler.ego.quantised_sigma_mps), kNonNegative,
              "> 0 with the bin known: the fit reads each Doppler as its whole bin blurred by this noise (maximum "
              "likelihood; 0: least squares)"));
+  add(number("doppler", "quantised_outlier", "", MRIO_MEMBER(doppler.ego.quantised_outlier), Range{0.0, 1.0},
+             "in that fit, the likelihood a point has whatever its bin (a return the rounding does not explain)"));
   add(number("doppler", "covariance_scale", "", MRIO_MEMBER(doppler.covariance_scale), kPositive,
              "inflation of the least-squares covariance"));
   add(flag("doppler", "shared_quantisation", MRIO_MEMBER(doppler.shared_quantisation),

@@ -28,29 +28,34 @@ bool solve(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
 }
 
 // One point's rounding likelihood L = P(a < z < c) for z ~ N(0, 1), a = (e - bin/2) / sigma, c = (e + bin/2) /
-// sigma, from the nearer tail (no cancellation), and the first two derivatives of -log L in e.
+// sigma, from the nearer tail (no cancellation), plus `outlier` (a point the rounding does not explain: an
+// inlier of the RANSAC's wider threshold that is no static return, which would otherwise pull by 1 / sigma^2),
+// and the first two derivatives of -log(L + outlier) in e, the second kept >= 0 (a Gauss-Newton curvature).
 struct IntervalTerm {
   double nll, d1, d2;
 };
-IntervalTerm interval_term(double e, double half_bin, double sigma) {
+IntervalTerm interval_term(double e, double half_bin, double sigma, double outlier) {
   const double a = (e - half_bin) / sigma, c = (e + half_bin) / sigma;
   const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI); };
   const auto upper = [](double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); };  // P(Z > z)
-  const double L = std::max(e >= 0.0 ? upper(a) - upper(c) : upper(-c) - upper(-a), 1e-300);
+  const double L = std::max(e >= 0.0 ? upper(a) - upper(c) : upper(-c) - upper(-a), 0.0) + outlier;
+  if (!(L > 0.0)) return {745.0, 0.0, 0.0};                                  // exp(-745) underflows: no pull
   const double g = (phi(c) - phi(a)) / (sigma * L);                          // d log L / de
-  const double h = (a * phi(a) - c * phi(c)) / (sigma * sigma * L) - g * g;  // d2 log L / de2 (<= 0)
-  return {-std::log(L), -g, -h};
+  const double h = (a * phi(a) - c * phi(c)) / (sigma * sigma * L) - g * g;  // d2 log L / de2
+  return {-std::log(L), -g, std::max(-h, 0.0)};
 }
 
 }  // namespace
 
 Eigen::Vector3d refine_quantised(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
-                                 const std::vector<int>& idx, double bin, double sigma, const Eigen::Vector3d& v0) {
+                                 const std::vector<int>& idx, double bin, double sigma, const Eigen::Vector3d& v0,
+                                 double outlier) {
   const double half = 0.5 * bin;
   const auto nll = [&](const Eigen::Vector3d& v) {
     double f = 0.0;
     for (int i : idx)
-      f += interval_term(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v), half, sigma).nll;
+      f += interval_term(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v), half, sigma, outlier)
+               .nll;
     return f;
   };
   Eigen::Vector3d v = v0;
@@ -60,7 +65,7 @@ Eigen::Vector3d refine_quantised(const std::vector<Eigen::Vector3d>& u, const st
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     for (int i : idx) {
       const Eigen::Vector3d& ui = u[static_cast<std::size_t>(i)];
-      const IntervalTerm t = interval_term(vr[static_cast<std::size_t>(i)] + ui.dot(v), half, sigma);
+      const IntervalTerm t = interval_term(vr[static_cast<std::size_t>(i)] + ui.dot(v), half, sigma, outlier);
       g += t.d1 * ui;
       H += t.d2 * ui * ui.transpose();
     }
@@ -126,7 +131,7 @@ EgoVelocityResult estimate_ego_velocity(const RadarScan& scan, const DopplerConf
   Eigen::Matrix3d AtA;
   if (!solve(u, vr, best.data(), best.size(), v, AtA)) return out;
   if (c.bin_mps > 0.0 && c.quantised_sigma_mps > 0.0)
-    v = refine_quantised(u, vr, best, c.bin_mps, c.quantised_sigma_mps, v);
+    v = refine_quantised(u, vr, best, c.bin_mps, c.quantised_sigma_mps, v, c.quantised_outlier);
   double ss = 0.0;
   for (int i : best) {
     const double e = vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v);

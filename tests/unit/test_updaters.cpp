@@ -803,6 +803,35 @@ TEST(DopplerFit, TheIntervalFitIsTheLeastSquaresWherePointsAreExactAndStaysPutWh
   for (std::size_t i = 0; i < u.size(); ++i) EXPECT_LT(std::abs(vr[i] + u[i].dot(w)), 0.1 + 1e-6) << i;
 }
 
+TEST(DopplerFit, APointTheRoundingCannotExplainPullsOnlyWithoutTheOutlierTerm) {
+  // Twelve points round exactly to their bins; a thirteenth reads 0.19 m/s off its true radial velocity, 4 sigma
+  // past its bin's edge (inside the RANSAC's 0.2 m/s, as a return the real bag's fine bins do not explain).
+  std::vector<Eigen::Vector3d> u;
+  for (int i = 0; i < 12; ++i) {
+    const double a = -0.9 + 0.15 * i;
+    u.emplace_back(std::cos(a), std::sin(a), 0.05 * (i % 3 - 1));
+    u.back().normalize();
+  }
+  u.emplace_back(1.0, 0.0, 0.0);
+  const Eigen::Vector3d v(0.7, 0.1, 0.0);
+  const double bin = 0.125;
+  std::vector<double> vr;
+  for (const auto& x : u) vr.push_back(bin * std::round(-x.dot(v) / bin));
+  vr.back() = -u.back().dot(v) + 0.19;
+  std::vector<int> idx(u.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  const Eigen::Vector3d pulled = refine_quantised(u, vr, idx, bin, 0.03, v, 0.0);
+  const Eigen::Vector3d robust = refine_quantised(u, vr, idx, bin, 0.03, v, 1e-3);
+  // The fit of the twelve alone is what the odd point should leave: with the term the fit stays there, without
+  // it the odd point drags it to the edge of the good points' bins.
+  const std::vector<int> good(idx.begin(), idx.end() - 1);
+  const Eigen::Vector3d clean = refine_quantised(u, vr, good, bin, 0.03, v, 0.0);
+  std::printf("pulled %.4f m/s from the good points' fit, robust %.4f\n", (pulled - clean).norm(),
+              (robust - clean).norm());
+  EXPECT_GT((pulled - clean).norm(), 0.005);
+  EXPECT_LT((robust - clean).norm(), 0.3 * (pulled - clean).norm());
+}
+
 // A filter sure of a velocity 2 m/s off (a motion model set its position without it): the gate refuses every
 // Doppler, and only the reset brings the velocity back.
 TEST(DopplerVelocityUpdater, AVelocityTheGateKeepsRefusingIsResetFromAStrongFit) {
