@@ -50,33 +50,36 @@ IntervalTerm interval_term(double e, double half_bin, double sigma, double outli
 Eigen::Vector3d refine_quantised(const std::vector<Eigen::Vector3d>& u, const std::vector<double>& vr,
                                  const std::vector<int>& idx, double bin, double sigma, const Eigen::Vector3d& v0,
                                  double outlier) {
-  const double half = 0.5 * bin;
-  const auto nll = [&](const Eigen::Vector3d& v) {
+  // The negative log-likelihood at v with its gradient and (Gauss-Newton) curvature, in one pass over the points:
+  // a candidate the step accepts is where the next step starts.
+  struct Eval {
     double f = 0.0;
-    for (int i : idx)
-      f += interval_term(vr[static_cast<std::size_t>(i)] + u[static_cast<std::size_t>(i)].dot(v), half, sigma, outlier)
-               .nll;
-    return f;
-  };
-  Eigen::Vector3d v = v0;
-  double f = nll(v), lambda = 1e-3;
-  for (int it = 0; it < 30; ++it) {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  };
+  const auto eval = [&](const Eigen::Vector3d& v) {
+    Eval e;
     for (int i : idx) {
       const Eigen::Vector3d& ui = u[static_cast<std::size_t>(i)];
-      const IntervalTerm t = interval_term(vr[static_cast<std::size_t>(i)] + ui.dot(v), half, sigma, outlier);
-      g += t.d1 * ui;
-      H += t.d2 * ui * ui.transpose();
+      const IntervalTerm t = interval_term(vr[static_cast<std::size_t>(i)] + ui.dot(v), 0.5 * bin, sigma, outlier);
+      e.f += t.nll;
+      e.g += t.d1 * ui;
+      e.H += t.d2 * ui * ui.transpose();
     }
+    return e;
+  };
+  Eigen::Vector3d v = v0;
+  Eval at = eval(v);
+  double lambda = 1e-3;
+  for (int it = 0; it < 30; ++it) {
     bool stepped = false;
     Eigen::Vector3d dv = Eigen::Vector3d::Zero();
     while (lambda < 1e8) {
-      dv = -(H + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(g);
-      const double fn = nll(v + dv);
-      if (dv.allFinite() && fn <= f) {
+      dv = -(at.H + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(at.g);
+      const Eval next = eval(v + dv);
+      if (dv.allFinite() && next.f <= at.f) {
         v += dv;
-        f = fn;
+        at = next;
         lambda = std::max(lambda * 0.1, 1e-9);
         stepped = true;
         break;

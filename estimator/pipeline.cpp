@@ -59,10 +59,14 @@ PipelineConfig variant_config(const std::string& name, const PipelineConfig& bas
 
 namespace {
 
+// Strapdown with the IMU at its place on the rig: the imu-integration model, and what the motion check falls back to.
+std::unique_ptr<MotionModel> strapdown_model(const PipelineConfig& c) {
+  return std::make_unique<ImuIntegrationModel>(c.gravity_mps2, c.rig.T_body_imu.translation());
+}
+
 std::unique_ptr<MotionModel> make_motion_model(const PipelineConfig& c) {
   if (c.motion_model == "constant-velocity") return std::make_unique<ConstantVelocityModel>();
-  if (c.motion_model == "imu-integration")
-    return std::make_unique<ImuIntegrationModel>(c.gravity_mps2, c.rig.T_body_imu.translation());
+  if (c.motion_model == "imu-integration") return strapdown_model(c);
   if (c.motion_model == "lstm")
     return std::make_unique<LstmMotionModel>(
         read_lstm_model(c.motion_model_file.empty() ? default_motion_model_file() : c.motion_model_file),
@@ -292,8 +296,7 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
 }
 
 void OdometryPipeline::fall_back() {
-  retired_model_ = propagator_.replace_model(
-      std::make_unique<ImuIntegrationModel>(config_.gravity_mps2, config_.rig.T_body_imu.translation()));
+  retired_model_ = propagator_.replace_model(strapdown_model(config_));
   motion_check_.reset();
   // The learned-velocity updater reads the retired model: it leaves the sequence (retired_model_ keeps what it
   // refers to alive). The Doppler becomes the velocity measurement, before the registration as in its variant.
