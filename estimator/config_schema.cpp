@@ -183,6 +183,13 @@ std::vector<ConfigKey> build_schema() {
              kNonNegative, "the climb's random walk per metre travelled horizontally"));
   add(number("state", "floor_height_random_walk", "m/sqrt(m)", MRIO_MEMBER(state.floor_height_random_walk),
              kNonNegative, "with the floor update: the floor height's random walk per metre travelled horizontally"));
+  add(flag("state", "floor_follows_slope", MRIO_MEMBER(state.floor_follows_slope),
+           "with the floor update and the learned model: the floor's height follows the slope the body's attitude "
+           "says it rides on (its up axis at the start is the level floor's normal)"));
+  add(number("state", "floor_slope_from", "m/m", MRIO_MEMBER(state.floor_slope_from), kNonNegative,
+             "a slope under this is read as the attitude's error: the floor is held level"));
+  add(number("state", "floor_slope_blend", "m/m", MRIO_MEMBER(state.floor_slope_blend), kPositive,
+             "above floor_slope_from, the share of the slope followed rises smoothly to all of it over this"));
   // baro
   add(number("baro", "sigma_m", "m", MRIO_MEMBER(baro.sigma_m), kPositive,
              "white noise of one barometer sample, as height"));

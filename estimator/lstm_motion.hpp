@@ -87,6 +87,7 @@ class LstmMotionModel : public MotionModel {
   /// motion from the IMU alone, which no other measurement of the pipeline observes.
   std::optional<BodyVelocityObservation> velocity_observation() const override;
   bool observes_velocity() const override { return independent_[0] || independent_[1] || independent_[2]; }
+  bool rides_on_floor() const override { return true; }
   const LstmMotionNet& net() const { return inference_.net(); }
   Eigen::Vector2d trained_tilt_rate_sigma() const override { return net().in_std.head<2>(); }
   /// d(predicted body translation / interval) / d(velocity input): exact, the head is linear in the input.

@@ -37,6 +37,9 @@ class MotionModel {
   virtual std::optional<BodyVelocityObservation> velocity_observation() const { return std::nullopt; }
   /// Whether velocity_observation() ever offers anything (fixed for a model: its observed axes).
   virtual bool observes_velocity() const { return false; }
+  /// Whether the platform the model describes rides on the floor, its body frame parallel to it (the learned
+  /// model's wheeled training runs): the floor's height may then follow the slope the attitude says.
+  virtual bool rides_on_floor() const { return false; }
   /// Whether propagate() itself integrates the accelerometer into the velocity (the strapdown model); the
   /// propagator then leaves the velocity to it.
   virtual bool integrates_accelerometer() const { return false; }

@@ -235,6 +235,8 @@ void OdometryPipeline::initialise(TimeNs t) {
   }
   NavState x;
   if (n > 0 && f.norm() > 1e-6) x.q_world_body = Eigen::Quaterniond::FromTwoVectors(f.normalized(), Eigen::Vector3d::UnitZ());
+  // The platform starts on a level floor: the body's up axis now is the floor's normal in the body frame.
+  propagator_.set_floor_up_body(x.q_world_body.inverse() * Eigen::Vector3d::UnitZ());
   const StateConfig& sc = config_.state;
   x.time_offset_s = sc.initial_time_offset_s;
   x.q_body_radar = Eigen::Quaterniond(config_.rig.T_body_radar.linear()).normalized();

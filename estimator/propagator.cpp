@@ -76,10 +76,23 @@ StateCov Propagator::process_noise(const StateLayout& L, double dt) const {
   return StateVec(density.cwiseAbs2() * dt).asDiagonal();
 }
 
+Eigen::Vector2d followed_floor_slope(const Eigen::Quaterniond& q_world_body, const Eigen::Vector3d& floor_up_body,
+                                     double from, double blend) {
+  const Eigen::Vector3d n = q_world_body * floor_up_body;
+  if (n.z() < 0.5 * n.norm()) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d grad = -n.head<2>() / n.z();
+  const double u = std::clamp((grad.norm() - from) / std::max(blend, 1e-9), 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u) * grad;
+}
+
 void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   model_->begin_step(ukf.state(), imu_, t0, t1);
   const Eigen::Vector2d p0 = ukf.state().p_world.head<2>();
   const bool climb = ukf.layout().has(StateBlock::kMapClimb);
+  // Each sigma point's floor follows the slope its own attitude says (so the attitude's uncertainty beyond the
+  // threshold reaches the floor's), along the step its own position took.
+  const bool follow = state_.floor_follows_slope && ukf.layout().has(StateBlock::kFloorHeight) &&
+                      model_->rides_on_floor() && !floor_up_body_.isZero();
   ukf.predict(
       [&](const NavState& x) {
         NavState y = model_->propagate(x, imu_, t0, t1);
@@ -92,6 +105,10 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
           if (f.norm() > 0.1)
             y.map_height_m += x.map_climb * (y.p_world - x.p_world).head<2>().dot(f.normalized()) * R_wr(2, 2);
         }
+        if (follow)
+          y.floor_height_m +=
+              followed_floor_slope(x.q_world_body, floor_up_body_, state_.floor_slope_from, state_.floor_slope_blend)
+                  .dot((y.p_world - x.p_world).head<2>());
         return y;
       },
       process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));

@@ -63,6 +63,14 @@ struct StateConfig {
   /// How far the floor's height may wander per metre travelled horizontally (ramps, thresholds, the floor
   /// update's own scene-dependent bias) [m/sqrt(m)]
   double floor_height_random_walk = 0.005;
+  /// With the floor and a motion model that rides on the floor (the learned one): the floor's height follows
+  /// the slope the body's attitude says it stands on, moving by that slope . the horizontal step. The body's
+  /// up axis at the start, where the platform stands on a level floor, is the floor's normal in the body frame.
+  /// A slope under `floor_slope_from` is read as the attitude's error and the floor held level; above it the
+  /// share of the slope followed rises smoothly to all of it at `floor_slope_from` + `floor_slope_blend`.
+  bool floor_follows_slope = true;
+  double floor_slope_from = 0.04;   ///< [m/m] (2.3 deg)
+  double floor_slope_blend = 0.02;  ///< [m/m]
 
   StateLayout layout() const {
     return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height, map_height && map_climb,
@@ -77,6 +85,13 @@ struct ImuMean {
   int n = 0;                                        ///< samples averaged
   double duration_s = 0.0;                          ///< length of the interval [s]
 };
+
+/// The slope of the floor under a body that rides on it, as the floor's height follows it: the gradient
+/// (dz/dx, dz/dy in the world) of the plane whose normal is `floor_up_body` turned into the world by
+/// q_world_body, times the share followed: 0 below `from`, 1 from `from` + `blend`, a smoothstep between.
+/// Zero for a normal that is not within 60 deg of up.
+Eigen::Vector2d followed_floor_slope(const Eigen::Quaterniond& q_world_body, const Eigen::Vector3d& floor_up_body,
+                                     double from, double blend);
 
 /// What happened to a sample offered to the buffer.
 enum class ImuInsert { kAppended, kLate, kDuplicate };
@@ -115,6 +130,9 @@ class Propagator {
   /// platform) and returns the old one, which the caller keeps alive while anything still refers to it.
   std::unique_ptr<MotionModel> replace_model(std::unique_ptr<MotionModel> model);
   double gravity_mps2() const { return g_; }
+  /// The floor's normal in the body frame (the body's up axis while it stands on the level floor it starts on),
+  /// set at initialisation; until then the floor's height does not follow a slope.
+  void set_floor_up_body(const Eigen::Vector3d& up_body) { floor_up_body_ = up_body.normalized(); }
 
  private:
   std::unique_ptr<MotionModel> model_;
@@ -126,6 +144,7 @@ class Propagator {
   double g_ = 9.81;
   Eigen::Vector3d lever_ = Eigen::Vector3d::Zero();  // the IMU's position in the body frame
   std::vector<BodyImu> imu_;                         // sorted by time
+  Eigen::Vector3d floor_up_body_ = Eigen::Vector3d::Zero();  // zero until set
 };
 
 }  // namespace mrio

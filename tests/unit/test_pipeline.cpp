@@ -158,6 +158,31 @@ TEST(Pipeline, TheFloorHoldsTheHeightWhereNothingElseDoes) {
   EXPECT_GT(z_off, 10.0 * z_on);
 }
 
+TEST(Pipeline, OnARampTheFloorFollowsTheSlopeTheBodyRidesOn) {
+  // GIVEN the tuning set's hump corridor over its first hump: 4 m level, 8 m up at 8% (0.64 m), 4 m on top,
+  // 8 m down, 2 m level, at 0.7 m/s, simulated with four seeds and run by milli-rio (whose learned model rides
+  // on the floor)
+  sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/tuning/lt5_ramp_hump.yaml");
+  s.duration_s = 38.0;
+  double sum_follow = 0.0, sum_level = 0.0;
+  for (const std::uint64_t seed : {101, 202, 303, 404}) {
+    s.seed = seed;
+    const Dataset ds = sim::simulate(s, 2).dataset;
+    PipelineConfig follow = config_for(ds, "milli-rio"), level = follow;
+    ASSERT_TRUE(follow.state.floor_follows_slope);
+    // WHEN its floor follows the slope the body's attitude says, and when it is held level (its random walk alone)
+    level.state.floor_follows_slope = false;
+    const double z_follow = height_rmse(ds, run_dataset(ds, follow)), z_level = height_rmse(ds, run_dataset(ds, level));
+    std::printf("seed %d: height RMSE %.3f m following the slope, %.3f m held level\n", static_cast<int>(seed),
+                z_follow, z_level);
+    sum_follow += z_follow;
+    sum_level += z_level;
+  }
+  // THEN the floor held level keeps the body down while it climbs: following the slope takes a quarter or more
+  // of the height error away (about half on these seeds)
+  EXPECT_LT(sum_follow, 0.75 * sum_level);
+}
+
 TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {
   // Radar scans arrive before the IMU that covers them (as a live radar may): same poses as in order.
   const Dataset ds = short_run();

@@ -483,6 +483,87 @@ TEST(Propagator, TheMapClimbsAlongTheBoresight) {
   EXPECT_NEAR(climb_after({2.0, 0.0, 0.0}, yawed), 0.04 * 0.5, 1e-6);   // looking 60 deg off the walk
 }
 
+// The attitude of a body riding the plane z = g . (x, y), heading `yaw_rad`: its x axis along the plane in that
+// heading, its z axis the plane's normal (-g_x, -g_y, 1).
+Eigen::Quaterniond riding_plane(const Eigen::Vector2d& g, double yaw_rad) {
+  const Eigen::Vector2d h(std::cos(yaw_rad), std::sin(yaw_rad));
+  const Eigen::Vector3d x = Eigen::Vector3d(h.x(), h.y(), g.dot(h)).normalized();
+  const Eigen::Vector3d z = Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
+  Eigen::Matrix3d R;
+  R << x, z.cross(x), z;
+  return Eigen::Quaterniond(R);
+}
+
+// The slope the floor follows is the gradient of the plane the body rides on, whatever its heading, from its
+// mount's own up axis; nothing under the threshold, all of it past the blend, half halfway.
+TEST(FloorSlope, IsTheGradientOfThePlaneTheBodyRidesOnPastTheThreshold) {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const auto slope = [](const Eigen::Quaterniond& q, const Eigen::Vector3d& up_body) {
+    return followed_floor_slope(q, up_body, 0.04, 0.02);
+  };
+  for (const double yaw : {0.0, 1.0, -2.5}) {
+    const Eigen::Vector2d g(0.06, -0.03);  // 6.7%
+    const Eigen::Vector2d s = slope(riding_plane(g, yaw), up);
+    EXPECT_NEAR((s - g).norm(), 0.0, 1e-12) << yaw;
+    // Along its heading the followed floor rises as the plane does under it.
+    const Eigen::Vector2d h(std::cos(yaw), std::sin(yaw));
+    EXPECT_NEAR(s.dot(h), g.dot(h), 1e-12);
+    EXPECT_TRUE(slope(riding_plane({0.03, 0.02}, yaw), up).isZero()) << yaw;  // 3.6%: read as attitude error
+  }
+  EXPECT_NEAR(slope(riding_plane({0.05, 0.0}, 0.3), up).x(), 0.5 * 0.05, 1e-12);  // halfway through the blend
+  // A body mounted pitched 5 deg on its level floor: its up axis there is the floor's normal, and it follows
+  // the same 8% as a level mount.
+  const Eigen::Quaterniond mount(Eigen::AngleAxisd(0.0873, Eigen::Vector3d::UnitY()));
+  const Eigen::Vector3d tilted_up = mount.inverse() * up;
+  EXPECT_TRUE(slope(mount, tilted_up).isZero());
+  EXPECT_NEAR((slope(riding_plane({0.08, 0.0}, 0.0) * mount, tilted_up) - Eigen::Vector2d(0.08, 0.0)).norm(), 0.0,
+              1e-12);
+  // Upside down (the normal points down): no floor under it to follow.
+  EXPECT_TRUE(slope(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())), up).isZero());
+}
+
+// The constant-velocity model as one that rides on the floor.
+class RidingConstantVelocity : public ConstantVelocityModel {
+ public:
+  bool rides_on_floor() const override { return true; }
+};
+
+// Going up an 8% slope for 1 s, the floor's height rises by 8% of the horizontal step, and only with a model that
+// rides on the floor, the floor's normal known and the setting on.
+TEST(Propagator, TheFloorFollowsTheSlopeOnlyWhereTheModelRidesOnIt) {
+  StateConfig sc;
+  sc.floor_height = true;
+  const StateLayout L = sc.layout();
+  ASSERT_TRUE(L.has(StateBlock::kFloorHeight));
+  const auto floor_rise = [&](std::unique_ptr<MotionModel> model, const StateConfig& c, bool normal_known,
+                              double grade) {
+    Propagator prop(std::move(model), FilterNoiseConfig{}, c, false, 9.81);
+    for (TimeNs t = 0; t <= 1'000'000'000; t += 5'000'000) {
+      BodyImu s;
+      s.t = t;
+      s.accel = Eigen::Vector3d(0, 0, 9.81);
+      prop.insert(s);
+    }
+    if (normal_known) prop.set_floor_up_body(Eigen::Vector3d::UnitZ());
+    NavState x;
+    x.q_world_body = riding_plane({grade, 0.0}, 0.0);
+    x.v_world = x.q_world_body * Eigen::Vector3d(1.0, 0.0, 0.0);
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(x, StateVec(StateVec::Constant(L.dim(), 1e-10)).asDiagonal());
+    for (int k = 0; k < 20; ++k) prop.propagate(ukf, k * 50'000'000, (k + 1) * 50'000'000, false);
+    return ukf.state().floor_height_m;
+  };
+  const double step = 1.0 / std::hypot(1.0, 0.08);  // 1 m along the slope, horizontally
+  EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), sc, true, 0.08), 0.08 * step, 1e-6);
+  EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), sc, true, -0.08), -0.08 * step, 1e-6);
+  EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), sc, true, 0.03), 0.0, 1e-9);
+  EXPECT_NEAR(floor_rise(std::make_unique<ConstantVelocityModel>(), sc, true, 0.08), 0.0, 1e-9);
+  EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), sc, false, 0.08), 0.0, 1e-9);
+  StateConfig off = sc;
+  off.floor_follows_slope = false;
+  EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), off, true, 0.08), 0.0, 1e-9);
+}
+
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
   Ukf ukf;
   StateCov P = StateCov::Identity(12, 12) * 1e-4;
