@@ -416,10 +416,11 @@ TEST(Ukf, AConsideredBlockIsNeverCorrectedAndItsCrossCovarianceFollowsTheJosephF
   EXPECT_LT(plain.covariance()(it, it), P(it, it));
 }
 
-// A constant-velocity propagator fed a level, still IMU (200 Hz) up to `until`.
-Propagator constant_velocity_level(const StateConfig& sc, TimeNs until) {
+// A propagator (constant velocity unless told) fed a level, still IMU (200 Hz) up to `until`.
+Propagator level_still_propagator(const StateConfig& sc, TimeNs until,
+                                  std::unique_ptr<MotionModel> model = std::make_unique<ConstantVelocityModel>()) {
   const double g = 9.81;
-  Propagator prop(std::make_unique<ConstantVelocityModel>(), FilterNoiseConfig{}, sc, false, g);
+  Propagator prop(std::move(model), FilterNoiseConfig{}, sc, false, g);
   for (TimeNs t = 0; t <= until; t += 5'000'000) {
     BodyImu s;
     s.t = t;
@@ -439,7 +440,7 @@ TEST(Propagator, TheMapHeightWalksPerMetreTravelled) {
   ASSERT_TRUE(L.has(StateBlock::kMapHeight));
   const int o = L.offset(StateBlock::kMapHeight);
   for (const double speed : {0.0, 0.5, 2.0}) {
-    Propagator prop = constant_velocity_level(sc, 4'000'000'000);
+    Propagator prop = level_still_propagator(sc, 4'000'000'000);
     NavState x;
     x.v_world = {speed * 0.6, speed * 0.8, 0.0};
     StateCov P = StateVec(StateVec::Constant(L.dim(), 1e-4)).asDiagonal();
@@ -464,7 +465,7 @@ TEST(Propagator, TheMapClimbsAlongTheBoresight) {
   const StateLayout L = sc.layout();
   ASSERT_TRUE(L.has(StateBlock::kMapClimb));
   const auto climb_after = [&](const Eigen::Vector3d& v_world, const Eigen::Quaterniond& q_body_radar) {
-    Propagator prop = constant_velocity_level(sc, 2'000'000'000);
+    Propagator prop = level_still_propagator(sc, 2'000'000'000);
     NavState x;
     x.v_world = v_world;
     x.q_body_radar = q_body_radar;
@@ -537,13 +538,7 @@ TEST(Propagator, TheFloorFollowsTheSlopeOnlyWhereTheModelRidesOnIt) {
   ASSERT_TRUE(L.has(StateBlock::kFloorHeight));
   const auto floor_rise = [&](std::unique_ptr<MotionModel> model, const StateConfig& c, bool normal_known,
                               double grade) {
-    Propagator prop(std::move(model), FilterNoiseConfig{}, c, false, 9.81);
-    for (TimeNs t = 0; t <= 1'000'000'000; t += 5'000'000) {
-      BodyImu s;
-      s.t = t;
-      s.accel = Eigen::Vector3d(0, 0, 9.81);
-      prop.insert(s);
-    }
+    Propagator prop = level_still_propagator(c, 1'000'000'000, std::move(model));
     if (normal_known) prop.set_floor_up_body(Eigen::Vector3d::UnitZ());
     NavState x;
     x.q_world_body = riding_plane({grade, 0.0}, 0.0);
