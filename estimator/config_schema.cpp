@@ -186,6 +186,9 @@ std::vector<ConfigKey> build_schema() {
   add(flag("state", "floor_follows_slope", MRIO_MEMBER(state.floor_follows_slope),
            "with the floor update and the learned model: the floor's height follows the slope the body's attitude "
            "says it rides on (its up axis at the start is the level floor's normal)"));
+  add(flag("state", "ride_on_floor", MRIO_MEMBER(state.ride_on_floor),
+           "with the floor located and the learned model: the body's height moves with the floor's (its slope "
+           "followed, its walk), not by the velocity's vertical"));
   add(number("state", "floor_slope_from", "m/m", MRIO_MEMBER(state.floor_slope_from), kNonNegative,
              "a slope under this is read as the attitude's error: the floor is held level"));
   add(number("state", "floor_slope_blend", "m/m", MRIO_MEMBER(state.floor_slope_blend), kPositive,

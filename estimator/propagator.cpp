@@ -85,6 +85,11 @@ Eigen::Vector2d followed_floor_slope(const Eigen::Quaterniond& q_world_body, con
   return u * u * (3.0 - 2.0 * u) * grad;
 }
 
+bool floor_located(const Ukf& ukf) {
+  const int o = ukf.layout().offset(StateBlock::kFloorHeight);
+  return o >= 0 && ukf.covariance()(o, o) < 0.25 * kFloorUnknownSigma * kFloorUnknownSigma;
+}
+
 void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   model_->begin_step(ukf.state(), imu_, t0, t1);
   const Eigen::Vector2d p0 = ukf.state().p_world.head<2>();
@@ -93,6 +98,11 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   // threshold reaches the floor's), along the step its own position took.
   const bool follow = state_.floor_follows_slope && ukf.layout().has(StateBlock::kFloorHeight) &&
                       model_->rides_on_floor() && !floor_up_body_.isZero();
+  // A body that rides on the located floor: its height moves with the floor's, so its own process noise leaves it.
+  const bool ride = state_.ride_on_floor && model_->rides_on_floor() && floor_located(ukf);
+  StateCov Q = process_noise(ukf.layout(), ns_to_seconds(t1 - t0));
+  const int oz = ukf.layout().offset(StateBlock::kPosition) + 2;
+  if (ride) Q(oz, oz) = 0.0;
   ukf.predict(
       [&](const NavState& x) {
         NavState y = model_->propagate(x, imu_, t0, t1);
@@ -109,9 +119,10 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
           y.floor_height_m +=
               followed_floor_slope(x.q_world_body, floor_up_body_, state_.floor_slope_from, state_.floor_slope_blend)
                   .dot((y.p_world - x.p_world).head<2>());
+        if (ride) y.p_world.z() = x.p_world.z() + (y.floor_height_m - x.floor_height_m);
         return y;
       },
-      process_noise(ukf.layout(), ns_to_seconds(t1 - t0)));
+      Q);
   // The map height and the floor walk per metre the mean moved (the learned model moves it without the state's
   // velocity).
   const double moved = (ukf.state().p_world.head<2>() - p0).norm();
@@ -123,7 +134,18 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   }
   if (ukf.layout().has(StateBlock::kFloorHeight)) {
     const double q = state_.floor_height_random_walk;
-    ukf.add_variance(StateBlock::kFloorHeight, q * q * moved);
+    if (ride) {
+      // The floor's walk carries the body with it: the same variance on both, fully correlated.
+      const int of = ukf.layout().offset(StateBlock::kFloorHeight);
+      StateCov P = ukf.covariance();
+      P(of, of) += q * q * moved;
+      P(oz, oz) += q * q * moved;
+      P(of, oz) += q * q * moved;
+      P(oz, of) += q * q * moved;
+      ukf.reset(ukf.state(), P);
+    } else {
+      ukf.add_variance(StateBlock::kFloorHeight, q * q * moved);
+    }
   }
 }
 

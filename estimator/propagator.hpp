@@ -12,6 +12,11 @@
 
 namespace mrio {
 
+/// The floor block's sigma before the floor is located (it is nothing to the filter until then) [m].
+constexpr double kFloorUnknownSigma = 10.0;
+/// Whether the filter's floor block has been set (its sigma well under kFloorUnknownSigma).
+bool floor_located(const Ukf& ukf);
+
 /// Process and initial noise of the filter's always-present blocks, with units.
 struct FilterNoiseConfig {
   double gyro_noise_density = 5e-4;           ///< [rad/s/sqrt(Hz)]
@@ -71,6 +76,12 @@ struct StateConfig {
   bool floor_follows_slope = true;
   double floor_slope_from = 0.04;   ///< [m/m] (2.3 deg)
   double floor_slope_blend = 0.02;  ///< [m/m]
+  /// With the floor located and a motion model that rides on it: the body's height moves with the floor's (the
+  /// slope followed, the floor's walk) instead of by the velocity's vertical. A ground platform's height is its
+  /// floor's plus its wheels': the velocity's vertical (the pitch's error times the speed) does not move it, and
+  /// the floor update's band of returns, whose mean moves with what stands on the floor, holds the height above
+  /// the floor that the floor's location found instead of moving the body.
+  bool ride_on_floor = true;
 
   StateLayout layout() const {
     return StateLayout(accel_bias, time_offset, extrinsic, baro_bias, map_height, map_height && map_climb,

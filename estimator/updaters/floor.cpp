@@ -37,11 +37,6 @@ double densest_band(std::vector<double> h, double band) {
   return c;
 }
 
-bool FloorUpdater::located(const Ukf& ukf) {
-  const int o = ukf.layout().offset(StateBlock::kFloorHeight);
-  return o >= 0 && ukf.covariance()(o, o) < 0.25 * kFloorUnknownSigma * kFloorUnknownSigma;
-}
-
 namespace {
 
 // A return in the world frame, as the state x sees it.

@@ -35,9 +35,6 @@ struct FloorConfig {
   double min_peak_ratio = 0.0;
 };
 
-/// The floor block's sigma before the floor is located (it is nothing to the filter until then) [m].
-constexpr double kFloorUnknownSigma = 10.0;
-
 /// The floor's height in a set of heights: the centre of the densest band of half-width `band` (a mean shift
 /// started at the band holding most of them). NaN for an empty set.
 double densest_band(std::vector<double> heights, double band);
@@ -49,7 +46,7 @@ class FloorUpdater : public Updater {
   /// Uses ctx.scan; locates the floor first (not attempted while it gathers returns).
   UpdaterResult update(Ukf& ukf, const ScanContext& ctx) override;
   /// Whether the filter's floor block has been set (false again after a rewind to before that).
-  static bool located(const Ukf& ukf);
+  static bool located(const Ukf& ukf) { return floor_located(ukf); }
 
  private:
   FloorConfig config_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include "estimator/config_schema.hpp"
@@ -158,29 +159,51 @@ TEST(Pipeline, TheFloorHoldsTheHeightWhereNothingElseDoes) {
   EXPECT_GT(z_off, 10.0 * z_on);
 }
 
+// Height RMSE summed over seeds 101-404 of `s`, run by milli-rio as it ships (first) and with `change` (second);
+// each seed's pair is printed under the two names.
+std::pair<double, double> height_rmse_over_seeds(sim::Scenario s, const std::function<void(PipelineConfig&)>& change,
+                                                 const char* shipped, const char* changed) {
+  double sum_shipped = 0.0, sum_changed = 0.0;
+  for (const std::uint64_t seed : {101, 202, 303, 404}) {
+    s.seed = seed;
+    const Dataset ds = sim::simulate(s, 2).dataset;
+    PipelineConfig a = config_for(ds, "milli-rio"), b = a;
+    change(b);
+    const double za = height_rmse(ds, run_dataset(ds, a)), zb = height_rmse(ds, run_dataset(ds, b));
+    std::printf("seed %d: height RMSE %.3f m %s, %.3f m %s\n", static_cast<int>(seed), za, shipped, zb, changed);
+    sum_shipped += za;
+    sum_changed += zb;
+  }
+  return {sum_shipped, sum_changed};
+}
+
 TEST(Pipeline, OnARampTheFloorFollowsTheSlopeTheBodyRidesOn) {
   // GIVEN the tuning set's hump corridor over its first hump: 4 m level, 8 m up at 8% (0.64 m), 4 m on top,
   // 8 m down, 2 m level, at 0.7 m/s, simulated with four seeds and run by milli-rio (whose learned model rides
   // on the floor)
   sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/tuning/lt5_ramp_hump.yaml");
   s.duration_s = 38.0;
-  double sum_follow = 0.0, sum_level = 0.0;
-  for (const std::uint64_t seed : {101, 202, 303, 404}) {
-    s.seed = seed;
-    const Dataset ds = sim::simulate(s, 2).dataset;
-    PipelineConfig follow = config_for(ds, "milli-rio"), level = follow;
-    ASSERT_TRUE(follow.state.floor_follows_slope);
-    // WHEN its floor follows the slope the body's attitude says, and when it is held level (its random walk alone)
-    level.state.floor_follows_slope = false;
-    const double z_follow = height_rmse(ds, run_dataset(ds, follow)), z_level = height_rmse(ds, run_dataset(ds, level));
-    std::printf("seed %d: height RMSE %.3f m following the slope, %.3f m held level\n", static_cast<int>(seed),
-                z_follow, z_level);
-    sum_follow += z_follow;
-    sum_level += z_level;
-  }
-  // THEN the floor held level keeps the body down while it climbs: following the slope takes a quarter or more
-  // of the height error away (about half on these seeds)
-  EXPECT_LT(sum_follow, 0.75 * sum_level);
+  ASSERT_TRUE(PipelineConfig{}.state.floor_follows_slope);
+  // WHEN its floor follows the slope the body's attitude says, and when it is held level (its random walk alone)
+  const auto [follow, level] = height_rmse_over_seeds(
+      s, [](PipelineConfig& c) { c.state.floor_follows_slope = false; }, "following the slope", "held level");
+  // THEN the floor held level keeps the body, which rides on it, down while it climbs: following the slope takes
+  // a quarter or more of the height error away (nine tenths on these seeds)
+  EXPECT_LT(follow, 0.75 * level);
+}
+
+TEST(Pipeline, ABodyRidingItsFloorKeepsItsHeightOnALevelRun) {
+  // GIVEN the 25 s lab circle on its level floor, simulated with four seeds and run by milli-rio (whose learned
+  // model rides on the floor), where the floor's band of returns holds wall feet and low objects whose share
+  // changes as the view turns
+  const sim::Scenario s = sim::load_scenario(std::string(MRIO_SOURCE_DIR) + "/scenarios/t1_lab_circle.yaml");
+  ASSERT_TRUE(PipelineConfig{}.state.ride_on_floor);
+  // WHEN the body's height moves with the floor's, and when it moves by the velocity's vertical (the floor's
+  // band then measuring it against the floor)
+  const auto [ride, free] = height_rmse_over_seeds(
+      s, [](PipelineConfig& c) { c.state.ride_on_floor = false; }, "riding the floor", "free");
+  // THEN riding takes half or more of the height error away (about three quarters on these seeds)
+  EXPECT_LT(ride, 0.5 * free);
 }
 
 TEST(Pipeline, ToleratesScansAndImuSlightlyOutOfOrder) {

@@ -559,6 +559,59 @@ TEST(Propagator, TheFloorFollowsTheSlopeOnlyWhereTheModelRidesOnIt) {
   EXPECT_NEAR(floor_rise(std::make_unique<RidingConstantVelocity>(), off, true, 0.08), 0.0, 1e-9);
 }
 
+// A body that rides on the located floor keeps its height above it: the velocity's vertical (here 5 cm/s, the
+// pitch's error times the speed) does not move it, the floor's slope does, and the floor's walk moves both
+// together. With a model that does not ride, the setting off or the floor not yet located, the velocity moves it.
+TEST(Propagator, ABodyRidingTheLocatedFloorMovesWithItsHeight) {
+  StateConfig sc;
+  sc.floor_height = true;
+  sc.floor_height_random_walk = 0.05;
+  const StateLayout L = sc.layout();
+  const int oz = L.offset(StateBlock::kPosition) + 2;
+  const int of = L.offset(StateBlock::kFloorHeight);
+  struct After {
+    double z, floor, var_z, var_gap;
+  };
+  const auto after_1s = [&](std::unique_ptr<MotionModel> model, const StateConfig& c, double floor_sigma,
+                            double grade) {
+    Propagator prop = level_still_propagator(c, 1'000'000'000, std::move(model));
+    prop.set_floor_up_body(Eigen::Vector3d::UnitZ());
+    NavState x;
+    x.q_world_body = riding_plane({grade, 0.0}, 0.0);
+    x.v_world = x.q_world_body * Eigen::Vector3d(2.0, 0.0, 0.0) + Eigen::Vector3d(0.0, 0.0, 0.05);
+    x.floor_height_m = -0.5;
+    StateCov P = StateVec(StateVec::Constant(L.dim(), 1e-10)).asDiagonal();
+    P(of, of) = floor_sigma * floor_sigma;
+    Ukf ukf(UkfConfig{}, L);
+    ukf.reset(x, P);
+    for (int k = 0; k < 20; ++k) prop.propagate(ukf, k * 50'000'000, (k + 1) * 50'000'000, false);
+    const StateCov& Q = ukf.covariance();
+    return After{ukf.state().p_world.z(), ukf.state().floor_height_m, Q(oz, oz),
+                 Q(oz, oz) + Q(of, of) - 2.0 * Q(oz, of)};
+  };
+  const double located = 1e-5, unknown = kFloorUnknownSigma;
+  // Level: the riding body stays at its height; the walk (2 m at 0.05 m/sqrt(m)) moves body and floor as one.
+  const After ride = after_1s(std::make_unique<RidingConstantVelocity>(), sc, located, 0.0);
+  EXPECT_NEAR(ride.z, 0.0, 1e-9);
+  EXPECT_NEAR(ride.floor, -0.5, 1e-9);
+  EXPECT_NEAR(ride.var_z, 0.05 * 0.05 * 2.0, 1e-6);
+  EXPECT_LT(ride.var_gap, 1e-8);
+  // Up 8%: body and floor rise 8% of the horizontal step together.
+  const double step = 2.0 / std::hypot(1.0, 0.08);
+  const After up = after_1s(std::make_unique<RidingConstantVelocity>(), sc, located, 0.08);
+  EXPECT_NEAR(up.z, 0.08 * step, 1e-6);
+  EXPECT_NEAR(up.floor - up.z, -0.5, 1e-9);
+  // Otherwise the velocity's vertical moves the body, and the floor walks on its own.
+  StateConfig off = sc;
+  off.ride_on_floor = false;
+  for (const After& a : {after_1s(std::make_unique<ConstantVelocityModel>(), sc, located, 0.0),
+                         after_1s(std::make_unique<RidingConstantVelocity>(), off, located, 0.0),
+                         after_1s(std::make_unique<RidingConstantVelocity>(), sc, unknown, 0.0)}) {
+    EXPECT_NEAR(a.z, 0.05, 1e-6);
+    EXPECT_GT(a.var_gap, 0.05 * 0.05 * 2.0 * 0.99);
+  }
+}
+
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
   Ukf ukf;
   StateCov P = StateCov::Identity(12, 12) * 1e-4;
