@@ -111,6 +111,8 @@ std::vector<ConfigKey> build_schema() {
              "unmodelled)"));
   add(flag("pipeline", "gravity_compensate_acceleration", MRIO_MEMBER(gravity.compensate_acceleration),
            "subtract that acceleration (false: only widen the noise by it)"));
+  add(flag("pipeline", "gravity_compensate_riding", MRIO_MEMBER(gravity.compensate_riding),
+           "subtract it where the motion model rides on its floor (a ground platform), whatever the above says"));
   add(number("pipeline", "gravity_acceleration_share", "", MRIO_MEMBER(gravity.acceleration_share), kNonNegative,
              "the gravity noise widens by this share of that acceleration's size"));
   add(flag("pipeline", "map_all_points", MRIO_MEMBER(registration.map_all_points),

@@ -281,6 +281,7 @@ ScanContext OdometryPipeline::context(const RadarScan& scan) const {
   c.turning_in_place = still == Stillness::kTurningInPlace;
   if (config_.doppler.enabled) c.ego = estimate_ego_velocity(scan, doppler_config(), scan.frame);
   if (initialised_) c.baro = baro_.mean(c.t0, c.t1, baro_reference_height_);
+  c.rides_on_floor = propagator_.model().rides_on_floor();
   const double window = config_.gravity.acceleration_window_s;
   if (window > 0.0 && !body_velocity_.empty()) {
     // The newest entry is the filter's velocity at t0; the oldest one at least a window before it, when the run

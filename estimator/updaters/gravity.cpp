@@ -15,7 +15,8 @@ UpdaterResult GravityUpdater::update(Ukf& ukf, const ScanContext& ctx) {
   Eigen::Vector3d dv_body = Eigen::Vector3d::Zero();
   double s2 = config_.sigma_mps2 * config_.sigma_mps2;
   if (config_.acceleration_window_s > 0.0 && ctx.velocity_rate_body) {
-    if (config_.compensate_acceleration) dv_body = *ctx.velocity_rate_body;
+    if (config_.compensate_acceleration || (config_.compensate_riding && ctx.rides_on_floor))
+      dv_body = *ctx.velocity_rate_body;
     const double widen = config_.acceleration_share * ctx.velocity_rate_body->norm();
     s2 += widen * widen;
   }

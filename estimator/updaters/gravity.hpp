@@ -24,6 +24,11 @@ struct GravityUpdateConfig {
   /// better on the t1-t6 runs (9.0 -> 7.0 cm, widening 7.9) but, with the registration's fallback, the worse on
   /// the real bag (24 cm against 19 over four runs): a hand's sway is faster than the window.
   bool compensate_acceleration = false;
+  /// Subtract it where the motion model rides on its floor (a ground platform, whose velocity changes slower than
+  /// the window), whatever `compensate_acceleration` says. On since session 25: on the 68 tuning runs milli-rio
+  /// -0.40 +- 0.25 cm and -0.093 +- 0.047 deg, milli-rio-doppler +0.02 +- 0.27 cm; the real bag, which falls
+  /// back to strapdown after 2 s, 16.0 / 15.5 -> 15.7 / 15.9 cm over four runs (docs/filter.md).
+  bool compensate_riding = true;
   /// The noise widens by this share of the acceleration's size (sigma^2 += (share |a|)^2): the window's lag.
   double acceleration_share = 1.0;
 };

@@ -58,6 +58,8 @@ struct ScanContext {
   std::optional<Eigen::Vector3d> velocity_rate_body;
   /// The barometer's samples over (t0, t1], when the pipeline has a barometer and its reference.
   std::optional<BaroMean> baro;
+  /// The motion model rides on its floor (a ground platform; false after a fallback to strapdown).
+  bool rides_on_floor = false;
 };
 
 /// The base of every updater.

@@ -197,6 +197,16 @@ TEST(GravityUpdater, AnAccelerationTheFilterMeasuredIsNotReadAsTilt) {
   EXPECT_GT(tilt_unmodelled, deg_to_rad(2.0));
   EXPECT_LT(tilt_compensated, deg_to_rad(0.05));
   EXPECT_LT(tilt_widened, 0.7 * tilt_unmodelled);
+  // AND with compensate_riding (on) only widening where the model does not ride on its floor (a hand's sway is
+  // faster than the window), it is subtracted where it does
+  GravityUpdateConfig riding = widened;
+  ASSERT_TRUE(riding.compensate_riding);
+  EXPECT_DOUBLE_EQ(pitch_after(riding), tilt_widened);
+  c.rides_on_floor = true;
+  EXPECT_LT(pitch_after(riding), deg_to_rad(0.05));
+  riding.compensate_riding = false;
+  EXPECT_DOUBLE_EQ(pitch_after(riding), tilt_widened);
+  c.rides_on_floor = false;
   // AND without the filter's acceleration (the run's first window) the update is the unmodelled one
   c.velocity_rate_body.reset();
   EXPECT_DOUBLE_EQ(pitch_after(compensated), tilt_unmodelled);
