@@ -134,18 +134,11 @@ void Propagator::propagate(Ukf& ukf, TimeNs t0, TimeNs t1, bool hold_position) {
   }
   if (ukf.layout().has(StateBlock::kFloorHeight)) {
     const double q = state_.floor_height_random_walk;
-    if (ride) {
-      // The floor's walk carries the body with it: the same variance on both, fully correlated.
-      const int of = ukf.layout().offset(StateBlock::kFloorHeight);
-      StateCov P = ukf.covariance();
-      P(of, of) += q * q * moved;
-      P(oz, oz) += q * q * moved;
-      P(of, oz) += q * q * moved;
-      P(oz, of) += q * q * moved;
-      ukf.reset(ukf.state(), P);
-    } else {
+    // Riding, the floor's walk carries the body with it.
+    if (ride)
+      ukf.add_shared_variance(ukf.layout().offset(StateBlock::kFloorHeight), oz, q * q * moved);
+    else
       ukf.add_variance(StateBlock::kFloorHeight, q * q * moved);
-    }
   }
 }
 

@@ -64,6 +64,18 @@ void Ukf::add_variance(StateBlock block, double variance) {
   P_.block(o, o, k, k).diagonal().array() += variance;
 }
 
+void Ukf::add_shared_variance(int i, int j, double variance) {
+  const int n = layout_.dim();
+  if (i < 0 || j < 0 || i >= n || j >= n || i == j)
+    throw Error("Ukf::add_shared_variance: coordinates must be two distinct ones of the state");
+  if (!(variance >= 0.0) || !std::isfinite(variance))
+    throw Error("Ukf::add_shared_variance: variance must be finite and >= 0");
+  P_(i, i) += variance;
+  P_(j, j) += variance;
+  P_(i, j) += variance;
+  P_(j, i) += variance;
+}
+
 std::vector<NavState> Ukf::sigma_points() const {
   const int n = layout_.dim();
   // The decompositions run on plain dynamic matrices: instantiating them for the fixed-capacity StateCov

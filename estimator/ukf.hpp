@@ -51,6 +51,9 @@ class Ukf {
   void forget(StateBlock block, double sigma);
   /// Adds `variance` to each component of one active block (process noise that is not per second).
   void add_variance(StateBlock block, double variance);
+  /// Adds the variance of one noise that moves the tangent coordinates i and j by the same amount (a random walk
+  /// they share): P += variance (e_i + e_j)(e_i + e_j)^T.
+  void add_shared_variance(int i, int j, double variance);
 
   /// Propagates every sigma point through f, takes their manifold mean and covariance, and adds Q.
   void predict(const std::function<NavState(const NavState&)>& f, const StateCov& Q);

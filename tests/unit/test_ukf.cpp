@@ -612,6 +612,26 @@ TEST(Propagator, ABodyRidingTheLocatedFloorMovesWithItsHeight) {
   }
 }
 
+// A shared random walk moves two coordinates together: their variances and their covariance grow by the same
+// amount, so their difference gains nothing; anything else is refused by name.
+TEST(Ukf, ASharedVarianceMovesTwoCoordinatesTogether) {
+  Ukf ukf;
+  const StateCov P0 = StateCov::Identity(12, 12) * 1e-4;
+  ukf.reset(NavState{}, P0);
+  ukf.add_shared_variance(2, 7, 0.5);
+  const StateCov& P = ukf.covariance();
+  EXPECT_DOUBLE_EQ(P(2, 2), 1e-4 + 0.5);
+  EXPECT_DOUBLE_EQ(P(7, 7), 1e-4 + 0.5);
+  EXPECT_DOUBLE_EQ(P(2, 7), 0.5);
+  EXPECT_DOUBLE_EQ(P(7, 2), 0.5);
+  EXPECT_NEAR(P(2, 2) + P(7, 7) - 2.0 * P(2, 7), 2e-4, 1e-15);
+  EXPECT_NEAR((P - P0).cwiseAbs().sum(), 2.0, 1e-12);  // nothing else moved
+  EXPECT_THROW(ukf.add_shared_variance(2, 2, 0.1), Error);
+  EXPECT_THROW(ukf.add_shared_variance(2, 12, 0.1), Error);
+  EXPECT_THROW(ukf.add_shared_variance(2, 7, -1.0), Error);
+  EXPECT_THROW(ukf.add_shared_variance(2, 7, std::nan("")), Error);
+}
+
 TEST(Ukf, RejectsAnOutlierPoseAndNonFiniteInput) {
   Ukf ukf;
   StateCov P = StateCov::Identity(12, 12) * 1e-4;
